@@ -259,41 +259,49 @@ impl Pla {
 
     /// The motion code for each of the 256 input states of the robot controller
     /// (`y0 + 2·y1 + 4·y2`). Only for the robot's 8-input, 3-output arrays.
+    ///
+    /// The fixed-size twin of [`Pla::truth_table`]. The 256 states are 4 words of 64: word
+    /// `q = x6 + 2·x7` holds the states of x0..x5 as bit index. A row's support within a word is
+    /// one mask, the AND of two looked-up cubes over x0..x2 and x3..x5; which words it is in
+    /// depends on its x6, x7 fuses alone, and which outputs on its OR fuses. So rows are first
+    /// OR-ed by (x6 x7 fuses, OR fuses), and the 128 sums are spread to the outputs' words
+    /// once. No branch per row: a contradictory row's cube is empty.
     pub fn motion_table(&self) -> [u8; 256] {
         debug_assert_eq!((self.inputs, self.outputs), (8, 3));
-        let mut table = [0u8; 256];
-        let mut w = [[0u64; 4]; 3];
-        // the fixed-size twin of `truth_table`: 4 words of 64 input states per literal
+        let mut sums = [[0u64; 8]; 16];
         for row in &self.rows {
-            if row.or == 0 || row.is_contradictory() {
-                continue;
-            }
-            let mut s = [u64::MAX; 4];
-            let mut fuses = row.direct | row.inverse;
-            while fuses != 0 {
-                let i = fuses.trailing_zeros() as usize;
-                fuses &= fuses - 1;
-                // a direct fuse keeps the states with xi = 1, an inverse one those with xi = 0
-                let flip = if row.inverse >> i & 1 == 1 {
-                    u64::MAX
-                } else {
-                    0
-                };
-                for (sq, lq) in s.iter_mut().zip(&ROBOT_LITERALS[i]) {
-                    *sq &= lq ^ flip;
-                }
-            }
-            for (j, out) in w.iter_mut().enumerate() {
-                if row.or >> j & 1 == 1 {
-                    for q in 0..4 {
-                        out[q] |= s[q];
+            let fuses = |shift: u32| row.direct >> shift & 7 | (row.inverse >> shift & 7) << 3;
+            let low = CUBE_X0_X2[fuses(0) as usize] & CUBE_X3_X5[fuses(3) as usize];
+            let high = row.direct >> 6 & 3 | (row.inverse >> 6 & 3) << 2;
+            sums[high as usize][(row.or & 7) as usize] |= low;
+        }
+        // word q holds the rows whose x6 x7 fuses allow q
+        let mut words = [[0u64; 8]; 4];
+        for (high, sum) in sums.iter().enumerate() {
+            let (direct, inverse) = (high & 3, high >> 2);
+            for (q, word) in words.iter_mut().enumerate() {
+                if q & direct == direct && q & inverse == 0 {
+                    for (w, s) in word.iter_mut().zip(sum) {
+                        *w |= s;
                     }
                 }
             }
         }
-        for (x, m) in table.iter_mut().enumerate() {
-            let (q, b) = (x / 64, x % 64);
-            *m = (w[0][q] >> b & 1 | (w[1][q] >> b & 1) << 1 | (w[2][q] >> b & 1) << 2) as u8;
+        let mut table = [0u8; 256];
+        for (word, chunk) in words.iter().zip(table.chunks_exact_mut(64)) {
+            // output yj of a state: some row with OR fuse j covers it
+            let output = |j: usize| {
+                (0..8)
+                    .filter(|or| or >> j & 1 == 1)
+                    .fold(0, |y, or| y | word[or])
+            };
+            let y = [output(0), output(1), output(2)];
+            // transpose: byte x gathers bit x of the three outputs
+            for (k, bytes) in chunk.chunks_exact_mut(8).enumerate() {
+                let byte = |j: usize| SPREAD[(y[j] >> (8 * k) & 0xff) as usize];
+                let codes = byte(0) | byte(1) << 1 | byte(2) << 2;
+                bytes.copy_from_slice(&codes.to_le_bytes());
+            }
         }
         table
     }
@@ -429,24 +437,45 @@ impl Literals {
     }
 }
 
-/// The literal bitsets of the 8 robot inputs, computed at compile time.
-const ROBOT_LITERALS: [[u64; 4]; 8] = robot_literals();
-
-const fn robot_literals() -> [[u64; 4]; 8] {
-    let mut lit = [[0u64; 4]; 8];
-    let mut i = 0;
-    while i < 8 {
+/// For the fuses of three inputs x(s)..x(s+2) (`direct + 8·inverse`, 3 bits each), the states
+/// among the 64 of x0..x5 (as bit index) where their product is true.
+const fn cubes(s: usize) -> [u64; 64] {
+    let mut cube = [0u64; 64];
+    let mut f = 0;
+    while f < 64 {
+        let (direct, inverse) = (f & 7, f >> 3);
         let mut x = 0;
-        while x < 256 {
-            if x >> i & 1 == 1 {
-                lit[i][x / 64] |= 1 << (x % 64);
+        while x < 64 {
+            let v = x >> s & 7;
+            if v & direct == direct && v & inverse == 0 {
+                cube[f] |= 1 << x;
             }
             x += 1;
         }
-        i += 1;
+        f += 1;
     }
-    lit
+    cube
 }
+
+/// [`cubes`] of x0..x2.
+const CUBE_X0_X2: [u64; 64] = cubes(0);
+/// [`cubes`] of x3..x5.
+const CUBE_X3_X5: [u64; 64] = cubes(3);
+
+/// For each byte `b`, the word whose byte `k` is bit `k` of `b`.
+const SPREAD: [u64; 256] = {
+    let mut spread = [0u64; 256];
+    let mut b = 0;
+    while b < 256 {
+        let mut k = 0;
+        while k < 8 {
+            spread[b] |= ((b as u64 >> k) & 1) << (8 * k);
+            k += 1;
+        }
+        b += 1;
+    }
+    spread
+};
 
 fn low_mask(n: usize) -> u32 {
     if n >= 32 { u32::MAX } else { (1u32 << n) - 1 }

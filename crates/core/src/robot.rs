@@ -118,41 +118,45 @@ pub const FOLD: [u16; 6] = [
     1 << 4 | 1 << 5 | 1 << 6, // back: +144°, 180°, −144°
 ];
 
-/// For each ray, the mask of the rays folded into the same proximity variable.
-const RAY_GROUP: [u16; 10] = {
-    let mut groups = [0u16; 10];
-    let mut r = 0;
-    while r < 10 {
+/// Folds the 10 ray bits into the 6 proximity bits x0..x5.
+pub fn fold_rays(rays: u16) -> u8 {
+    FOLDED[(rays & 0x3ff) as usize]
+}
+
+/// [`fold_rays`] of every 10-bit ray pattern.
+const FOLDED: [u8; 1024] = {
+    let mut folded = [0u8; 1024];
+    let mut rays = 0;
+    while rays < 1024 {
         let mut i = 0;
         while i < 6 {
-            if FOLD[i] >> r & 1 == 1 {
-                groups[r] = FOLD[i];
+            if rays & FOLD[i] as usize != 0 {
+                folded[rays] |= 1 << i;
             }
             i += 1;
         }
-        r += 1;
+        rays += 1;
     }
-    groups
+    folded
 };
-
-/// Folds the 10 ray bits into the 6 proximity bits x0..x5.
-pub fn fold_rays(rays: u16) -> u8 {
-    FOLD.iter()
-        .enumerate()
-        .map(|(i, m)| ((rays & m != 0) as u8) << i)
-        .fold(0, |a, b| a | b)
-}
 
 /// The target's sector as seen from `pose` (SPEC §2): 0 front [−45°, 45°), 1 right
 /// [45°, 135°), 2 back, 3 left [−135°, −45°), bearings clockwise from the heading.
 pub fn target_sector(pose: &Pose, target: Vec2) -> u8 {
-    let to = target - pose.position();
-    let bearing = wrap_angle(pose.heading - to.angle()).to_degrees();
-    if (-45.0..45.0).contains(&bearing) {
+    let (s, c) = pose.heading.sin_cos();
+    sector_of(target - pose.position(), Vec2::new(c, s))
+}
+
+/// The sector of direction `to` seen along the unit `heading`, without an angle: with
+/// `u = heading · to` and `v = heading × to` (v > 0 to the left), the bearing is in [−45°, 45°)
+/// exactly when −u < v ≤ u, and so on round the circle.
+fn sector_of(to: Vec2, heading: Vec2) -> u8 {
+    let (u, v) = (heading.dot(to), heading.cross(to));
+    if v > -u && v <= u {
         0
-    } else if (45.0..135.0).contains(&bearing) {
+    } else if v <= -u && v < u {
         1
-    } else if (-135.0..-45.0).contains(&bearing) {
+    } else if v > u && v >= -u {
         3
     } else {
         2
@@ -301,12 +305,15 @@ impl Scene {
     }
 
     /// The 10 IR rays at `pose`, from the periphery outwards.
-    fn ray_segments(&self, pose: &Pose, (s, c): (f64, f64)) -> [Segment; 10] {
-        let p = pose.position();
-        self.rays.map(|(rc, rs)| {
-            let u = Vec2::new(c * rc - s * rs, s * rc + c * rs);
-            Segment::new(p + u * self.radius, p + u * (self.radius + self.range))
-        })
+    fn ray_segments(&self, pose: &Pose, heading: (f64, f64)) -> [Segment; 10] {
+        std::array::from_fn(|r| self.ray(pose.position(), heading, r))
+    }
+
+    /// Ray `r` from centre `p` with heading sine and cosine `(s, c)`.
+    fn ray(&self, p: Vec2, (s, c): (f64, f64), r: usize) -> Segment {
+        let (rc, rs) = self.rays[r];
+        let u = Vec2::new(c * rc - s * rs, s * rc + c * rs);
+        Segment::new(p + u * self.radius, p + u * (self.radius + self.range))
     }
 
     /// The controller's input state at `pose`: x0..x5 proximity, x6 x7 target sector, as the
@@ -331,46 +338,47 @@ impl Scene {
 
     /// One whole step, as [`Scene::sense`] then [`Scene::advance`] would do it, with the
     /// motion chosen by `decide` from the sensed input state; it returns the input, the motion
-    /// and what it did. Faster: the edges are read once for both, and only those within a robot
-    /// radius + one step length (+ 1 nm) of the centre get the exact swept-disc test, since no
-    /// other can come within a robot radius of a path at most one step long.
+    /// and what it did. Faster, with the same arithmetic: the near edges are found once for
+    /// both; the rays are laid out only when some edge is near, and tested together against
+    /// each ([`RayFan`]); only edges within a robot radius + one step length (+ 1 nm) of the
+    /// centre get the exact swept-disc test, since no other can come within a robot radius of a
+    /// path at most one step long; and the arc's angles are only taken for those.
     pub fn step(&self, pose: &Pose, decide: impl FnOnce(u8) -> Motion) -> (u8, Motion, Step) {
-        const CLOSE: usize = 16;
+        const NEAR: usize = 32;
         let p = pose.position();
-        let heading = pose.heading.sin_cos();
-        let segments = self.ray_segments(pose, heading);
         let reach = self.radius + self.step_length + 1e-9;
-        let mut close = [0u32; CLOSE];
-        let mut n_close = 0;
-        let mut rays = 0u16;
+        // the edges that can meet a ray, and (bit i) which of them the swept disc
+        let mut near = [0u32; NEAR];
+        let (mut n_near, mut close) = (0, 0u32);
         for &k in self.grid.candidates(p) {
-            let e = &self.edges[k as usize];
-            let d = e.dist_to_point(p);
-            if d > self.near {
-                continue;
-            }
-            for (r, ray) in segments.iter().enumerate() {
-                // a ray whose proximity variable is already set cannot change the input
-                if rays & RAY_GROUP[r] == 0 && ray.intersects(e) {
-                    rays |= 1 << r;
+            let d = self.edges[k as usize].dist_to_point(p);
+            if d <= self.near {
+                if n_near == NEAR {
+                    let inputs = self.sense(pose);
+                    let motion = decide(inputs);
+                    return (inputs, motion, self.advance(pose, motion));
                 }
-            }
-            if d <= reach {
-                if n_close < CLOSE {
-                    close[n_close] = k;
-                }
-                n_close += 1;
+                near[n_near] = k;
+                close |= u32::from(d <= reach) << n_near;
+                n_near += 1;
             }
         }
-        let inputs = fold_rays(rays) | target_sector(pose, self.target) << 6;
+        let near = &near[..n_near];
+        let heading = pose.heading.sin_cos();
+        let mut rays = 0u16;
+        if !near.is_empty() {
+            let fan = RayFan::new(self, p, heading);
+            for &k in near {
+                rays |= fan.hits(&self.edges[k as usize]);
+            }
+        }
+        let sector = sector_of(self.target - p, Vec2::new(heading.1, heading.0));
+        let inputs = fold_rays(rays) | sector << 6;
         let motion = decide(inputs);
-        if n_close > CLOSE {
-            return (inputs, motion, self.advance(pose, motion));
-        }
         let (next, path) = self.path(pose, motion, heading);
-        let hit = close[..n_close]
-            .iter()
-            .any(|&k| path.dist_to_segment(&self.edges[k as usize]) <= self.radius);
+        let hit = near.iter().enumerate().any(|(i, &k)| {
+            close >> i & 1 == 1 && path.dist_to_segment(&self.edges[k as usize]) <= self.radius
+        });
         (
             inputs,
             motion,
@@ -419,13 +427,15 @@ impl Scene {
             let center = p0 + Vec2::new(-s0, c0) * rho;
             let (s1, c1) = (pose.heading + dtheta).sin_cos();
             let p1 = center + Vec2::new(s1, -c1) * rho;
-            let arc = Arc {
-                center,
-                radius: rho.abs(),
-                start: (p0 - center).angle(),
-                sweep: dtheta,
-            };
-            (p1, SweptPath::Arc(arc))
+            (
+                p1,
+                SweptPath::Arc {
+                    center,
+                    radius: rho.abs(),
+                    from: p0,
+                    sweep: dtheta,
+                },
+            )
         };
         (Pose::new(next.x, next.y, next_heading), path)
     }
@@ -436,17 +446,137 @@ impl Scene {
 enum SweptPath {
     Point(Vec2),
     Line(Segment),
-    Arc(Arc),
+    /// The arc of `radius` about `center` from `from`, sweeping `sweep` radians; made an
+    /// [`Arc`] (which takes an `atan2`) only when an edge is close enough to need it.
+    Arc {
+        center: Vec2,
+        radius: f64,
+        from: Vec2,
+        sweep: f64,
+    },
 }
 
 impl SweptPath {
     fn dist_to_segment(&self, e: &Segment) -> f64 {
-        match self {
-            SweptPath::Point(p) => e.dist_to_point(*p),
+        match *self {
+            SweptPath::Point(p) => e.dist_to_point(p),
             SweptPath::Line(s) => s.dist_to_segment(e),
-            SweptPath::Arc(a) => a.dist_to_segment(e),
+            SweptPath::Arc {
+                center,
+                radius,
+                from,
+                sweep,
+            } => {
+                let arc = Arc {
+                    center,
+                    radius,
+                    start: (from - center).angle(),
+                    sweep,
+                };
+                arc.dist_to_segment(e)
+            }
         }
     }
+}
+
+/// The 10 rays of one pose laid out for testing them all against one edge at a time, with the
+/// parts of [`Segment::intersects`] that depend on the ray alone computed once, lane by lane.
+/// The test itself is the same arithmetic, so it gives the same answers.
+struct RayFan {
+    a: [Vec2; 10],
+    b: [Vec2; 10],
+    /// `b − a` of each ray.
+    dir: [Vec2; 10],
+    /// The rays' bounding boxes.
+    min_x: [f64; 10],
+    max_x: [f64; 10],
+    min_y: [f64; 10],
+    max_y: [f64; 10],
+}
+
+impl RayFan {
+    /// The rays of a robot at `p` with heading sine and cosine `heading`.
+    fn new(scene: &Scene, p: Vec2, heading: (f64, f64)) -> Self {
+        let mut fan = Self {
+            a: [Vec2::default(); 10],
+            b: [Vec2::default(); 10],
+            dir: [Vec2::default(); 10],
+            min_x: [0.0; 10],
+            max_x: [0.0; 10],
+            min_y: [0.0; 10],
+            max_y: [0.0; 10],
+        };
+        for r in 0..10 {
+            let ray = scene.ray(p, heading, r);
+            fan.a[r] = ray.a;
+            fan.b[r] = ray.b;
+            fan.dir[r] = ray.b - ray.a;
+            [fan.min_x[r], fan.max_x[r], fan.min_y[r], fan.max_y[r]] = bounding_box(&ray);
+        }
+        fan
+    }
+
+    /// Ray `r`'s bounding box.
+    fn bbox(&self, r: usize) -> [f64; 4] {
+        [self.min_x[r], self.max_x[r], self.min_y[r], self.max_y[r]]
+    }
+
+    /// Bit k set: ray k meets `e` (touching counts), exactly as [`Segment::intersects`]: the
+    /// rays whose bounding box meets the edge's are found first, all at once, and only they get
+    /// the orientation tests.
+    fn hits(&self, e: &Segment) -> u16 {
+        let e_box = bounding_box(e);
+        let [e_min_x, e_max_x, e_min_y, e_max_y] = e_box;
+        let mut overlap = 0u16;
+        for r in 0..10 {
+            let apart = (self.max_x[r] < e_min_x)
+                | (e_max_x < self.min_x[r])
+                | (self.max_y[r] < e_min_y)
+                | (e_max_y < self.min_y[r]);
+            overlap |= u16::from(!apart) << r;
+        }
+        let e_dir = e.b - e.a;
+        let mut bits = 0u16;
+        while overlap != 0 {
+            let r = overlap.trailing_zeros() as usize;
+            overlap &= overlap - 1;
+            let (a, b) = (self.a[r], self.b[r]);
+            // the orientations of `intersects`, operand for operand
+            let d1 = e_dir.cross(a - e.a);
+            let d2 = e_dir.cross(b - e.a);
+            let d3 = self.dir[r].cross(e.a - a);
+            let d4 = self.dir[r].cross(e.b - a);
+            let opposite = |u: f64, v: f64| (u > 0.0 && v < 0.0) || (u < 0.0 && v > 0.0);
+            let meets = (opposite(d1, d2) && opposite(d3, d4))
+                || (d1 == 0.0 && within(a, e_box))
+                || (d2 == 0.0 && within(b, e_box))
+                || (d3 == 0.0 && within(e.a, self.bbox(r)))
+                || (d4 == 0.0 && within(e.b, self.bbox(r)));
+            bits |= u16::from(meets) << r;
+        }
+        bits
+    }
+}
+
+/// Whether `p` lies in the box `[min x, max x, min y, max y]`.
+fn within(p: Vec2, [min_x, max_x, min_y, max_y]: [f64; 4]) -> bool {
+    p.x >= min_x && p.x <= max_x && p.y >= min_y && p.y <= max_y
+}
+
+/// Min x, max x, min y, max y of a segment. Plain comparisons instead of `f64::min`: the same
+/// for the finite coordinates of a scene, and cheaper.
+fn bounding_box(s: &Segment) -> [f64; 4] {
+    let (min_x, max_x) = if s.a.x < s.b.x {
+        (s.a.x, s.b.x)
+    } else {
+        (s.b.x, s.a.x)
+    };
+    let (min_y, max_y) = if s.a.y < s.b.y {
+        (s.a.y, s.b.y)
+    } else {
+        (s.b.y, s.a.y)
+    };
+    [min_x, max_x, min_y, max_y]
 }
 
 #[cfg(test)]
@@ -501,9 +631,14 @@ mod tests {
         assert_eq!(target_sector(&Pose::new(0.0, 0.0, PI / 2.0), t), 1); // target on the right
         assert_eq!(target_sector(&Pose::new(0.0, 0.0, PI), t), 2);
         assert_eq!(target_sector(&Pose::new(0.0, 0.0, -PI / 2.0), t), 3);
-        // boundaries: [-45, 45) is front
-        assert_eq!(target_sector(&Pose::new(0.0, 0.0, -PI / 4.0), t), 0);
-        assert_eq!(target_sector(&Pose::new(0.0, 0.0, PI / 4.0), t), 1);
+        // the boundaries, exactly: each sector holds its bearing's lower end, [−45°, 45°) front
+        let east = Pose::new(0.0, 0.0, 0.0);
+        let at = |x: f64, y: f64| target_sector(&east, Vec2::new(x, y));
+        assert_eq!(at(1.0, 1.0), 0, "bearing −45°");
+        assert_eq!(at(1.0, -1.0), 1, "bearing 45°");
+        assert_eq!(at(-1.0, -1.0), 2, "bearing 135°");
+        assert_eq!(at(-1.0, 1.0), 3, "bearing −135°");
+        assert_eq!(at(-1.0, 0.0), 2, "bearing 180°");
     }
 
     #[test]

@@ -1,0 +1,79 @@
+//! Criterion benchmarks of the three costs of evolution: the PLA's truth table (once per
+//! individual), one robot step (sense, look up, move with collision) and one GA generation.
+//! `cargo bench`; `gatebot bench` measures the same on a paper-scale run.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use gatebot_core::evolve::Evolution;
+use gatebot_core::ga::{self, Purpose};
+use gatebot_core::handcoded;
+use gatebot_core::params::{GaParams, ModelParams};
+use gatebot_core::pla::Pla;
+use gatebot_core::robot::Pose;
+use gatebot_core::task::{Controller, Task};
+use gatebot_core::world::World;
+
+fn convex() -> Task {
+    let model = ModelParams::default();
+    let world = World::builtin("convex", &model)
+        .expect("convex is built in")
+        .expect("convex is valid");
+    Task::new(world, model).expect("convex is valid")
+}
+
+/// Random 50-row PLAs as the GA initialises them.
+fn random_plas() -> Vec<Pla> {
+    let ga = GaParams::default();
+    (0..64)
+        .map(|i| ga::random_individual(&mut ga::stream(7, 0, i, Purpose::Sample), &ga, 8, 3))
+        .collect()
+}
+
+fn truth_table(c: &mut Criterion) {
+    let plas = random_plas();
+    let mut i = 0;
+    c.bench_function("motion_table/50 rows", |b| {
+        b.iter(|| {
+            i = (i + 1) % plas.len();
+            black_box(&plas[i]).motion_table()
+        })
+    });
+    c.bench_function("truth_table/50 rows", |b| {
+        b.iter(|| {
+            i = (i + 1) % plas.len();
+            black_box(&plas[i]).truth_table()
+        })
+    });
+}
+
+fn robot_step(c: &mut Criterion) {
+    let task = convex();
+    let controller = Controller::from_pla(&handcoded::pla()).expect("robot-sized");
+    let scene = task.scene();
+    // the poses the hand-coded controller passes through in convex, replayed step by step
+    let mut trajectory = gatebot_core::task::Trajectory::default();
+    task.run(&controller, &mut trajectory);
+    let poses: Vec<Pose> = trajectory.steps.iter().map(|s| s.from).collect();
+    let mut i = 0;
+    c.bench_function("robot step/convex", |b| {
+        b.iter(|| {
+            i = (i + 1) % poses.len();
+            scene.step(black_box(&poses[i]), |x| controller.motion(x))
+        })
+    });
+    c.bench_function("episode/convex hand-coded", |b| {
+        b.iter(|| task.evaluate(black_box(&controller)))
+    });
+}
+
+fn generation(c: &mut Criterion) {
+    let evolution = Evolution::new(convex(), GaParams::default(), 1).expect("valid parameters");
+    let state = evolution.initial();
+    c.bench_function("generation/convex, population 20", |b| {
+        b.iter(|| evolution.next(black_box(&state)))
+    });
+}
+
+criterion_group!(benches, truth_table, robot_step, generation);
+criterion_main!(benches);
