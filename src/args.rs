@@ -33,6 +33,9 @@ pub enum Command {
     Minimize(MinimizeArgs),
     /// Turn a Berkeley (espresso) PLA file into a controller file.
     Import(ImportArgs),
+    /// Reproduce the paper's experiments over many seeds, with baselines and ablations;
+    /// writes reproduction.json, reproduction.md, reproduction.html and figures/.
+    Reproduce(ReproduceArgs),
 }
 
 #[derive(Debug, Args)]
@@ -177,4 +180,29 @@ pub struct ImportArgs {
     /// Controller file to write.
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
+}
+
+#[derive(Debug, Args)]
+pub struct ReproduceArgs {
+    /// Seeds per experiment (seeds 1..=N).
+    #[arg(long, default_value_t = 10, conflicts_with_all = ["quick", "resume"])]
+    pub seeds: u64,
+    /// Most generations of each evolution (default 500).
+    #[arg(long, conflicts_with = "resume")]
+    pub generations: Option<u32>,
+    /// A smoke test: 2 seeds and 60 generations.
+    #[arg(long, conflicts_with = "resume")]
+    pub quick: bool,
+    /// Output directory (default: runs/reproduce/).
+    #[arg(long, conflicts_with = "resume")]
+    pub out: Option<PathBuf>,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Continue the reproduction in DIR: finished runs are kept, the rest are run.
+    #[arg(long, value_name = "DIR")]
+    pub resume: Option<PathBuf>,
+    /// Replace an existing reproduction in the output directory.
+    #[arg(long, conflicts_with = "resume")]
+    pub force: bool,
 }

@@ -10,11 +10,13 @@ mod cmd_export;
 mod cmd_import;
 mod cmd_map;
 mod cmd_minimize;
+mod cmd_reproduce;
 mod cmd_run;
 mod cmd_worlds;
 mod figures;
 mod files;
 mod input;
+mod reproduction_doc;
 
 use std::process::ExitCode;
 
@@ -51,6 +53,7 @@ fn run() -> anyhow::Result<ExitCode> {
         Command::Export(a) => cmd_export::export(&a),
         Command::Minimize(a) => cmd_minimize::minimize(&a),
         Command::Import(a) => cmd_import::import(&a),
+        Command::Reproduce(a) => cmd_reproduce::reproduce(&a),
     }?;
     Ok(ExitCode::SUCCESS)
 }

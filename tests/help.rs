@@ -43,3 +43,19 @@ fn run_help() {
         assert!(text.contains(flag), "mentions {flag}: {text}");
     }
 }
+
+/// `gatebot reproduce --help` names its flags (issue: reproduce the paper).
+#[test]
+fn reproduce_help() {
+    let text = help(&["reproduce", "--help"]);
+    for flag in [
+        "--seeds",
+        "--quick",
+        "--out",
+        "--resume",
+        "--threads",
+        "--force",
+    ] {
+        assert!(text.contains(flag), "mentions {flag}: {text}");
+    }
+}

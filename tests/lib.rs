@@ -7,6 +7,7 @@ mod evolve;
 mod export_cli;
 mod hardware;
 mod help;
+mod reproduce;
 mod resume;
 mod run;
 mod tools;

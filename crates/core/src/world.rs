@@ -29,9 +29,17 @@ pub const BUILTIN: [(&str, &str); 3] = [
     ("complex", include_str!("../../../worlds/complex.toml")),
 ];
 
-/// The TOML text of a built-in world.
+/// The test worlds (`worlds/test/`): never used in training, only to see how evolved
+/// controllers generalise. Name and TOML text; each is also a built-in world by its name.
+pub const TEST: [(&str, &str); 0] = [];
+
+/// The TOML text of a built-in world or test world.
 pub fn builtin(name: &str) -> Option<&'static str> {
-    BUILTIN.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
+    BUILTIN
+        .iter()
+        .chain(&TEST)
+        .find(|(n, _)| *n == name)
+        .map(|(_, t)| *t)
 }
 
 /// A validated world.

@@ -1,0 +1,334 @@
+//! The paper's experiments over many seeds (paper §7): the plan of evolutions (convex,
+//! concave, and the ablations of the paper's design choices), one seed's evolution reduced to
+//! the numbers a table needs, the random-search baseline on the same budget of robot steps,
+//! and the spread (quartiles) of a sample.
+//!
+//! Everything here is deterministic: a seed's result depends only on the experiment, the
+//! world and the seed, never on the thread count or on which seeds ran before.
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::error::ControllerError;
+use crate::evolve::{Evolution, GenerationStats, State};
+use crate::ga::{self, Purpose};
+use crate::params::{GaParams, MutationWeights};
+use crate::pla::Pla;
+use crate::task::{Controller, Task};
+use crate::world::RESTARTS;
+
+/// One evolution experiment: a world and GA parameters, run once per seed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Experiment {
+    /// Short name, also the file name of its results: `convex`, `concave`, `no-crossover`, ...
+    pub name: String,
+    /// Built-in world it evolves in.
+    pub world: String,
+    /// What it shows, for the tables.
+    pub what: String,
+    /// The GA parameters.
+    pub ga: GaParams,
+}
+
+/// The world the ablations run in: the paper's harder world (§7.2).
+pub const ABLATION_WORLD: &str = "concave";
+
+/// The experiments of a reproduction with at most `generations` generations each: evolution
+/// on `convex` (§7.1) and `concave` (§7.2) with the default GA, then one ablation of each of
+/// the paper's design choices on [`ABLATION_WORLD`].
+pub fn experiments(generations: u32) -> Vec<Experiment> {
+    let base = GaParams {
+        generations,
+        ..GaParams::default()
+    };
+    let experiment = |name: &str, world: &str, what: &str, ga: GaParams| Experiment {
+        name: name.into(),
+        world: world.into(),
+        what: what.into(),
+        ga,
+    };
+    let uniform = MutationWeights {
+        and_remove: 1.0,
+        ..MutationWeights::default()
+    };
+    vec![
+        experiment("convex", "convex", "paper §7.1, Figs. 6–8", base),
+        experiment("concave", "concave", "paper §7.2, Fig. 9", base),
+        experiment(
+            "no-crossover",
+            ABLATION_WORLD,
+            "crossover off",
+            GaParams {
+                crossover: 0.0,
+                ..base
+            },
+        ),
+        experiment(
+            "no-elitism",
+            ABLATION_WORLD,
+            "elitism off",
+            GaParams {
+                elitism: false,
+                ..base
+            },
+        ),
+        experiment(
+            "uniform-mutation",
+            ABLATION_WORLD,
+            "all five mutation kinds equally likely (no \"enlarging rarer\")",
+            GaParams {
+                mutation_weights: uniform,
+                ..base
+            },
+        ),
+        experiment(
+            "rows-25",
+            ABLATION_WORLD,
+            "25 AND rows instead of 50",
+            GaParams { rows: 25, ..base },
+        ),
+        experiment(
+            "rows-100",
+            ABLATION_WORLD,
+            "100 AND rows instead of 50",
+            GaParams { rows: 100, ..base },
+        ),
+    ]
+}
+
+/// One seed's evolution, reduced to what the tables and figures need.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SeedRun {
+    /// The experiment's name.
+    pub experiment: String,
+    /// The seed.
+    pub seed: u64,
+    /// The generation at which the best first reached all 64 targets, if it did.
+    pub solved_at: Option<u32>,
+    /// Generations run (including generation 0).
+    pub generations: u32,
+    /// Reaches of the best individual at the end.
+    pub reaches: u32,
+    /// Its total steps over all legs.
+    pub steps: u64,
+    /// How its episode ended: `done`, `hit` or `stuck`.
+    pub outcome: String,
+    /// Its fitness.
+    pub fitness: f64,
+    /// Robot steps simulated in training until all 64 were reached (or in the whole run).
+    pub training_steps: u64,
+    /// Architecture bits of the best individual.
+    pub best: String,
+    /// One entry per generation (the evolution curve, Fig. 8).
+    pub history: Vec<GenerationStats>,
+}
+
+impl SeedRun {
+    /// Whether the best reached all 64 targets.
+    pub fn solved(&self) -> bool {
+        self.solved_at.is_some()
+    }
+
+    /// The best individual, a robot-sized PLA of as many rows as its bits make.
+    pub fn best_pla(&self) -> Result<Pla, ControllerError> {
+        let row_bits = 2 * Pla::ROBOT_INPUTS + Pla::ROBOT_OUTPUTS;
+        let rows = (self.best.len() / row_bits).max(1);
+        Pla::from_bit_string(rows, Pla::ROBOT_INPUTS, Pla::ROBOT_OUTPUTS, &self.best)
+    }
+}
+
+/// Runs `experiment` with `seed` in `task` (its world), calling `after` with each generation.
+pub fn evolve_seed(
+    task: &Task,
+    experiment: &Experiment,
+    seed: u64,
+    after: impl FnMut(&State),
+) -> SeedRun {
+    let evolution = Evolution::new(task.clone(), experiment.ga, seed)
+        .expect("the experiments' parameters are valid");
+    let state = evolution.run(after);
+    let (pla, eval, _) = &state.best;
+    let solved_at = state
+        .history
+        .iter()
+        .find(|h| h.best_reaches as usize >= RESTARTS)
+        .map(|h| h.generation);
+    let training = match solved_at {
+        Some(g) => &state.history[g as usize],
+        None => state.history.last().expect("at least generation 0"),
+    };
+    SeedRun {
+        experiment: experiment.name.clone(),
+        seed,
+        solved_at,
+        generations: state.generation + 1,
+        reaches: eval.reaches,
+        steps: eval.steps,
+        outcome: eval.outcome.as_str().into(),
+        fitness: eval.fitness,
+        training_steps: training.robot_steps,
+        best: pla.to_bit_string(),
+        history: state.history.clone(),
+    }
+}
+
+/// The random-search baseline: fresh random individuals (the GA's initial distribution)
+/// evaluated one after another until a budget of robot steps is spent or one reaches all 64.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RandomSearch {
+    /// Built-in world searched in.
+    pub world: String,
+    /// The seed.
+    pub seed: u64,
+    /// The budget of robot steps.
+    pub budget: u64,
+    /// Individuals evaluated.
+    pub evaluations: u64,
+    /// Robot steps spent.
+    pub steps: u64,
+    /// Most reaches of any individual.
+    pub best_reaches: u32,
+    /// Best fitness of any individual.
+    pub best_fitness: f64,
+    /// Robot steps spent when one first reached all 64, if one did.
+    pub solved_after: Option<u64>,
+}
+
+/// Random search in `task` from `seed` with at most `budget` robot steps: individual `i` comes
+/// from the stream (seed, 0, i, [`Purpose::Sample`]). Batches are evaluated in parallel and
+/// read in order, so the result does not depend on the thread count.
+pub fn random_search(task: &Task, ga: &GaParams, seed: u64, budget: u64) -> RandomSearch {
+    const BATCH: usize = 64;
+    let mut search = RandomSearch {
+        world: task.world().name.clone(),
+        seed,
+        budget,
+        evaluations: 0,
+        steps: 0,
+        best_reaches: 0,
+        best_fitness: f64::NEG_INFINITY,
+        solved_after: None,
+    };
+    let mut next = 0usize;
+    while search.steps < budget && search.solved_after.is_none() {
+        let batch: Vec<_> = (next..next + BATCH)
+            .into_par_iter()
+            .map(|i| {
+                let mut rng = ga::stream(seed, 0, i, Purpose::Sample);
+                let pla =
+                    ga::random_individual(&mut rng, ga, Pla::ROBOT_INPUTS, Pla::ROBOT_OUTPUTS);
+                task.evaluate(&Controller::from_pla(&pla).expect("robot-sized"))
+            })
+            .collect();
+        next += BATCH;
+        for eval in batch {
+            if search.steps >= budget {
+                break;
+            }
+            search.evaluations += 1;
+            search.steps += eval.steps;
+            search.best_reaches = search.best_reaches.max(eval.reaches);
+            search.best_fitness = search.best_fitness.max(eval.fitness);
+            if eval.reaches as usize >= RESTARTS {
+                search.solved_after = Some(search.steps);
+                break;
+            }
+        }
+    }
+    search
+}
+
+/// The spread of a sample: its size, extremes and quartiles (linear interpolation between
+/// order statistics, as numpy's default).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Spread {
+    /// Sample size.
+    pub n: usize,
+    /// Smallest value.
+    pub min: f64,
+    /// First quartile.
+    pub q1: f64,
+    /// Median.
+    pub median: f64,
+    /// Third quartile.
+    pub q3: f64,
+    /// Largest value.
+    pub max: f64,
+    /// Mean.
+    pub mean: f64,
+}
+
+impl Spread {
+    /// The spread of `values`; `None` when there are none.
+    pub fn of(values: impl IntoIterator<Item = f64>) -> Option<Spread> {
+        let mut v: Vec<f64> = values.into_iter().collect();
+        if v.is_empty() {
+            return None;
+        }
+        v.sort_by(f64::total_cmp);
+        let quantile = |q: f64| {
+            let at = q * (v.len() - 1) as f64;
+            let (lo, hi) = (at.floor() as usize, at.ceil() as usize);
+            v[lo] + (v[hi] - v[lo]) * (at - lo as f64)
+        };
+        Some(Spread {
+            n: v.len(),
+            min: v[0],
+            q1: quantile(0.25),
+            median: quantile(0.5),
+            q3: quantile(0.75),
+            max: v[v.len() - 1],
+            mean: v.iter().sum::<f64>() / v.len() as f64,
+        })
+    }
+}
+
+/// The index of the median run of `runs` for the figures: among the solved ones the one with
+/// the median generation of success, else the one with the median reaches (lower median; ties
+/// to the smaller seed).
+pub fn median_run(runs: &[SeedRun]) -> Option<usize> {
+    let solved: Vec<usize> = (0..runs.len()).filter(|&i| runs[i].solved()).collect();
+    let mut order: Vec<usize> = if solved.is_empty() {
+        (0..runs.len()).collect()
+    } else {
+        solved
+    };
+    order.sort_by_key(|&i| {
+        let r = &runs[i];
+        (
+            r.solved_at.unwrap_or(0),
+            std::cmp::Reverse(r.reaches),
+            r.seed,
+        )
+    });
+    order.get(order.len().saturating_sub(1) / 2).copied()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quartiles_interpolate_between_order_statistics() {
+        let s = Spread::of([4.0, 1.0, 3.0, 2.0, 5.0]).unwrap();
+        assert_eq!(
+            (s.n, s.min, s.q1, s.median, s.q3, s.max),
+            (5, 1.0, 2.0, 3.0, 4.0, 5.0)
+        );
+        let s = Spread::of([1.0, 2.0, 3.0, 4.0]).unwrap();
+        assert_eq!((s.q1, s.median, s.q3, s.mean), (1.75, 2.5, 3.25, 2.5));
+        assert_eq!(Spread::of([]), None);
+    }
+
+    #[test]
+    fn every_experiment_is_valid_and_named_once() {
+        let all = experiments(500);
+        for e in &all {
+            e.ga.validate().unwrap();
+            assert_eq!(all.iter().filter(|o| o.name == e.name).count(), 1);
+        }
+        assert_eq!(all[0].ga, GaParams::default());
+    }
+}

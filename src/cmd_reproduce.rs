@@ -1,0 +1,329 @@
+//! `gatebot reproduce`: every experiment of the paper over many seeds (paper §7), with the
+//! random-search baseline, replays on unseen worlds, the hand-coded controller and ablations.
+//!
+//! The plan is a list of runs (experiment × seed, then random search × seed). Each finished
+//! run is written at once to `jobs/` in the output directory, with everything that defines it,
+//! so `--resume` (or a rerun after a kill) keeps every finished run and a run is never reused
+//! for a different definition. The tables and figures are then made from the runs.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+use anyhow::Context;
+use gatebot_core::params::{GaParams, ModelParams};
+use gatebot_core::reproduce::{self, Experiment, RandomSearch, SeedRun};
+use gatebot_core::task::Task;
+use gatebot_core::world::{self, World};
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+
+use crate::args::ReproduceArgs;
+use crate::files::{create_dir, write_atomic};
+use crate::input::{bad, read_text};
+use crate::reproduction_doc;
+
+/// The plan file in a reproduction directory.
+const PLAN: &str = "plan.json";
+
+/// What a reproduction runs; stored in `plan.json` so that `--resume` needs nothing else.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Plan {
+    pub format: String,
+    pub version: u32,
+    /// Seeds of every experiment.
+    pub seeds: Vec<u64>,
+    /// Most generations of each evolution.
+    pub generations: u32,
+    /// Whether this is the `--quick` smoke test.
+    pub quick: bool,
+}
+
+impl Plan {
+    const FORMAT: &'static str = "gatebot-reproduction-plan";
+
+    fn from_args(args: &ReproduceArgs) -> Self {
+        let (seeds, generations) = if args.quick {
+            (2, 60)
+        } else {
+            (args.seeds, 500)
+        };
+        Self {
+            format: Self::FORMAT.into(),
+            version: 1,
+            seeds: (1..=seeds).collect(),
+            generations: args.generations.unwrap_or(generations),
+            quick: args.quick,
+        }
+    }
+
+    pub fn experiments(&self) -> Vec<Experiment> {
+        reproduce::experiments(self.generations)
+    }
+}
+
+/// Everything a reproduction found, before it is written up.
+pub struct Findings {
+    pub plan: Plan,
+    /// Per experiment, its runs in seed order.
+    pub runs: Vec<(Experiment, Vec<SeedRun>)>,
+    /// Random search on each training world, in seed order, on the GA's budget of that seed.
+    pub random: Vec<(String, Vec<RandomSearch>)>,
+    /// The tasks of every world, by name.
+    pub tasks: BTreeMap<String, Task>,
+    pub seconds: f64,
+    pub threads: usize,
+}
+
+/// The worlds evolved controllers are replayed in: the built-in ones, then the test worlds.
+pub fn replay_worlds() -> Vec<&'static str> {
+    world::BUILTIN
+        .iter()
+        .chain(&world::TEST)
+        .map(|(name, _)| *name)
+        .collect()
+}
+
+pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
+    let (plan, out) = match &args.resume {
+        Some(dir) => (read_plan(dir)?, dir.clone()),
+        None => {
+            let plan = Plan::from_args(args);
+            let out = args.out.clone().unwrap_or(PathBuf::from("runs/reproduce"));
+            if let Err(e) = plan.experiments()[0].ga.validate() {
+                return bad("--generations", e);
+            }
+            prepare_out_dir(&out, &plan, args.force)?;
+            (plan, out)
+        }
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.threads.unwrap_or(0))
+        .build()
+        .context("cannot start worker threads")?;
+    let started = Instant::now();
+    let model = ModelParams::default();
+    let mut tasks = BTreeMap::new();
+    for name in replay_worlds() {
+        let world = World::builtin(name, &model).expect("listed")?;
+        tasks.insert(name.to_string(), Task::new(world, model)?);
+    }
+    let (runs, random) = pool.install(|| run_plan(&plan, &tasks, &out))?;
+    let findings = Findings {
+        plan,
+        runs,
+        random,
+        tasks,
+        seconds: started.elapsed().as_secs_f64(),
+        threads: pool.current_num_threads(),
+    };
+    let written = reproduction_doc::write(&findings, &out)?;
+    println!(
+        "{}\nWrote {}/: {}.",
+        reproduction_doc::headline(&findings),
+        out.display(),
+        written.join(", ")
+    );
+    Ok(())
+}
+
+/// Refuses to overwrite an earlier reproduction unless `force`; writes the plan.
+fn prepare_out_dir(out: &Path, plan: &Plan, force: bool) -> anyhow::Result<()> {
+    if out.join(PLAN).exists() && !force {
+        return bad(
+            out.display(),
+            "holds a reproduction already; use --resume to continue it or --force to replace it",
+        );
+    }
+    create_dir(&out.join("jobs"))?;
+    let mut text = serde_json::to_string_pretty(plan)?;
+    text.push('\n');
+    write_atomic(&out.join(PLAN), text.as_bytes(), true)
+}
+
+fn read_plan(dir: &Path) -> anyhow::Result<Plan> {
+    let path = dir.join(PLAN);
+    if !path.exists() {
+        return bad(dir.display(), format!("no {PLAN} to resume from"));
+    }
+    let plan: Plan = read_json(&path)?;
+    if plan.format != Plan::FORMAT || plan.version != 1 {
+        return bad(
+            path.display(),
+            format!("format: expected {} version 1", Plan::FORMAT),
+        );
+    }
+    if plan.seeds.is_empty() || plan.seeds.len() > 1000 {
+        return bad(path.display(), "seeds: must hold 1 to 1000 seeds");
+    }
+    if let Err(e) = plan.experiments()[0].ga.validate() {
+        return bad(path.display(), e);
+    }
+    create_dir(&dir.join("jobs"))?;
+    Ok(plan)
+}
+
+fn read_json<T: DeserializeOwned>(path: &Path) -> anyhow::Result<T> {
+    let text = read_text(path)?;
+    match serde_json::from_str(&text) {
+        Ok(v) => Ok(v),
+        Err(e) => bad(path.display(), e),
+    }
+}
+
+/// A finished evolution run in `jobs/`, with its definition.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct EvolutionJob {
+    model_version: u32,
+    experiment: Experiment,
+    world_text: String,
+    seed: u64,
+    run: SeedRun,
+}
+
+/// A finished random search in `jobs/`, with its definition.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RandomJob {
+    model_version: u32,
+    world_text: String,
+    ga: GaParams,
+    seed: u64,
+    budget: u64,
+    search: RandomSearch,
+}
+
+type Runs = (
+    Vec<(Experiment, Vec<SeedRun>)>,
+    Vec<(String, Vec<RandomSearch>)>,
+);
+
+/// Runs every evolution of the plan, then random search on each training world with the
+/// budget the GA spent on the same seed; finished runs found in `jobs/` are kept.
+fn run_plan(plan: &Plan, tasks: &BTreeMap<String, Task>, out: &Path) -> anyhow::Result<Runs> {
+    let experiments = plan.experiments();
+    let training: Vec<&str> = vec!["convex", "concave"];
+    let n_seeds = plan.seeds.len();
+    let total_runs = (experiments.len() + training.len()) * n_seeds;
+    let generations = plan.generations as u64;
+    let bar = ProgressBar::new(total_runs as u64 * generations);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "reproduce [{bar:30}] {percent:>3}%  {msg}  {elapsed_precise} ETA {eta}",
+        )
+        .expect("a valid template")
+        .progress_chars("=> "),
+    );
+    let done = AtomicUsize::new(0);
+    let finish_one = |advanced: u64| {
+        bar.inc(generations.saturating_sub(advanced));
+        let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+        bar.set_message(format!("{n}/{total_runs} runs"));
+    };
+    bar.set_message(format!("0/{total_runs} runs"));
+
+    let jobs: Vec<(usize, u64)> = (0..experiments.len())
+        .flat_map(|e| plan.seeds.iter().map(move |&s| (e, s)))
+        .collect();
+    let finished: Vec<SeedRun> = jobs
+        .par_iter()
+        .map(|&(e, seed)| {
+            let experiment = &experiments[e];
+            let task = &tasks[&experiment.world];
+            let path = out
+                .join("jobs")
+                .join(format!("{}-seed{seed}.json", experiment.name));
+            let world_text = world::builtin(&experiment.world).expect("built in");
+            if let Some(job) = read_job::<EvolutionJob>(&path)?
+                && job.model_version == gatebot_core::MODEL_VERSION
+                && &job.experiment == experiment
+                && job.world_text == world_text
+                && job.seed == seed
+            {
+                finish_one(0);
+                return Ok(job.run);
+            }
+            let mut advanced = 0;
+            let run = reproduce::evolve_seed(task, experiment, seed, |_| {
+                bar.inc(1);
+                advanced += 1;
+            });
+            let job = EvolutionJob {
+                model_version: gatebot_core::MODEL_VERSION,
+                experiment: experiment.clone(),
+                world_text: world_text.into(),
+                seed,
+                run,
+            };
+            write_atomic(&path, serde_json::to_string(&job)?.as_bytes(), true)?;
+            finish_one(advanced);
+            Ok(job.run)
+        })
+        .collect::<anyhow::Result<_>>()?;
+    let mut finished = finished.into_iter();
+    let runs: Vec<(Experiment, Vec<SeedRun>)> = experiments
+        .into_iter()
+        .map(|e| {
+            let runs = finished.by_ref().take(n_seeds).collect();
+            (e, runs)
+        })
+        .collect();
+
+    let searches: Vec<(&str, u64, u64)> = training
+        .iter()
+        .flat_map(|&w| {
+            let (_, seed_runs) = runs.iter().find(|(e, _)| e.name == w).expect("planned");
+            seed_runs.iter().map(move |r| (w, r.seed, r.training_steps))
+        })
+        .collect();
+    let ga = GaParams::default();
+    let found: Vec<RandomSearch> = searches
+        .par_iter()
+        .map(|&(w, seed, budget)| {
+            let path = out.join("jobs").join(format!("random-{w}-seed{seed}.json"));
+            let world_text = world::builtin(w).expect("built in");
+            if let Some(job) = read_job::<RandomJob>(&path)?
+                && job.model_version == gatebot_core::MODEL_VERSION
+                && job.world_text == world_text
+                && job.ga == ga
+                && job.seed == seed
+                && job.budget == budget
+            {
+                finish_one(0);
+                return Ok(job.search);
+            }
+            let search = reproduce::random_search(&tasks[w], &ga, seed, budget);
+            let job = RandomJob {
+                model_version: gatebot_core::MODEL_VERSION,
+                world_text: world_text.into(),
+                ga,
+                seed,
+                budget,
+                search,
+            };
+            write_atomic(&path, serde_json::to_string(&job)?.as_bytes(), true)?;
+            finish_one(0);
+            Ok(job.search)
+        })
+        .collect::<anyhow::Result<_>>()?;
+    bar.finish_and_clear();
+    let mut found = found.into_iter();
+    let random = training
+        .iter()
+        .map(|w| (w.to_string(), found.by_ref().take(n_seeds).collect()))
+        .collect();
+    Ok((runs, random))
+}
+
+/// A job file if there is one; a file that does not parse is bad input.
+fn read_job<T: DeserializeOwned>(path: &Path) -> anyhow::Result<Option<T>> {
+    if !path.exists() {
+        return Ok(None);
+    }
+    read_json(path).map(Some)
+}

@@ -1,0 +1,792 @@
+//! The write-up of `gatebot reproduce`: `reproduction.json` (every number), and the same
+//! tables and figures as `reproduction.md` and a self-contained `reproduction.html`, each
+//! claim of the paper beside what gatebot measured over the seeds.
+//!
+//! The document is built once as a list of blocks (headings, paragraphs, tables, figures) and
+//! then printed as Markdown and as HTML, so the two never disagree.
+
+use std::path::Path;
+
+use gatebot_core::handcoded;
+use gatebot_core::reproduce::{self, Experiment, RandomSearch, SeedRun, Spread};
+use gatebot_core::task::{Controller, Evaluation, Task, Trajectory};
+use gatebot_core::world::RESTARTS;
+use gatebot_render as render;
+use serde_json::{Value, json};
+
+use crate::cmd_reproduce::{Findings, Plan, replay_worlds};
+use crate::files::{create_dir, write_atomic};
+
+/// The world the generalisation controllers were trained in.
+const TRAINED_ON: &str = "concave";
+
+/// Writes the JSON, Markdown, HTML and figures into `out`; returns the names written.
+pub fn write(findings: &Findings, out: &Path) -> anyhow::Result<Vec<String>> {
+    let replays = Replays::of(findings);
+    let figures = figures(findings)?;
+    create_dir(&out.join("figures"))?;
+    for f in &figures {
+        write_atomic(&out.join("figures").join(&f.file), f.svg.as_bytes(), false)?;
+    }
+    let blocks = document(findings, &replays, &figures);
+    let mut json_text = serde_json::to_string_pretty(&summary_json(findings, &replays))?;
+    json_text.push('\n');
+    write_atomic(&out.join("reproduction.json"), json_text.as_bytes(), true)?;
+    write_atomic(
+        &out.join("reproduction.md"),
+        markdown(&blocks, &figures).as_bytes(),
+        true,
+    )?;
+    write_atomic(
+        &out.join("reproduction.html"),
+        html(&blocks, &figures).as_bytes(),
+        true,
+    )?;
+    Ok(vec![
+        "reproduction.json".into(),
+        "reproduction.md".into(),
+        "reproduction.html".into(),
+        "figures/".into(),
+        "jobs/".into(),
+    ])
+}
+
+/// One line for the terminal.
+pub fn headline(findings: &Findings) -> String {
+    let replays = Replays::of(findings);
+    let part = |name: &str| {
+        let runs = runs_of(findings, name);
+        let solved = runs.iter().filter(|r| r.solved()).count();
+        format!(
+            "{name}: {solved}/{} seeds reach all {RESTARTS}{}",
+            runs.len(),
+            solved_at(runs).map_or(String::new(), |s| format!(
+                " (median generation {})",
+                s.median
+            ))
+        )
+    };
+    format!(
+        "{}; {}; {TRAINED_ON} controllers reach {:.1}% of the targets on worlds they never saw.",
+        part("convex"),
+        part("concave"),
+        replays.unseen_percent()
+    )
+}
+
+fn runs_of<'a>(findings: &'a Findings, experiment: &str) -> &'a [SeedRun] {
+    findings
+        .runs
+        .iter()
+        .find(|(e, _)| e.name == experiment)
+        .map_or(&[], |(_, r)| r.as_slice())
+}
+
+fn solved_at(runs: &[SeedRun]) -> Option<Spread> {
+    Spread::of(runs.iter().filter_map(|r| r.solved_at.map(f64::from)))
+}
+
+/// The replays: every controller evolved on [`TRAINED_ON`] in every world, and the
+/// hand-coded controller in every world.
+struct Replays {
+    /// Per world: its name and the reaches of each seed's controller.
+    generalisation: Vec<(String, Vec<u32>)>,
+    handcoded: Vec<(String, Evaluation)>,
+}
+
+impl Replays {
+    fn of(findings: &Findings) -> Self {
+        let controllers: Vec<Controller> = runs_of(findings, TRAINED_ON)
+            .iter()
+            .filter_map(|r| r.best_pla().ok())
+            .map(|pla| Controller::from_pla(&pla).expect("robot-sized"))
+            .collect();
+        let hand = Controller::from_pla(&handcoded::pla()).expect("robot-sized");
+        let mut generalisation = Vec::new();
+        let mut handcoded = Vec::new();
+        for name in replay_worlds() {
+            let task = &findings.tasks[name];
+            let reaches = controllers
+                .iter()
+                .map(|c| task.evaluate(c).reaches)
+                .collect();
+            generalisation.push((name.to_string(), reaches));
+            handcoded.push((name.to_string(), task.evaluate(&hand)));
+        }
+        Self {
+            generalisation,
+            handcoded,
+        }
+    }
+
+    /// The worlds the controllers never saw, with their reaches.
+    fn unseen(&self) -> impl Iterator<Item = &(String, Vec<u32>)> {
+        self.generalisation.iter().filter(|(w, _)| w != TRAINED_ON)
+    }
+
+    /// Mean share of the 64 targets reached on unseen worlds, over worlds and seeds.
+    fn unseen_percent(&self) -> f64 {
+        let all: Vec<f64> = self
+            .unseen()
+            .flat_map(|(_, r)| r.iter().map(|&x| f64::from(x)))
+            .collect();
+        Spread::of(all).map_or(0.0, |s| 100.0 * s.mean / RESTARTS as f64)
+    }
+}
+
+/// A figure of the write-up: its file under `figures/`, caption and SVG text.
+struct Figure {
+    file: String,
+    caption: String,
+    svg: String,
+}
+
+/// The paper's figures remade from the median seeds (see [`reproduce::median_run`]).
+fn figures(findings: &Findings) -> anyhow::Result<Vec<Figure>> {
+    let mut figures = Vec::new();
+    let trajectory = |task: &Task, controller: &Controller, name: String| {
+        let mut t = Trajectory::default();
+        task.run(controller, &mut t);
+        render::trajectory_svg(task, &t, &name)
+    };
+    let median = |name: &str| {
+        let runs = runs_of(findings, name);
+        reproduce::median_run(runs).map(|i| &runs[i])
+    };
+    if let Some(run) = median("convex") {
+        let controller = Controller::from_pla(&run.best_pla()?)?;
+        let task = &findings.tasks["convex"];
+        figures.push(Figure {
+            file: "fig6-convex.svg".into(),
+            caption: format!(
+                "Fig. 6: the best controller of the median convex seed ({}) in `convex`.",
+                run.seed
+            ),
+            svg: trajectory(task, &controller, format!("convex seed {}", run.seed)),
+        });
+        figures.push(Figure {
+            file: "fig7-map.svg".into(),
+            caption: format!(
+                "Fig. 7: its sensor→motion map, 12 obstacle patterns × 4 target sectors \
+                 (seed {}).",
+                run.seed
+            ),
+            svg: render::map_svg(controller.table()),
+        });
+        figures.push(Figure {
+            file: "fig8-fitness.svg".into(),
+            caption: format!(
+                "Fig. 8: fitness and steps of the best individual per generation (seed {}).",
+                run.seed
+            ),
+            svg: render::evolution_svg(&run.history),
+        });
+    }
+    if let Some(run) = median(TRAINED_ON) {
+        let controller = Controller::from_pla(&run.best_pla()?)?;
+        figures.push(Figure {
+            file: "fig9-concave.svg".into(),
+            caption: format!(
+                "Fig. 9: the best controller of the median concave seed ({}) in `concave`.",
+                run.seed
+            ),
+            svg: trajectory(
+                &findings.tasks[TRAINED_ON],
+                &controller,
+                format!("concave seed {}", run.seed),
+            ),
+        });
+        figures.push(Figure {
+            file: "fig10-complex.svg".into(),
+            caption: format!(
+                "Fig. 10: the same controller, with no further learning, in the unseen \
+                 world `complex` (seed {}).",
+                run.seed
+            ),
+            svg: trajectory(
+                &findings.tasks["complex"],
+                &controller,
+                format!("concave seed {} in complex", run.seed),
+            ),
+        });
+    }
+    let hand = Controller::from_pla(&handcoded::pla())?;
+    figures.push(Figure {
+        file: "fig11-handcoded.svg".into(),
+        caption: "Fig. 11: the hand-coded controller in `concave`.".into(),
+        svg: trajectory(&findings.tasks[TRAINED_ON], &hand, "hand-coded".into()),
+    });
+    Ok(figures)
+}
+
+/// One block of the document.
+enum Block {
+    Heading(String),
+    Subheading(String),
+    Para(String),
+    Table {
+        head: Vec<String>,
+        rows: Vec<Vec<String>>,
+    },
+    Figure(usize),
+}
+
+/// "median 120 (quartiles 80–200)", or "—" for an empty sample.
+fn spread_text(s: Option<Spread>) -> String {
+    match s {
+        None => "—".into(),
+        Some(s) if s.n == 1 => format!("{:.0}", s.median),
+        Some(s) => format!("median {:.0} (quartiles {:.0}–{:.0})", s.median, s.q1, s.q3),
+    }
+}
+
+fn duration_text(seconds: f64) -> String {
+    if seconds < 60.0 {
+        format!("{seconds:.0} s")
+    } else {
+        format!("{:.1} minutes", seconds / 60.0)
+    }
+}
+
+fn seeds_text(findings: &Findings) -> String {
+    let seeds = &findings.plan.seeds;
+    match (seeds.first(), seeds.last()) {
+        (Some(a), Some(b)) if a != b => format!("Seeds {a}–{b}"),
+        (Some(a), _) => format!("Seed {a}"),
+        _ => "no seeds".into(),
+    }
+}
+
+fn solved_text(runs: &[SeedRun]) -> String {
+    let solved = runs.iter().filter(|r| r.solved()).count();
+    format!("{solved}/{} seeds reach all {RESTARTS}", runs.len())
+}
+
+fn document(findings: &Findings, replays: &Replays, figures: &[Figure]) -> Vec<Block> {
+    let mut doc = Vec::new();
+    let mut push = |b: Block| doc.push(b);
+    let plan = &findings.plan;
+    let convex = runs_of(findings, "convex");
+    let concave = runs_of(findings, TRAINED_ON);
+    let figure = |file: &str| figures.iter().position(|f| f.file == file);
+
+    push(Block::Heading(
+        "Reproducing Keymeulen et al. (1998) with gatebot".into(),
+    ));
+    push(Block::Para(format!(
+        "Made by `{}` with gatebot {} (model version {}) on {}, {} threads, in {}. \
+         {}, at most {} generations per evolution{}.",
+        command(plan),
+        gatebot_core::VERSION,
+        gatebot_core::MODEL_VERSION,
+        machine(),
+        findings.threads,
+        duration_text(findings.seconds),
+        seeds_text(findings),
+        plan.generations,
+        if plan.quick {
+            " (the --quick smoke test: too few seeds and generations to judge the claims)"
+        } else {
+            ""
+        }
+    )));
+
+    push(Block::Subheading("The paper's claims beside ours".into()));
+    let hand = |w: &str| {
+        replays
+            .handcoded
+            .iter()
+            .find(|(n, _)| n == w)
+            .map_or("—".into(), |(_, e)| {
+                format!("{}/{RESTARTS} reaches, {}", e.reaches, e.outcome.as_str())
+            })
+    };
+    let complex_reaches = replays
+        .generalisation
+        .iter()
+        .find(|(w, _)| w == "complex")
+        .and_then(|(_, r)| Spread::of(r.iter().map(|&x| f64::from(x))));
+    let steps_solved = Spread::of(convex.iter().filter(|r| r.solved()).map(|r| r.steps as f64));
+    push(Block::Table {
+        head: vec!["claim".into(), "paper (one run)".into(), "gatebot".into()],
+        rows: vec![
+            vec![
+                "Convex world (§7.1): the best controller reaches every target".into(),
+                "by generation 200".into(),
+                format!(
+                    "{}; generation {}",
+                    solved_text(convex),
+                    spread_text(solved_at(convex))
+                ),
+            ],
+            vec![
+                "Concave world (§7.2): 64 targets reached".into(),
+                "at generation 285".into(),
+                format!(
+                    "{}; generation {}",
+                    solved_text(concave),
+                    spread_text(solved_at(concave))
+                ),
+            ],
+            vec![
+                "Steps of the best over the 64 legs (Fig. 8)".into(),
+                "normalised to 3015 motions".into(),
+                format!("{} (solved convex seeds)", spread_text(steps_solved)),
+            ],
+            vec![
+                "A controller evolved in the concave world, in the unseen complex world \
+                 (Fig. 10)"
+                    .into(),
+                "reaches the targets".into(),
+                format!(
+                    "reaches {} of {RESTARTS}; {:.1}% of the targets over all {} unseen \
+                     worlds",
+                    spread_text(complex_reaches),
+                    replays.unseen_percent(),
+                    replays.unseen().count()
+                ),
+            ],
+            vec![
+                "The 11-row hand-coded controller (Fig. 11)".into(),
+                "fails around concave obstacles".into(),
+                format!("convex: {}; concave: {}", hand("convex"), hand(TRAINED_ON)),
+            ],
+            vec![
+                "Training cost (§7.1)".into(),
+                "10–100× fewer steps than evolved neural networks or rules".into(),
+                format!(
+                    "{} robot steps to reach all 64 in convex; random search with the same \
+                     budget: {}",
+                    spread_text(Spread::of(
+                        convex
+                            .iter()
+                            .filter(|r| r.solved())
+                            .map(|r| r.training_steps as f64)
+                    )),
+                    random_text(findings, "convex")
+                ),
+            ],
+        ],
+    });
+
+    for (n, (name, title, figs)) in [
+        (
+            "convex",
+            "Convex world (§7.1, Figs. 6–8)",
+            &["fig6-convex.svg", "fig7-map.svg", "fig8-fitness.svg"][..],
+        ),
+        (
+            TRAINED_ON,
+            "Concave world (§7.2, Fig. 9)",
+            &["fig9-concave.svg"][..],
+        ),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let runs = runs_of(findings, name);
+        push(Block::Subheading(format!("{}. {title}", n + 1)));
+        push(Block::Para(format!(
+            "{}; generation of success {}; steps of the best at the end {}.",
+            solved_text(runs),
+            spread_text(solved_at(runs)),
+            spread_text(Spread::of(runs.iter().map(|r| r.steps as f64)))
+        )));
+        push(runs_table(runs));
+        for f in figs {
+            if let Some(i) = figure(f) {
+                push(Block::Figure(i));
+            }
+        }
+    }
+
+    push(Block::Subheading(
+        "3. Generalisation (§7.2, Fig. 10)".into(),
+    ));
+    push(Block::Para(format!(
+        "Every controller evolved in `{TRAINED_ON}` (one per seed, solved or not), replayed \
+         with no learning in every world. Reaches out of {RESTARTS}; over the unseen worlds \
+         they reach {:.1}% of the targets.",
+        replays.unseen_percent()
+    )));
+    push(Block::Table {
+        head: vec![
+            "world".into(),
+            "seen in training".into(),
+            "reaches per seed".into(),
+            "mean".into(),
+        ],
+        rows: replays
+            .generalisation
+            .iter()
+            .map(|(w, r)| {
+                let mean = Spread::of(r.iter().map(|&x| f64::from(x))).map_or(0.0, |s| s.mean);
+                vec![
+                    format!("`{w}`"),
+                    if w == TRAINED_ON { "yes" } else { "no" }.into(),
+                    r.iter().map(u32::to_string).collect::<Vec<_>>().join(" "),
+                    format!("{mean:.1}"),
+                ]
+            })
+            .collect(),
+    });
+    if let Some(i) = figure("fig10-complex.svg") {
+        push(Block::Figure(i));
+    }
+
+    push(Block::Subheading(
+        "4. The hand-coded controller (Fig. 11)".into(),
+    ));
+    push(Block::Para(
+        "The hand-coded controller of `controllers/handcoded.json` (mutually exclusive rows: \
+         avoid when an obstacle is sensed, else turn towards the target) in every world."
+            .into(),
+    ));
+    push(Block::Table {
+        head: vec![
+            "world".into(),
+            "reaches".into(),
+            "steps".into(),
+            "outcome".into(),
+        ],
+        rows: replays
+            .handcoded
+            .iter()
+            .map(|(w, e)| {
+                vec![
+                    format!("`{w}`"),
+                    format!("{}/{RESTARTS}", e.reaches),
+                    e.steps.to_string(),
+                    e.outcome.as_str().into(),
+                ]
+            })
+            .collect(),
+    });
+    if let Some(i) = figure("fig11-handcoded.svg") {
+        push(Block::Figure(i));
+    }
+
+    push(Block::Subheading(
+        "5. Training cost, and random search on the same budget".into(),
+    ));
+    push(Block::Para(
+        "Robot steps simulated in training (every motion of every episode of every generation; \
+         elites are not simulated again) until the best reached all 64 targets, or in the whole \
+         run when it did not. Random search spends the same number of robot steps, per seed, on \
+         fresh individuals drawn like the GA's first generation."
+            .into(),
+    ));
+    let mut rows = Vec::new();
+    for (world, searches) in &findings.random {
+        for (run, search) in runs_of(findings, world).iter().zip(searches) {
+            rows.push(vec![
+                format!("`{world}`"),
+                run.seed.to_string(),
+                run.training_steps.to_string(),
+                if run.solved() {
+                    format!("all {RESTARTS}")
+                } else {
+                    format!("{}", run.reaches)
+                },
+                search.evaluations.to_string(),
+                search.best_reaches.to_string(),
+            ]);
+        }
+    }
+    push(Block::Table {
+        head: vec![
+            "world".into(),
+            "seed".into(),
+            "GA robot steps".into(),
+            "GA reaches".into(),
+            "random individuals".into(),
+            "random search best reaches".into(),
+        ],
+        rows,
+    });
+
+    push(Block::Subheading(format!(
+        "6. Ablations (in `{}`)",
+        reproduce::ABLATION_WORLD
+    )));
+    push(Block::Para(
+        "Each design choice of the paper turned off or changed alone, everything else default."
+            .into(),
+    ));
+    push(Block::Table {
+        head: vec![
+            "variant".into(),
+            "change".into(),
+            "success".into(),
+            "generation of success".into(),
+            "reaches at the end".into(),
+        ],
+        rows: findings
+            .runs
+            .iter()
+            .filter(|(e, _)| e.world == reproduce::ABLATION_WORLD)
+            .map(|(e, runs)| ablation_row(e, runs))
+            .collect(),
+    });
+
+    push(Block::Subheading("How to make this again".into()));
+    push(Block::Para(format!(
+        "`{}` writes `reproduction.json` (every number), `reproduction.md`, \
+         `reproduction.html` and `figures/` into its output directory (default \
+         `runs/reproduce/`). Every run is kept in `jobs/` as it finishes, so \
+         `gatebot reproduce --resume DIR` continues an interrupted reproduction. Results are \
+         bit-identical for any thread count.",
+        command(plan)
+    )));
+    doc
+}
+
+fn ablation_row(e: &Experiment, runs: &[SeedRun]) -> Vec<String> {
+    let change = if e.name == TRAINED_ON {
+        "none (the paper's GA)".to_string()
+    } else {
+        e.what.clone()
+    };
+    vec![
+        format!("`{}`", e.name),
+        change,
+        solved_text(runs),
+        spread_text(solved_at(runs)),
+        spread_text(Spread::of(runs.iter().map(|r| f64::from(r.reaches)))),
+    ]
+}
+
+fn runs_table(runs: &[SeedRun]) -> Block {
+    Block::Table {
+        head: vec![
+            "seed".into(),
+            "all 64 at generation".into(),
+            "reaches".into(),
+            "steps".into(),
+            "outcome".into(),
+            "training robot steps".into(),
+        ],
+        rows: runs
+            .iter()
+            .map(|r| {
+                vec![
+                    r.seed.to_string(),
+                    r.solved_at.map_or("—".into(), |g| g.to_string()),
+                    r.reaches.to_string(),
+                    r.steps.to_string(),
+                    r.outcome.clone(),
+                    r.training_steps.to_string(),
+                ]
+            })
+            .collect(),
+    }
+}
+
+fn random_text(findings: &Findings, world: &str) -> String {
+    let Some((_, searches)) = findings.random.iter().find(|(w, _)| w == world) else {
+        return "—".into();
+    };
+    let solved = searches.iter().filter(|s| s.solved_after.is_some()).count();
+    format!(
+        "{solved}/{} seeds find a controller reaching all {RESTARTS}; best reaches {}",
+        searches.len(),
+        spread_text(Spread::of(
+            searches
+                .iter()
+                .map(|s: &RandomSearch| f64::from(s.best_reaches))
+        ))
+    )
+}
+
+/// The command that makes this plan (without machine paths).
+fn command(plan: &Plan) -> String {
+    let mut c = "gatebot reproduce".to_string();
+    if plan.quick {
+        c.push_str(" --quick");
+    } else if plan.seeds.len() != 10 {
+        c.push_str(&format!(" --seeds {}", plan.seeds.len()));
+    }
+    let default_generations = if plan.quick { 60 } else { 500 };
+    if plan.generations != default_generations {
+        c.push_str(&format!(" --generations {}", plan.generations));
+    }
+    c
+}
+
+/// The processor and system, for the record.
+fn machine() -> String {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|info| {
+            info.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|m| m.trim().to_string())
+        })
+        .unwrap_or_else(|| "an unknown processor".into());
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    format!(
+        "{cpu} ({cores} cores, {} {})",
+        std::env::consts::OS,
+        std::env::consts::ARCH
+    )
+}
+
+/// `reproduction.json`: the plan, every run (without its per-generation history, which is in
+/// `jobs/`), the summaries, the replays and the random searches.
+fn summary_json(findings: &Findings, replays: &Replays) -> Value {
+    let experiments: Vec<Value> = findings
+        .runs
+        .iter()
+        .map(|(e, runs)| {
+            let runs_json: Vec<Value> = runs
+                .iter()
+                .map(|r| {
+                    json!({
+                        "seed": r.seed,
+                        "solved_at": r.solved_at,
+                        "generations": r.generations,
+                        "reaches": r.reaches,
+                        "steps": r.steps,
+                        "outcome": r.outcome,
+                        "fitness": r.fitness,
+                        "training_steps": r.training_steps,
+                        "best": r.best,
+                    })
+                })
+                .collect();
+            json!({
+                "name": e.name,
+                "world": e.world,
+                "what": e.what,
+                "ga": e.ga,
+                "solved": runs.iter().filter(|r| r.solved()).count(),
+                "seeds": runs.len(),
+                "solved_at": solved_at(runs),
+                "steps": Spread::of(runs.iter().map(|r| r.steps as f64)),
+                "reaches": Spread::of(runs.iter().map(|r| f64::from(r.reaches))),
+                "training_steps": Spread::of(runs.iter().map(|r| r.training_steps as f64)),
+                "runs": runs_json,
+            })
+        })
+        .collect();
+    json!({
+        "format": "gatebot-reproduction",
+        "gatebot_version": gatebot_core::VERSION,
+        "model_version": gatebot_core::MODEL_VERSION,
+        "plan": findings.plan,
+        "machine": machine(),
+        "threads": findings.threads,
+        "seconds": findings.seconds,
+        "experiments": experiments,
+        "random_search": findings.random.iter().map(|(w, s)| json!({"world": w, "runs": s})).collect::<Vec<_>>(),
+        "generalisation": {
+            "trained_on": TRAINED_ON,
+            "worlds": replays.generalisation.iter().map(|(w, r)| json!({
+                "world": w,
+                "unseen": w != TRAINED_ON,
+                "reaches": r,
+            })).collect::<Vec<_>>(),
+            "unseen_percent": replays.unseen_percent(),
+        },
+        "handcoded": replays.handcoded.iter().map(|(w, e)| json!({
+            "world": w,
+            "reaches": e.reaches,
+            "steps": e.steps,
+            "outcome": e.outcome.as_str(),
+        })).collect::<Vec<_>>(),
+    })
+}
+
+/// The document as Markdown; figures are linked from `figures/`.
+fn markdown(blocks: &[Block], figures: &[Figure]) -> String {
+    let mut md = String::new();
+    for block in blocks {
+        match block {
+            Block::Heading(t) => md.push_str(&format!("# {t}\n\n")),
+            Block::Subheading(t) => md.push_str(&format!("## {t}\n\n")),
+            Block::Para(t) => md.push_str(&format!("{t}\n\n")),
+            Block::Table { head, rows } => {
+                let line = |cells: &[String]| format!("| {} |\n", cells.join(" | "));
+                md.push_str(&line(head));
+                md.push_str(&line(&vec!["---".to_string(); head.len()]));
+                for row in rows {
+                    md.push_str(&line(row));
+                }
+                md.push('\n');
+            }
+            Block::Figure(i) => {
+                let f = &figures[*i];
+                md.push_str(&format!(
+                    "![{}](figures/{})\n\n*{}*\n\n",
+                    f.file, f.file, f.caption
+                ));
+            }
+        }
+    }
+    md
+}
+
+/// The document as one self-contained HTML page, the figures inline.
+fn html(blocks: &[Block], figures: &[Figure]) -> String {
+    let mut body = String::new();
+    for block in blocks {
+        match block {
+            Block::Heading(t) => body.push_str(&format!("<h1>{}</h1>\n", inline(t))),
+            Block::Subheading(t) => body.push_str(&format!("<h2>{}</h2>\n", inline(t))),
+            Block::Para(t) => body.push_str(&format!("<p>{}</p>\n", inline(t))),
+            Block::Table { head, rows } => {
+                let row = |cells: &[String], tag: &str| {
+                    let cells: String = cells
+                        .iter()
+                        .map(|c| format!("<{tag}>{}</{tag}>", inline(c)))
+                        .collect();
+                    format!("<tr>{cells}</tr>\n")
+                };
+                body.push_str("<table>\n");
+                body.push_str(&row(head, "th"));
+                for r in rows {
+                    body.push_str(&row(r, "td"));
+                }
+                body.push_str("</table>\n");
+            }
+            Block::Figure(i) => {
+                let f = &figures[*i];
+                body.push_str(&format!(
+                    "<figure>{}<figcaption>{}</figcaption></figure>\n",
+                    render::svg::inline(&f.svg),
+                    inline(&f.caption)
+                ));
+            }
+        }
+    }
+    format!(
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
+         <title>gatebot: reproduction</title>\n<style>\n{STYLE}</style>\n</head>\n\
+         <body>\n{body}</body>\n</html>\n"
+    )
+}
+
+const STYLE: &str = "body { font-family: sans-serif; max-width: 60em; margin: 2em auto; \
+                     line-height: 1.4; }\n\
+                     table { border-collapse: collapse; margin: 1em 0; }\n\
+                     th, td { border: 1px solid #bbb; padding: 0.2em 0.6em; text-align: left; }\n\
+                     figure { margin: 1em 0; } figure svg { max-width: 100%; height: auto; }\n\
+                     code { background: #f2f2f2; padding: 0 0.2em; }\n";
+
+/// Text with `code` spans, escaped for HTML.
+fn inline(text: &str) -> String {
+    let escaped = text
+        .replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;");
+    let mut out = String::new();
+    for (i, part) in escaped.split('`').enumerate() {
+        if i % 2 == 1 {
+            out.push_str(&format!("<code>{part}</code>"));
+        } else {
+            out.push_str(part);
+        }
+    }
+    out
+}

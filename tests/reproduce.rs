@@ -1,0 +1,160 @@
+//! `gatebot reproduce --quick`: the smoke test of the whole reproduction (issue: in CI), its
+//! files, the claims it must hold even when small, thread-count independence, and resuming.
+
+use std::path::Path;
+
+use serde_json::Value;
+
+use crate::common::{assert_ok, code, gatebot, read_json, stderr};
+
+fn quick(dir: &Path, out: &str, extra: &[&str]) -> Value {
+    let mut args = vec!["reproduce", "--quick", "--out", out];
+    args.extend(extra);
+    assert_ok(&gatebot(dir, &args));
+    read_json(&dir.join(out).join("reproduction.json"))
+}
+
+/// Everything but the wall time, the thread count and the machine.
+fn results(mut r: Value) -> Value {
+    for key in ["seconds", "threads", "machine"] {
+        r.as_object_mut().unwrap().remove(key);
+    }
+    r
+}
+
+/// The quick plan runs every experiment for seeds 1 and 2, random search on both training
+/// worlds, and writes the JSON, the Markdown, a self-contained HTML page and the figures.
+#[test]
+fn quick_reproduction_writes_every_table_and_figure() {
+    let tmp = tempfile::tempdir().unwrap();
+    let r = quick(tmp.path(), "rq", &[]);
+    let out = tmp.path().join("rq");
+    assert_eq!(r["format"], "gatebot-reproduction");
+    assert_eq!(r["model_version"], gatebot_core::MODEL_VERSION);
+    let experiments = r["experiments"].as_array().unwrap();
+    let names: Vec<&str> = experiments
+        .iter()
+        .map(|e| e["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "convex",
+            "concave",
+            "no-crossover",
+            "no-elitism",
+            "uniform-mutation",
+            "rows-25",
+            "rows-100"
+        ]
+    );
+    for e in experiments {
+        let runs = e["runs"].as_array().unwrap();
+        assert_eq!(runs.len(), 2, "{}", e["name"]);
+        for run in runs {
+            let generations = run["generations"].as_u64().unwrap();
+            assert!((1..=60).contains(&generations), "{run}");
+            assert!(run["reaches"].as_u64().unwrap() <= 64);
+            let bits = run["best"].as_str().unwrap().len() as u64;
+            assert_eq!(bits, e["ga"]["rows"].as_u64().unwrap() * 19);
+        }
+    }
+    // random search spends at most the GA's budget of the same seed
+    for search in r["random_search"].as_array().unwrap() {
+        let world = search["world"].as_str().unwrap();
+        let ga = experiments.iter().find(|e| e["name"] == world).unwrap();
+        for (s, run) in search["runs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .zip(ga["runs"].as_array().unwrap())
+        {
+            assert_eq!(s["budget"], run["training_steps"]);
+            assert!(s["steps"].as_u64().unwrap() <= s["budget"].as_u64().unwrap() + 64 * 400 * 64);
+            assert!(s["evaluations"].as_u64().unwrap() >= 1);
+        }
+    }
+    // the paper's Fig. 11 claim holds whatever the seeds: the hand-coded controller reaches
+    // every target among convex obstacles and fails among concave ones
+    let hand = |w: &str| {
+        r["handcoded"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|h| h["world"] == w)
+            .unwrap()["reaches"]
+            .as_u64()
+            .unwrap()
+    };
+    assert_eq!(hand("convex"), 64);
+    assert!(hand("concave") < 64);
+
+    let md = std::fs::read_to_string(out.join("reproduction.md")).unwrap();
+    assert!(md.contains("The paper's claims beside ours"), "{md}");
+    assert!(
+        md.contains("| no-crossover") || md.contains("| `no-crossover`"),
+        "{md}"
+    );
+    assert!(md.contains(&format!("model version {}", gatebot_core::MODEL_VERSION)));
+    for fig in [
+        "fig6-convex",
+        "fig7-map",
+        "fig8-fitness",
+        "fig9-concave",
+        "fig10-complex",
+        "fig11-handcoded",
+    ] {
+        let file = out.join("figures").join(format!("{fig}.svg"));
+        let svg = std::fs::read_to_string(&file).unwrap();
+        assert!(svg.contains("<svg"), "{}", file.display());
+        assert!(
+            md.contains(&format!("](figures/{fig}.svg)")),
+            "{fig} linked"
+        );
+    }
+    let html = std::fs::read_to_string(out.join("reproduction.html")).unwrap();
+    assert_eq!(html.matches("<svg").count(), 6, "every figure inline");
+    for outside in ["http://", "https://", "src=", "<link"] {
+        assert!(!html.contains(outside), "self-contained: {outside}");
+    }
+}
+
+/// One thread or two give the same numbers; and a reproduction resumed after losing runs
+/// (and its write-up) ends with the same numbers too.
+#[test]
+fn reproduction_is_deterministic_and_resumable() {
+    let tmp = tempfile::tempdir().unwrap();
+    let one = quick(tmp.path(), "one", &["--threads", "1"]);
+    let two = quick(tmp.path(), "two", &["--threads", "2"]);
+    assert_eq!(results(one.clone()), results(two));
+
+    let dir = tmp.path().join("one");
+    for lost in [
+        "jobs/concave-seed2.json",
+        "jobs/random-convex-seed1.json",
+        "reproduction.json",
+    ] {
+        std::fs::remove_file(dir.join(lost)).unwrap();
+    }
+    assert_ok(&gatebot(tmp.path(), &["reproduce", "--resume", "one"]));
+    let resumed = read_json(&dir.join("reproduction.json"));
+    assert_eq!(results(one), results(resumed));
+}
+
+/// A directory holding a reproduction is not overwritten without --force; a broken job file
+/// is bad input naming the file.
+#[test]
+fn reproduction_refuses_to_overwrite_and_names_broken_files() {
+    let tmp = tempfile::tempdir().unwrap();
+    quick(tmp.path(), "rq", &[]);
+    let again = gatebot(tmp.path(), &["reproduce", "--quick", "--out", "rq"]);
+    assert_eq!(code(&again), 2);
+    assert!(stderr(&again).contains("--force"), "{}", stderr(&again));
+
+    std::fs::write(tmp.path().join("rq/jobs/convex-seed1.json"), "{\"run\": 1}").unwrap();
+    let broken = gatebot(tmp.path(), &["reproduce", "--resume", "rq"]);
+    assert_eq!(code(&broken), 2);
+    let message = stderr(&broken);
+    assert!(message.contains("convex-seed1.json"), "{message}");
+    assert_eq!(message.lines().count(), 1, "{message}");
+}
