@@ -164,6 +164,32 @@ impl Task {
         self.run(controller, &mut ())
     }
 
+    /// How many of the 64 legs `controller` completes when each is driven on its own: leg 0
+    /// from the start, leg k from new position k, each until a reach, a hit or `max_steps`.
+    /// In an episode the first failure ends everything after it; this counts every target a
+    /// controller can reach (used to judge generalisation to unseen worlds).
+    pub fn legs_reached(&self, controller: &Controller) -> u32 {
+        let starts =
+            std::iter::once(self.world.start).chain(self.restarts[..RESTARTS - 1].iter().copied());
+        starts
+            .filter(|start| self.leg_reaches(controller, *start))
+            .count() as u32
+    }
+
+    /// Whether one leg from `pose` reaches the target.
+    fn leg_reaches(&self, controller: &Controller, mut pose: Pose) -> bool {
+        for _ in 0..self.model.max_steps {
+            match self.scene.step(&pose, |x| controller.motion(x)).2 {
+                Step::Hit => return false,
+                Step::Moved(p) => pose = p,
+            }
+            if pose.position().dist(self.world.target) <= self.model.reach_radius {
+                return true;
+            }
+        }
+        false
+    }
+
     /// One episode of `controller`, reported to `observer`.
     pub fn run<O: Observer + ?Sized>(
         &self,

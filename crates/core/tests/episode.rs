@@ -167,3 +167,39 @@ fn fitness_follows_the_formula() {
     let stuck = task.evaluate(&constant(3));
     assert_eq!((stuck.steps, stuck.leg_steps, stuck.reaches), (400, 400, 0));
 }
+
+/// Legs driven one by one: the first legs of an episode are the same legs, so a controller
+/// completes at least as many legs on their own as its episode reaches targets, and exactly 64
+/// when the episode is done.
+#[test]
+fn legs_on_their_own_count_at_least_the_episode_reaches() {
+    let model = ModelParams::default();
+    for name in ["convex", "concave", "complex"] {
+        let world = World::builtin(name, &model).unwrap().unwrap();
+        let task = Task::new(world, model).unwrap();
+        for c in [handcoded(), constant(0), constant(1)] {
+            let e = task.evaluate(&c);
+            let legs = task.legs_reached(&c);
+            assert!(
+                legs >= e.reaches && legs <= RESTARTS as u32,
+                "{name}: {legs} < {}",
+                e.reaches
+            );
+            if e.outcome == Outcome::Done {
+                assert_eq!(legs, RESTARTS as u32);
+            }
+        }
+    }
+    let hand_concave = {
+        let world = World::builtin("concave", &model).unwrap().unwrap();
+        let task = Task::new(world, model).unwrap();
+        (
+            task.evaluate(&handcoded()).reaches,
+            task.legs_reached(&handcoded()),
+        )
+    };
+    assert!(
+        hand_concave.1 > hand_concave.0,
+        "the hand-coded controller fails one leg of concave, not all after it: {hand_concave:?}"
+    );
+}

@@ -64,3 +64,16 @@ fn evolution_digest_is_unchanged() {
 
 /// The digest of the run above.
 const GOLDEN: u64 = 0x0279_8f96_284b_96d2;
+
+/// The model version the digest belongs to: a new digest comes with a new
+/// [`gatebot_core::MODEL_VERSION`] (and a new `docs/reproduction.md`).
+const GOLDEN_MODEL_VERSION: u32 = 1;
+
+#[test]
+fn the_digest_belongs_to_this_model_version() {
+    assert_eq!(
+        gatebot_core::MODEL_VERSION,
+        GOLDEN_MODEL_VERSION,
+        "MODEL_VERSION changed: check the golden digest and make docs/reproduction.md again"
+    );
+}
