@@ -7,6 +7,7 @@ use std::time::Instant;
 
 use anyhow::Context;
 use gatebot_core::evolve::{Checkpoint, Evolution, State};
+use gatebot_core::params::RunConfig;
 use gatebot_core::pla::ControllerFile;
 use gatebot_core::task::{Controller, Task, Trajectory};
 use gatebot_core::world::RESTARTS;
@@ -17,7 +18,7 @@ use serde_json::json;
 use crate::args::EvolveArgs;
 use crate::figures;
 use crate::files::{create_dir, write_atomic};
-use crate::input::{RunConfig, WorldSource, bad, read_text};
+use crate::input::{WorldSource, bad, load_config, read_text, validate_config};
 
 /// The checkpoint file in a run directory.
 const CHECKPOINT: &str = "checkpoint.json";
@@ -52,7 +53,7 @@ pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
             (file.run, Some(file.state))
         }
         None => {
-            let mut config = RunConfig::load(args.config.as_ref())?;
+            let mut config = load_config(args.config.as_ref())?;
             if let Some(g) = args.generations {
                 config.ga.generations = g;
             }
@@ -60,7 +61,7 @@ pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
                 .config
                 .as_ref()
                 .map_or("--generations".into(), |p| p.display().to_string());
-            config.validate(&source)?;
+            validate_config(&config, &source)?;
             let world = WorldSource::load(&args.world)?;
             let spec = RunSpec {
                 world,
@@ -150,7 +151,7 @@ fn read_checkpoint(dir: &Path) -> anyhow::Result<CheckpointFile> {
             format!("format: expected {} version 1", CheckpointFile::FORMAT),
         );
     }
-    file.run.config.validate(&path.display().to_string())?;
+    validate_config(&file.run.config, &path.display().to_string())?;
     Ok(file)
 }
 

@@ -11,7 +11,7 @@ use serde_json::json;
 
 use crate::args::{DontCare, MinimizeArgs};
 use crate::files::{create_dir, write_atomic};
-use crate::input::{RunConfig, bad, load_controller, load_task};
+use crate::input::{bad, load_config, load_controller, load_task};
 
 /// Fields of the original file that describe a run the minimised controller may not repeat
 /// when don't-cares were used.
@@ -27,7 +27,7 @@ pub fn minimize(args: &MinimizeArgs) -> anyhow::Result<()> {
     let mut unseen = None;
     if args.dont_care == Some(DontCare::Unseen) {
         let spec = args.world.as_deref().expect("clap requires --world");
-        let config = RunConfig::load(args.config.as_ref())?;
+        let config = load_config(args.config.as_ref())?;
         let task = load_task(spec, config.model)?;
         let controller = match Controller::from_pla(&pla) {
             Ok(c) => c,

@@ -10,10 +10,10 @@ use serde_json::json;
 use crate::args::RunArgs;
 use crate::figures;
 use crate::files::{create_dir, write_atomic};
-use crate::input::{RunConfig, load_robot_controller, load_task};
+use crate::input::{load_config, load_robot_controller, load_task};
 
 pub fn run(args: &RunArgs) -> anyhow::Result<()> {
-    let config = RunConfig::load(args.config.as_ref())?;
+    let config = load_config(args.config.as_ref())?;
     let task = load_task(&args.world, config.model)?;
     let (_, _, controller) = load_robot_controller(&args.controller)?;
     let mut trajectory = Trajectory::default();

@@ -1,10 +1,11 @@
-//! Reading what users write: world files, controller files and run configs. Every failure is
-//! a [`BadInput`] of one line naming the file and the field; the tool exits 2 on it.
+//! Reading what users write: world files, controller files and run configs. The core parses
+//! each; this module reads the files, and every failure is a [`BadInput`] of one line naming
+//! the file and the field; the tool exits 2 on it.
 
 use std::path::{Path, PathBuf};
 
 use gatebot_core::handcoded;
-use gatebot_core::params::{GaParams, ModelParams};
+use gatebot_core::params::{ModelParams, RunConfig};
 use gatebot_core::pla::{ControllerFile, Pla};
 use gatebot_core::task::{Controller, Task};
 use gatebot_core::world::{self, World};
@@ -133,51 +134,22 @@ pub fn load_task(spec: &str, model: ModelParams) -> anyhow::Result<Task> {
     }
 }
 
-/// The run configuration file: robot model and GA, each table optional.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct RunConfig {
-    /// The robot and task.
-    pub model: ModelParams,
-    /// The genetic algorithm.
-    pub ga: GaParams,
-}
-
-impl RunConfig {
-    /// The defaults, or the file's values over them; validated.
-    pub fn load(path: Option<&PathBuf>) -> anyhow::Result<Self> {
-        let Some(path) = path else {
-            return Ok(Self::default());
-        };
-        let text = read_text(path)?;
-        let config: Self = match toml::from_str(&text) {
-            Ok(c) => c,
-            Err(e) => return bad(path.display(), toml_message(&text, &e)),
-        };
-        config.validate(&path.display().to_string())?;
-        Ok(config)
-    }
-
-    /// Checks both tables; errors name `source` and the field.
-    pub fn validate(&self, source: &str) -> anyhow::Result<()> {
-        if let Err(e) = self.model.validate() {
-            return bad(source, e);
-        }
-        if let Err(e) = self.ga.validate() {
-            return bad(source, e);
-        }
-        Ok(())
+/// The run configuration: the defaults, or the file's values over them; validated.
+pub fn load_config(path: Option<&PathBuf>) -> anyhow::Result<RunConfig> {
+    let Some(path) = path else {
+        return Ok(RunConfig::default());
+    };
+    match RunConfig::from_toml(&read_text(path)?) {
+        Ok(config) => Ok(config),
+        Err(e) => bad(path.display(), e),
     }
 }
 
-/// A TOML error on one line, with its line and column.
-pub fn toml_message(text: &str, e: &toml::de::Error) -> String {
-    let message = e.message().trim().replace('\n', " ");
-    match e.span() {
-        Some(span) => {
-            let (line, column) = world::line_column(text, span.start);
-            format!("line {line}, column {column}: {message}")
-        }
-        None => message,
+/// Checks a configuration that did not come straight from a file (a flag changed it, or a
+/// checkpoint holds it); errors name `source` and the field.
+pub fn validate_config(config: &RunConfig, source: &str) -> anyhow::Result<()> {
+    match config.validate() {
+        Ok(()) => Ok(()),
+        Err(e) => bad(source, e),
     }
 }

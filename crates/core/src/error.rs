@@ -98,6 +98,32 @@ impl ParamError {
     }
 }
 
+/// A run configuration (`[model]` and `[ga]` TOML) that does not parse or is out of range.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum ConfigError {
+    /// The text is not a run configuration: bad TOML syntax, an unknown table or key, a
+    /// value of the wrong type. Shown as `line L, column C: message` where the parser gives
+    /// a place, else as the message alone.
+    #[error("{}{message}", at_place(*.place))]
+    Toml {
+        /// The 1-based line and column where the parser stopped, when it says.
+        place: Option<(usize, usize)>,
+        /// The parser's message on one line; it names the key when one is unknown.
+        message: String,
+    },
+    /// A parameter is out of its range.
+    #[error(transparent)]
+    Param(#[from] ParamError),
+}
+
+/// `line L, column C: `, or nothing without a place.
+fn at_place(place: Option<(usize, usize)>) -> String {
+    place.map_or_else(String::new, |(line, column)| {
+        format!("line {line}, column {column}: ")
+    })
+}
+
 /// A checkpoint whose state does not fit the run it claims to continue.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[error("{field}: {reason}")]

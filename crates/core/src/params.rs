@@ -1,9 +1,10 @@
 //! Parameters as plain data: the robot model of SPEC §2 (paper §2) and the GA of paper §6.1.
-//! Each struct has the documented defaults and is checked once by `validate`.
+//! Each struct has the documented defaults and is checked once by `validate`;
+//! [`RunConfig::from_toml`] reads both from a run configuration file.
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::ParamError;
+use crate::error::{ConfigError, ParamError};
 
 /// The simulated robot and task. Lengths in metres.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -225,6 +226,54 @@ impl GaParams {
     }
 }
 
+/// A run configuration file: optional `[model]` and `[ga]` tables over the defaults of
+/// [`ModelParams`] and [`GaParams`]; unknown tables and keys are errors.
+///
+/// ```
+/// use gatebot_core::params::{MutationReading, RunConfig};
+///
+/// let config = RunConfig::from_toml("[ga]\nmutation_reading = \"per-row\"\n").unwrap();
+/// assert_eq!(config.ga.mutation_reading, MutationReading::PerRow);
+/// assert_eq!(config.model, Default::default());
+///
+/// let err = RunConfig::from_toml("[ga]\npopulation = 1\n").unwrap_err();
+/// assert_eq!(err.to_string(), "ga.population: must be in 2..=10000");
+/// ```
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RunConfig {
+    /// The robot and task.
+    pub model: ModelParams,
+    /// The genetic algorithm.
+    pub ga: GaParams,
+}
+
+impl RunConfig {
+    /// Parses a run configuration's TOML text and validates it. A TOML error gives the line
+    /// and column of `text` where it was found; a range error names the field.
+    pub fn from_toml(text: &str) -> Result<Self, ConfigError> {
+        let config: Self = toml::from_str(text).map_err(|e| toml_error(text, &e))?;
+        config.validate()?;
+        Ok(config)
+    }
+
+    /// Checks both tables, the model first.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        self.model.validate()?;
+        self.ga.validate()
+    }
+}
+
+/// A TOML error on one line, with its line and column when the parser gives a place.
+fn toml_error(text: &str, e: &toml::de::Error) -> ConfigError {
+    ConfigError::Toml {
+        place: e
+            .span()
+            .map(|span| crate::world::line_column(text, span.start)),
+        message: e.message().trim().replace('\n', " "),
+    }
+}
+
 fn positive(field: &str, v: f64, max: f64) -> Result<(), ParamError> {
     if v.is_finite() && v > 0.0 && v <= max {
         Ok(())
@@ -269,5 +318,46 @@ mod tests {
             ..Default::default()
         };
         assert_eq!(g.validate().unwrap_err().field, "ga.tournament");
+    }
+
+    #[test]
+    fn an_empty_run_config_is_the_defaults() {
+        assert_eq!(RunConfig::from_toml(""), Ok(RunConfig::default()));
+    }
+
+    #[test]
+    fn run_config_toml_errors_give_line_and_column() {
+        let err = RunConfig::from_toml("[ga]\npopulaton = 20\n").unwrap_err();
+        let ConfigError::Toml { place, message } = &err else {
+            panic!("a TOML error: {err:?}");
+        };
+        assert_eq!(*place, Some((2, 1)));
+        assert!(
+            message.starts_with("unknown field `populaton`"),
+            "{message}"
+        );
+        assert!(
+            err.to_string()
+                .starts_with("line 2, column 1: unknown field")
+        );
+    }
+
+    #[test]
+    fn run_config_range_errors_name_the_field() {
+        let err = RunConfig::from_toml("[model]\nmax_steps = 0\n").unwrap_err();
+        assert_eq!(
+            err,
+            ConfigError::Param(ParamError::new("model.max_steps", "must be in 1..=1000000"))
+        );
+    }
+
+    #[test]
+    fn run_config_round_trips_through_toml() {
+        let mut config = RunConfig::default();
+        config.ga.mutation_reading = MutationReading::PerRow;
+        config.ga.mutation_weights.and_remove = 0.1 + 0.2;
+        config.model.step_length = 1.0 / 30.0;
+        let text = toml::to_string(&config).unwrap();
+        assert_eq!(RunConfig::from_toml(&text), Ok(config));
     }
 }
