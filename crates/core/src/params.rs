@@ -219,6 +219,15 @@ impl GaParams {
                 "weights must be finite and non-negative, with some weight on each array",
             ));
         }
+        let total: f64 = w.iter().sum();
+        if !total.is_finite() {
+            // a drawn kind is a uniform number times the total: an infinite one picks the
+            // last kind every time
+            return Err(ParamError::new(
+                "ga.mutation_weights",
+                format!("the weights must have a finite sum, found {total}"),
+            ));
+        }
         if !(1..=1_000_000).contains(&self.generations) {
             return Err(ParamError::new("ga.generations", "must be in 1..=1000000"));
         }
@@ -318,6 +327,17 @@ mod tests {
             ..Default::default()
         };
         assert_eq!(g.validate().unwrap_err().field, "ga.tournament");
+    }
+
+    #[test]
+    fn mutation_weights_whose_sum_overflows_are_refused() {
+        let mut g = GaParams::default();
+        g.mutation_weights.or_remove = f64::MAX;
+        g.validate().unwrap();
+        g.mutation_weights.or_set = f64::MAX;
+        let err = g.validate().unwrap_err();
+        assert_eq!(err.field, "ga.mutation_weights");
+        assert!(err.reason.contains("finite sum"), "{err}");
     }
 
     #[test]
