@@ -3,6 +3,7 @@
 //! on one thread and on all.
 
 use std::hint::black_box;
+use std::io::Write as _;
 use std::time::Instant;
 
 use anyhow::Context;
@@ -21,9 +22,10 @@ pub fn bench(args: &BenchArgs) -> anyhow::Result<()> {
     let model = ModelParams::default();
     let world = World::builtin("convex", &model).expect("convex is built in")?;
     let task = Task::new(world, model)?;
+    // progress on stderr: a failure to show it is no reason to stop the benchmark
     let say = |s: &str| {
         if !args.json {
-            eprintln!("{s}");
+            let _ = writeln!(std::io::stderr(), "{s}");
         }
     };
 
@@ -74,16 +76,16 @@ pub fn bench(args: &BenchArgs) -> anyhow::Result<()> {
         "peak_rss_mb": peak_rss_mb(),
     });
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&summary)?);
+        outln!("{}", serde_json::to_string_pretty(&summary)?)?;
     } else {
-        println!(
+        outln!(
             "truth table {truth_table_ns:.1} ns; robot step {step_ns:.1} ns; paper run {:.2} s \
              ({:.1} ns/step) on 1 thread, {:.2} s on {threads}; peak RSS {:.1} MB",
             one.seconds,
             one.ns_per_step(),
             all.seconds,
             peak_rss_mb().unwrap_or(f64::NAN)
-        );
+        )?;
     }
     Ok(())
 }

@@ -108,7 +108,7 @@ pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
     let elapsed = started.elapsed().as_secs_f64();
     let summary = write_outputs(&evolution, &spec, &final_state, &out)?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&summary)?);
+        outln!("{}", serde_json::to_string_pretty(&summary)?)?;
     } else {
         print_summary(
             &evolution,
@@ -116,7 +116,7 @@ pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
             &out,
             elapsed,
             pool.current_num_threads(),
-        );
+        )?;
     }
     Ok(())
 }
@@ -325,7 +325,13 @@ fn write_figures(
     figures::write_report(out, &report)
 }
 
-fn print_summary(evolution: &Evolution, state: &State, out: &Path, seconds: f64, threads: usize) {
+fn print_summary(
+    evolution: &Evolution,
+    state: &State,
+    out: &Path,
+    seconds: f64,
+    threads: usize,
+) -> anyhow::Result<()> {
     let (_, eval, generation) = &state.best;
     let last = state.history.last().expect("at least one generation");
     let result = if eval.reaches as usize == RESTARTS {
@@ -347,7 +353,7 @@ fn print_summary(evolution: &Evolution, state: &State, out: &Path, seconds: f64,
             eval.steps
         )
     };
-    println!(
+    outln!(
         "Evolved on {} (seed {}): the best controller {result} (fitness {:.4}). \
          {} episodes, {} robot steps, {seconds:.1} s on {threads} thread{}. \
          Wrote {dir}/: run.json, best.json, generations.csv, {CHECKPOINT}, the pictures \
@@ -359,5 +365,5 @@ fn print_summary(evolution: &Evolution, state: &State, out: &Path, seconds: f64,
         last.robot_steps,
         if threads == 1 { "" } else { "s" },
         dir = out.display(),
-    );
+    )
 }

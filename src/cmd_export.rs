@@ -4,6 +4,7 @@
 
 use std::io::Write as _;
 
+use anyhow::Context as _;
 use gatebot_core::export::{self, Provenance};
 
 use crate::args::{ExportArgs, ExportFormat};
@@ -22,19 +23,20 @@ pub fn export(args: &ExportArgs) -> anyhow::Result<()> {
     match &args.out {
         Some(path) => {
             write_atomic(path, text.as_bytes(), false)?;
-            println!(
+            outln!(
                 "Wrote {} ({what}; {} rows, {} inputs, {} outputs, {} architecture bits).",
                 path.display(),
                 pla.rows(),
                 pla.inputs(),
                 pla.outputs(),
                 pla.bit_len()
-            );
+            )?;
         }
         None => {
             let mut out = std::io::stdout().lock();
-            out.write_all(text.as_bytes())?;
-            out.flush()?;
+            out.write_all(text.as_bytes())
+                .and_then(|()| out.flush())
+                .context("cannot write to standard output")?;
         }
     }
     Ok(())

@@ -26,7 +26,7 @@ pub fn import(args: &ImportArgs) -> anyhow::Result<()> {
     extra.insert("gatebot_version".into(), json!(gatebot_core::VERSION));
     let file = ControllerFile::new(&pla, extra);
     write_atomic(&args.out, file.to_json().as_bytes(), false)?;
-    println!(
+    outln!(
         "{}: {} cubes, {} inputs, {} outputs. Wrote {} ({} rows).",
         args.pla.display(),
         parsed.cubes.len(),
@@ -34,19 +34,19 @@ pub fn import(args: &ImportArgs) -> anyhow::Result<()> {
         parsed.outputs,
         args.out.display(),
         pla.rows()
-    );
+    )?;
     let dc = parsed.dont_care_cubes();
     if dc > 0 {
-        println!(
+        outln!(
             "Note: {dc} cubes have don't-care outputs (-); those outputs are not connected, \
              so the controller gives 0 there."
-        );
+        )?;
     }
     if (parsed.inputs, parsed.outputs) != (Pla::ROBOT_INPUTS, Pla::ROBOT_OUTPUTS) {
-        println!(
+        outln!(
             "Note: the robot needs 8 inputs and 3 outputs; this controller can be exported and \
              minimised, but not run."
-        );
+        )?;
     }
     Ok(())
 }

@@ -9,10 +9,10 @@ pub fn map(args: &MapArgs) -> anyhow::Result<()> {
     let (_, _, controller) = load_robot_controller(&args.controller)?;
     create_dir(&args.out)?;
     figures::write_map(&args.out, controller.table())?;
-    println!(
+    outln!(
         "Wrote {} in {}.",
         figures::MAP.join(", "),
         args.out.display()
-    );
+    )?;
     Ok(())
 }

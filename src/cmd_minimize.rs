@@ -43,14 +43,14 @@ pub fn minimize(args: &MinimizeArgs) -> anyhow::Result<()> {
 
     let result = minimize::minimize(&function, &Options::default());
     let min = &result.pla;
-    println!(
+    outln!(
         "{}: {} rows before ({} distinct rows drive an output, {} AND fuses).",
         args.controller,
         pla.rows(),
         minimize::live_rows(&pla),
         minimize::literals(&pla)
-    );
-    println!(
+    )?;
+    outln!(
         "Minimised: {} rows after ({} AND fuses); {} ({} prime implicants, {} search nodes).",
         min.rows(),
         minimize::literals(min),
@@ -62,7 +62,7 @@ pub fn minimize(args: &MinimizeArgs) -> anyhow::Result<()> {
         },
         result.primes,
         result.nodes
-    );
+    )?;
 
     let dont_care = match &unseen {
         None => {
@@ -76,27 +76,27 @@ pub fn minimize(args: &MinimizeArgs) -> anyhow::Result<()> {
         Some((task, visited, eval)) => {
             let name = &task.world().name;
             let free = 256 - visited.count();
-            println!(
+            outln!(
                 "Don't-cares: {free} of the 256 input states were never visited in {name}; \
                  their outputs were left free."
-            );
-            println!(
+            )?;
+            outln!(
                 "WARNING: the minimised controller may act differently from the original on \
                  those {free} unseen states (in other worlds, or from other positions)."
-            );
+            )?;
             let controller = Controller::from_pla(min).expect("the same size");
             let again = task.evaluate(&controller);
             anyhow::ensure!(
                 again == *eval,
                 "internal error: the minimised controller drives another path in {name}"
             );
-            println!(
+            outln!(
                 "In {name} it drives the same path as the original: {} targets reached, {} \
                  steps, {} (checked).",
                 eval.reaches,
                 eval.steps,
                 eval.outcome.as_str()
-            );
+            )?;
             format!("unseen in {name}")
         }
     };
@@ -122,6 +122,6 @@ pub fn minimize(args: &MinimizeArgs) -> anyhow::Result<()> {
     let provenance = Provenance::from_file(json_path.display().to_string(), &out_file);
     let pla_text = export::berkeley_pla(min, &provenance);
     write_atomic(&pla_path, pla_text.as_bytes(), false)?;
-    println!("Wrote {} and {}.", json_path.display(), pla_path.display());
+    outln!("Wrote {} and {}.", json_path.display(), pla_path.display())?;
     Ok(())
 }

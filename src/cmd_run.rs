@@ -28,9 +28,9 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         figures::write_report(dir, &report)?;
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&summary)?);
+        outln!("{}", serde_json::to_string_pretty(&summary)?)?;
     } else {
-        println!(
+        outln!(
             "{} in {}: {} of 64 targets reached, {} steps, {} (fitness {:.4}).",
             args.controller,
             task.world().name,
@@ -38,7 +38,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
             eval.steps,
             eval.outcome.as_str(),
             eval.fitness
-        );
+        )?;
     }
     Ok(())
 }

@@ -31,12 +31,12 @@ pub fn worlds(args: &WorldsArgs) -> anyhow::Result<()> {
             .zip(&sources)
             .map(|(w, s)| describe(w, s))
             .collect();
-        println!("{}", serde_json::to_string_pretty(&rows)?);
+        outln!("{}", serde_json::to_string_pretty(&rows)?)?;
         return Ok(());
     }
     let prefix = if args.check.is_some() { "ok: " } else { "" };
     for w in &worlds {
-        println!(
+        outln!(
             "{prefix}{:<8} {} × {} m, {} obstacles, start ({}, {}), target ({}, {}), {} new positions",
             w.name,
             w.width,
@@ -51,7 +51,7 @@ pub fn worlds(args: &WorldsArgs) -> anyhow::Result<()> {
             } else {
                 "64 generated"
             },
-        );
+        )?;
     }
     Ok(())
 }

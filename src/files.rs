@@ -1,6 +1,7 @@
 //! Writing outputs safely: every file is written to a temporary file in the same directory,
 //! flushed, and renamed over the old one, so a reader (or a run killed mid-write) never sees a
-//! half-written file.
+//! half-written file. Standard output is written through [`write_stdout`], so a full disk or a
+//! closed pipe there is an error, not a panic.
 
 use std::fs::{self, File};
 use std::io::Write;
@@ -40,4 +41,14 @@ pub fn write_atomic(path: &Path, contents: &[u8], durable: bool) -> anyhow::Resu
 /// Creates `dir` and its parents.
 pub fn create_dir(dir: &Path) -> anyhow::Result<()> {
     fs::create_dir_all(dir).with_context(|| format!("cannot create directory {}", dir.display()))
+}
+
+/// Writes one line to standard output (what `outln!` expands to). An error says it was
+/// standard output and keeps the I/O error as its source, so that `main` still sees a closed
+/// pipe.
+pub fn write_stdout(line: std::fmt::Arguments<'_>) -> anyhow::Result<()> {
+    let mut out = std::io::stdout().lock();
+    writeln!(out, "{line}")
+        .and_then(|()| out.flush())
+        .context("cannot write to standard output")
 }

@@ -3,6 +3,14 @@
 
 #![forbid(unsafe_code)]
 
+/// `println!` that returns an error instead of panicking when standard output cannot be
+/// written (a full disk, a closed pipe): `outln!(...)?`.
+macro_rules! outln {
+    ($($arg:tt)*) => {
+        $crate::files::write_stdout(format_args!($($arg)*))
+    };
+}
+
 mod args;
 mod cmd_bench;
 mod cmd_evolve;
@@ -16,6 +24,7 @@ mod figures;
 mod files;
 mod input;
 
+use std::io::Write as _;
 use std::process::ExitCode;
 
 use clap::Parser;
@@ -30,11 +39,13 @@ fn main() -> ExitCode {
             if is_broken_pipe(&err) {
                 return ExitCode::SUCCESS;
             }
+            // stderr that cannot be written leaves only the exit code to tell
+            let mut stderr = std::io::stderr();
             if let Some(bad) = err.downcast_ref::<BadInput>() {
-                eprintln!("gatebot: {bad}");
+                let _ = writeln!(stderr, "gatebot: {bad}");
                 return ExitCode::from(2);
             }
-            eprintln!("gatebot: {err:#}");
+            let _ = writeln!(stderr, "gatebot: {err:#}");
             ExitCode::from(1)
         }
     }
