@@ -11,3 +11,5 @@ mod resume;
 mod run;
 mod tools;
 mod worlds;
+#[cfg(unix)]
+mod write_failures;
