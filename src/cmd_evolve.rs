@@ -7,6 +7,7 @@ use std::time::Instant;
 
 use anyhow::Context;
 use gatebot_core::evolve::{Checkpoint, Evolution, State};
+use gatebot_core::params::RunConfig;
 use gatebot_core::pla::ControllerFile;
 use gatebot_core::task::{Controller, Task, Trajectory};
 use gatebot_core::world::RESTARTS;
@@ -17,7 +18,7 @@ use serde_json::json;
 use crate::args::EvolveArgs;
 use crate::figures;
 use crate::files::{create_dir, write_atomic};
-use crate::input::{RunConfig, WorldSource, bad, read_text};
+use crate::input::{WorldSource, bad, load_config, read_text, validate_config};
 
 /// The checkpoint file in a run directory.
 const CHECKPOINT: &str = "checkpoint.json";
@@ -52,7 +53,7 @@ pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
             (file.run, Some(file.state))
         }
         None => {
-            let mut config = RunConfig::load(args.config.as_ref())?;
+            let mut config = load_config(args.config.as_ref())?;
             if let Some(g) = args.generations {
                 config.ga.generations = g;
             }
@@ -60,7 +61,7 @@ pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
                 .config
                 .as_ref()
                 .map_or("--generations".into(), |p| p.display().to_string());
-            config.validate(&source)?;
+            validate_config(&config, &source)?;
             let world = WorldSource::load(&args.world)?;
             let spec = RunSpec {
                 world,
@@ -107,7 +108,7 @@ pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
     let elapsed = started.elapsed().as_secs_f64();
     let summary = write_outputs(&evolution, &spec, &final_state, &out)?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&summary)?);
+        outln!("{}", serde_json::to_string_pretty(&summary)?)?;
     } else {
         print_summary(
             &evolution,
@@ -115,7 +116,7 @@ pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
             &out,
             elapsed,
             pool.current_num_threads(),
-        );
+        )?;
     }
     Ok(())
 }
@@ -150,7 +151,7 @@ fn read_checkpoint(dir: &Path) -> anyhow::Result<CheckpointFile> {
             format!("format: expected {} version 1", CheckpointFile::FORMAT),
         );
     }
-    file.run.config.validate(&path.display().to_string())?;
+    validate_config(&file.run.config, &path.display().to_string())?;
     Ok(file)
 }
 
@@ -324,7 +325,13 @@ fn write_figures(
     figures::write_report(out, &report)
 }
 
-fn print_summary(evolution: &Evolution, state: &State, out: &Path, seconds: f64, threads: usize) {
+fn print_summary(
+    evolution: &Evolution,
+    state: &State,
+    out: &Path,
+    seconds: f64,
+    threads: usize,
+) -> anyhow::Result<()> {
     let (_, eval, generation) = &state.best;
     let last = state.history.last().expect("at least one generation");
     let result = if eval.reaches as usize == RESTARTS {
@@ -346,7 +353,7 @@ fn print_summary(evolution: &Evolution, state: &State, out: &Path, seconds: f64,
             eval.steps
         )
     };
-    println!(
+    outln!(
         "Evolved on {} (seed {}): the best controller {result} (fitness {:.4}). \
          {} episodes, {} robot steps, {seconds:.1} s on {threads} thread{}. \
          Wrote {dir}/: run.json, best.json, generations.csv, {CHECKPOINT}, the pictures \
@@ -358,5 +365,5 @@ fn print_summary(evolution: &Evolution, state: &State, out: &Path, seconds: f64,
         last.robot_steps,
         if threads == 1 { "" } else { "s" },
         dir = out.display(),
-    );
+    )
 }
