@@ -122,12 +122,12 @@ pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
         threads: pool.current_num_threads(),
     };
     let written = reproduction_doc::write(&findings, &out)?;
-    println!(
+    outln!(
         "{}\nWrote {}/: {}.",
         reproduction_doc::headline(&findings),
         out.display(),
         written.join(", ")
-    );
+    )?;
     Ok(())
 }
 

@@ -67,10 +67,12 @@ pub fn headline(findings: &Findings) -> String {
         )
     };
     format!(
-        "{}; {}; {TRAINED_ON} controllers reach {:.1}% of the targets on worlds they never saw.",
+        "{}; {}; on worlds they never saw, {TRAINED_ON} controllers reach {:.1}% of the \
+         targets leg by leg ({:.1}% in episodes).",
         part("convex"),
         part("concave"),
-        replays.unseen_percent()
+        replays.unseen_percent(true),
+        replays.unseen_percent(false)
     )
 }
 
@@ -89,8 +91,9 @@ fn solved_at(runs: &[SeedRun]) -> Option<Spread> {
 /// The replays: every controller evolved on [`TRAINED_ON`] in every world, and the
 /// hand-coded controller in every world.
 struct Replays {
-    /// Per world: its name and the reaches of each seed's controller.
-    generalisation: Vec<(String, Vec<u32>)>,
+    /// Per world: its name, and for each seed's controller the reaches of its episode and the
+    /// legs it completes on their own ([`Task::legs_reached`]).
+    generalisation: Vec<(String, Vec<(u32, u32)>)>,
     handcoded: Vec<(String, Evaluation)>,
 }
 
@@ -108,7 +111,7 @@ impl Replays {
             let task = &findings.tasks[name];
             let reaches = controllers
                 .iter()
-                .map(|c| task.evaluate(c).reaches)
+                .map(|c| (task.evaluate(c).reaches, task.legs_reached(c)))
                 .collect();
             generalisation.push((name.to_string(), reaches));
             handcoded.push((name.to_string(), task.evaluate(&hand)));
@@ -120,15 +123,16 @@ impl Replays {
     }
 
     /// The worlds the controllers never saw, with their reaches.
-    fn unseen(&self) -> impl Iterator<Item = &(String, Vec<u32>)> {
+    fn unseen(&self) -> impl Iterator<Item = &(String, Vec<(u32, u32)>)> {
         self.generalisation.iter().filter(|(w, _)| w != TRAINED_ON)
     }
 
-    /// Mean share of the 64 targets reached on unseen worlds, over worlds and seeds.
-    fn unseen_percent(&self) -> f64 {
+    /// Mean share of the 64 targets reached on unseen worlds, over worlds and seeds, in
+    /// episodes (`legs` false) or leg by leg (`legs` true).
+    fn unseen_percent(&self, legs: bool) -> f64 {
         let all: Vec<f64> = self
             .unseen()
-            .flat_map(|(_, r)| r.iter().map(|&x| f64::from(x)))
+            .flat_map(|(_, r)| r.iter().map(|&(e, l)| f64::from(if legs { l } else { e })))
             .collect();
         Spread::of(all).map_or(0.0, |s| 100.0 * s.mean / RESTARTS as f64)
     }
@@ -301,11 +305,11 @@ fn document(findings: &Findings, replays: &Replays, figures: &[Figure]) -> Vec<B
                 format!("{}/{RESTARTS} reaches, {}", e.reaches, e.outcome.as_str())
             })
     };
-    let complex_reaches = replays
+    let complex_legs = replays
         .generalisation
         .iter()
         .find(|(w, _)| w == "complex")
-        .and_then(|(_, r)| Spread::of(r.iter().map(|&x| f64::from(x))));
+        .and_then(|(_, r)| Spread::of(r.iter().map(|&(_, l)| f64::from(l))));
     let steps_solved = Spread::of(convex.iter().filter(|r| r.solved()).map(|r| r.steps as f64));
     push(Block::Table {
         head: vec!["claim".into(), "paper (one run)".into(), "gatebot".into()],
@@ -339,11 +343,12 @@ fn document(findings: &Findings, replays: &Replays, figures: &[Figure]) -> Vec<B
                     .into(),
                 "reaches the targets".into(),
                 format!(
-                    "reaches {} of {RESTARTS}; {:.1}% of the targets over all {} unseen \
-                     worlds",
-                    spread_text(complex_reaches),
-                    replays.unseen_percent(),
-                    replays.unseen().count()
+                    "reaches {} of the {RESTARTS} targets leg by leg; over all {} unseen \
+                     worlds, {:.1}% leg by leg and {:.1}% in episodes",
+                    spread_text(complex_legs),
+                    replays.unseen().count(),
+                    replays.unseen_percent(true),
+                    replays.unseen_percent(false)
                 ),
             ],
             vec![
@@ -405,27 +410,42 @@ fn document(findings: &Findings, replays: &Replays, figures: &[Figure]) -> Vec<B
     ));
     push(Block::Para(format!(
         "Every controller evolved in `{TRAINED_ON}` (one per seed, solved or not), replayed \
-         with no learning in every world. Reaches out of {RESTARTS}; over the unseen worlds \
-         they reach {:.1}% of the targets.",
-        replays.unseen_percent()
+         with no learning in every world, two ways: the paper's episode, where the first hit or \
+         loop ends everything after it, and leg by leg, each of the 64 legs driven on its own \
+         from its new position. Over the unseen worlds they reach {:.1}% of the targets leg by \
+         leg and {:.1}% in episodes.",
+        replays.unseen_percent(true),
+        replays.unseen_percent(false)
     )));
+    let list = |r: &[(u32, u32)], pick: fn(&(u32, u32)) -> u32| {
+        r.iter()
+            .map(|x| pick(x).to_string())
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    let mean = |r: &[(u32, u32)], pick: fn(&(u32, u32)) -> u32| {
+        Spread::of(r.iter().map(|x| f64::from(pick(x)))).map_or(0.0, |s| s.mean)
+    };
     push(Block::Table {
         head: vec![
             "world".into(),
             "seen in training".into(),
-            "reaches per seed".into(),
+            "leg by leg, per seed".into(),
+            "mean".into(),
+            "episode reaches, per seed".into(),
             "mean".into(),
         ],
         rows: replays
             .generalisation
             .iter()
             .map(|(w, r)| {
-                let mean = Spread::of(r.iter().map(|&x| f64::from(x))).map_or(0.0, |s| s.mean);
                 vec![
                     format!("`{w}`"),
                     if w == TRAINED_ON { "yes" } else { "no" }.into(),
-                    r.iter().map(u32::to_string).collect::<Vec<_>>().join(" "),
-                    format!("{mean:.1}"),
+                    list(r, |x| x.1),
+                    format!("{:.1}", mean(r, |x| x.1)),
+                    list(r, |x| x.0),
+                    format!("{:.1}", mean(r, |x| x.0)),
                 ]
             })
             .collect(),
@@ -685,9 +705,11 @@ fn summary_json(findings: &Findings, replays: &Replays) -> Value {
             "worlds": replays.generalisation.iter().map(|(w, r)| json!({
                 "world": w,
                 "unseen": w != TRAINED_ON,
-                "reaches": r,
+                "episode_reaches": r.iter().map(|x| x.0).collect::<Vec<_>>(),
+                "legs_reached": r.iter().map(|x| x.1).collect::<Vec<_>>(),
             })).collect::<Vec<_>>(),
-            "unseen_percent": replays.unseen_percent(),
+            "unseen_percent_legs": replays.unseen_percent(true),
+            "unseen_percent_episodes": replays.unseen_percent(false),
         },
         "handcoded": replays.handcoded.iter().map(|(w, e)| json!({
             "world": w,
