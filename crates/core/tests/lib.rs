@@ -7,4 +7,5 @@ mod export;
 mod golden;
 mod minimize;
 mod pla_equivalence;
+mod test_worlds;
 mod world_validation;
