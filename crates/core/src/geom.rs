@@ -230,6 +230,34 @@ impl Arc {
     }
 }
 
+/// The convex hull of `points`, counter-clockwise (Andrew's monotone chain); collinear points
+/// on the hull are dropped.
+pub fn convex_hull(points: &[Vec2]) -> Vec<Vec2> {
+    let mut p = points.to_vec();
+    p.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    p.dedup();
+    if p.len() < 3 {
+        return p;
+    }
+    let mut hull: Vec<Vec2> = Vec::with_capacity(2 * p.len());
+    for pass in 0..2 {
+        let start = hull.len();
+        for &q in p.iter() {
+            while hull.len() >= start + 2
+                && orient(hull[hull.len() - 2], hull[hull.len() - 1], q) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(q);
+        }
+        hull.pop();
+        if pass == 0 {
+            p.reverse();
+        }
+    }
+    hull
+}
+
 /// `a` wrapped into [−π, π).
 pub fn wrap_angle(a: f64) -> f64 {
     (a + PI).rem_euclid(TAU) - PI
@@ -311,6 +339,36 @@ mod tests {
             assert!(exact <= sampled + 1e-12, "{s:?}: {exact} > {sampled}");
             assert!(sampled - exact < 1e-4, "{s:?}: {exact} vs {sampled}");
         }
+    }
+
+    #[test]
+    fn convex_hull_of_a_u_closes_its_pocket() {
+        let v = |x, y| Vec2::new(x, y);
+        let u = [
+            v(0.0, 0.0),
+            v(3.0, 0.0),
+            v(3.0, 1.0),
+            v(2.0, 1.0),
+            v(2.0, 0.5),
+            v(1.0, 0.5),
+            v(1.0, 1.0),
+            v(0.0, 1.0),
+        ];
+        let hull = convex_hull(&u);
+        assert_eq!(
+            hull,
+            vec![v(0.0, 0.0), v(3.0, 0.0), v(3.0, 1.0), v(0.0, 1.0)]
+        );
+        assert!(polygon_area2(&hull) > 0.0, "counter-clockwise");
+        assert!(point_in_polygon(v(1.5, 0.8), &hull) && !point_in_polygon(v(1.5, 0.8), &u));
+        let with_inner = [
+            v(0.0, 0.0),
+            v(2.0, 0.0),
+            v(1.0, 0.2),
+            v(2.0, 2.0),
+            v(0.0, 2.0),
+        ];
+        assert_eq!(convex_hull(&with_inner).len(), 4);
     }
 
     #[test]

@@ -9,7 +9,7 @@
 use serde::Deserialize;
 
 use crate::error::WorldError;
-use crate::geom::{Segment, Vec2, point_in_polygon, polygon_area2};
+use crate::geom::{Segment, Vec2, convex_hull, point_in_polygon, polygon_area2};
 use crate::params::ModelParams;
 use crate::robot::Pose;
 
@@ -31,7 +31,16 @@ pub const BUILTIN: [(&str, &str); 3] = [
 
 /// The test worlds (`worlds/test/`): never used in training, only to see how evolved
 /// controllers generalise. Name and TOML text; each is also a built-in world by its name.
-pub const TEST: [(&str, &str); 0] = [];
+pub const TEST: [(&str, &str); 5] = [
+    ("open4", include_str!("../../../worlds/test/open4.toml")),
+    (
+        "corridor",
+        include_str!("../../../worlds/test/corridor.toml"),
+    ),
+    ("centre6", include_str!("../../../worlds/test/centre6.toml")),
+    ("tall", include_str!("../../../worlds/test/tall.toml")),
+    ("cross5", include_str!("../../../worlds/test/cross5.toml")),
+];
 
 /// The TOML text of a built-in world or test world.
 pub fn builtin(name: &str) -> Option<&'static str> {
@@ -368,12 +377,23 @@ pub fn generate_restarts(world: &World, model: &ModelParams) -> Result<Vec<Pose>
     let grid = FreeGrid::new(world);
     let min_target = 2.0 * model.reach_radius;
     let min_clearance = model.robot_radius() + model.restart_clearance;
+    // no new position in a concave obstacle's pocket: the clearance holds from every
+    // obstacle's convex hull, not only from its edges
+    let hulls: Vec<Vec<Vec2>> = world.obstacles.iter().map(|o| convex_hull(o)).collect();
+    let hull_edges: Vec<Segment> = hulls.iter().flat_map(|h| polygon_edges(h)).collect();
+    let outside_pockets = |p: &Vec2| {
+        !hulls.iter().any(|h| point_in_polygon(*p, h))
+            && hull_edges
+                .iter()
+                .all(|e| e.dist_to_point(*p) >= min_clearance)
+    };
     let candidates: Vec<Vec2> = grid
         .reachable_from(world.start.position(), model.robot_radius())
         .into_iter()
         .filter(|&cell| grid.clearance[cell] >= min_clearance)
         .map(|cell| grid.center(cell))
         .filter(|p| p.dist(world.target) >= min_target)
+        .filter(outside_pockets)
         .collect();
     if candidates.len() < RESTARTS {
         return Err(WorldError::new(

@@ -17,8 +17,8 @@ fn fnv1a(bytes: &[u8]) -> u64 {
     })
 }
 
-#[test]
-fn evolution_digest_is_unchanged() {
+/// The digest of an evolution in `world` from `seed`: its `generations.csv` and best bits.
+fn digest(world: &str, name: &str, seed: u64, generations: u32) -> u64 {
     let model = ModelParams {
         robot_diameter: 0.25,
         sensor_range: 0.30,
@@ -45,29 +45,45 @@ fn evolution_digest_is_unchanged() {
         init_direct: 0.3,
         init_inverse: 0.3,
         init_or: 0.5,
-        generations: 60,
+        generations,
         stop_when_solved: true,
     };
-    let world = World::from_toml(WORLD, "golden", &model).unwrap();
-    let evolution = Evolution::new(Task::new(world, model).unwrap(), ga, 11).unwrap();
+    let world = World::from_toml(world, name, &model).unwrap();
+    let evolution = Evolution::new(Task::new(world, model).unwrap(), ga, seed).unwrap();
     let state = evolution.run(|_| {});
     let mut record = state.generations_csv();
     record.push_str(&state.best.0.to_bit_string());
-    let digest = fnv1a(record.as_bytes());
+    fnv1a(record.as_bytes())
+}
+
+#[test]
+fn evolution_digest_is_unchanged() {
+    let digest = digest(WORLD, "golden", 11, 60);
     assert_eq!(
-        digest,
-        GOLDEN,
-        "the evolution changed: digest {digest:#018x}; last line {:?}",
-        state.history.last()
+        digest, GOLDEN,
+        "the evolution changed: digest {digest:#018x}"
     );
 }
 
-/// The digest of the run above.
+/// The built-in `concave` world: its start and target lie on a grid of 5 cm steps, so the
+/// target crosses sector boundaries exactly, and generated new positions are exercised too.
+#[test]
+fn concave_evolution_digest_is_unchanged() {
+    let text = gatebot_core::world::builtin("concave").unwrap();
+    let digest = digest(text, "concave", 3, 40);
+    assert_eq!(
+        digest, GOLDEN_CONCAVE,
+        "the evolution changed: digest {digest:#018x}"
+    );
+}
+
+/// The digests of the runs above.
 const GOLDEN: u64 = 0x0279_8f96_284b_96d2;
+const GOLDEN_CONCAVE: u64 = 0xc786_3820_c099_241a;
 
 /// The model version the digest belongs to: a new digest comes with a new
 /// [`gatebot_core::MODEL_VERSION`] (and a new `docs/reproduction.md`).
-const GOLDEN_MODEL_VERSION: u32 = 1;
+const GOLDEN_MODEL_VERSION: u32 = 2;
 
 #[test]
 fn the_digest_belongs_to_this_model_version() {
