@@ -158,3 +158,29 @@ fn reproduction_refuses_to_overwrite_and_names_broken_files() {
     assert!(message.contains("convex-seed1.json"), "{message}");
     assert_eq!(message.lines().count(), 1, "{message}");
 }
+
+/// The committed reproduction (`docs/reproduction.md`) was made by the current model: when
+/// `MODEL_VERSION` moves, run `gatebot reproduce` and copy `reproduction.md` and `figures/`
+/// into `docs/`.
+#[test]
+fn committed_reproduction_is_of_this_model_version() {
+    let doc = std::fs::read_to_string(crate::common::repo_file("docs/reproduction.md")).unwrap();
+    let stamp = format!("(model version {})", gatebot_core::MODEL_VERSION);
+    assert!(
+        doc.contains(&stamp),
+        "docs/reproduction.md is not of model version {}: make it again with `gatebot \
+         reproduce` and copy reproduction.md and figures/ into docs/",
+        gatebot_core::MODEL_VERSION
+    );
+    assert!(
+        !doc.contains("--quick"),
+        "the committed reproduction is a full run"
+    );
+    for line in doc.lines().filter(|l| l.starts_with("![")) {
+        let file = line.split("](").nth(1).unwrap().trim_end_matches(')');
+        assert!(
+            crate::common::repo_file(&format!("docs/{file}")).exists(),
+            "docs/reproduction.md links {file}, which is not committed"
+        );
+    }
+}
