@@ -121,12 +121,11 @@ pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
         seconds: started.elapsed().as_secs_f64(),
         threads: pool.current_num_threads(),
     };
-    let written = reproduction_doc::write(&findings, &out)?;
+    let headline = reproduction_doc::write(&findings, &out)?;
     outln!(
-        "{}\nWrote {}/: {}.",
-        reproduction_doc::headline(&findings),
-        out.display(),
-        written.join(", ")
+        "{headline}\nWrote {}/: reproduction.json, reproduction.md, reproduction.html, \
+         figures/ and jobs/.",
+        out.display()
     )?;
     Ok(())
 }

@@ -20,8 +20,8 @@ use crate::files::{create_dir, write_atomic};
 /// The world the generalisation controllers were trained in.
 const TRAINED_ON: &str = "concave";
 
-/// Writes the JSON, Markdown, HTML and figures into `out`; returns the names written.
-pub fn write(findings: &Findings, out: &Path) -> anyhow::Result<Vec<String>> {
+/// Writes the JSON, Markdown, HTML and figures into `out`; returns a one-line summary.
+pub fn write(findings: &Findings, out: &Path) -> anyhow::Result<String> {
     let replays = Replays::of(findings);
     let figures = figures(findings)?;
     create_dir(&out.join("figures"))?;
@@ -42,18 +42,11 @@ pub fn write(findings: &Findings, out: &Path) -> anyhow::Result<Vec<String>> {
         html(&blocks, &figures).as_bytes(),
         true,
     )?;
-    Ok(vec![
-        "reproduction.json".into(),
-        "reproduction.md".into(),
-        "reproduction.html".into(),
-        "figures/".into(),
-        "jobs/".into(),
-    ])
+    Ok(headline(findings, &replays))
 }
 
 /// One line for the terminal.
-pub fn headline(findings: &Findings) -> String {
-    let replays = Replays::of(findings);
+fn headline(findings: &Findings, replays: &Replays) -> String {
     let part = |name: &str| {
         let runs = runs_of(findings, name);
         let solved = runs.iter().filter(|r| r.solved()).count();
@@ -267,17 +260,34 @@ fn solved_text(runs: &[SeedRun]) -> String {
 }
 
 fn document(findings: &Findings, replays: &Replays, figures: &[Figure]) -> Vec<Block> {
+    let figure = |file: &str| {
+        figures
+            .iter()
+            .position(|f| f.file == file)
+            .map(Block::Figure)
+    };
     let mut doc = Vec::new();
-    let mut push = |b: Block| doc.push(b);
-    let plan = &findings.plan;
-    let convex = runs_of(findings, "convex");
-    let concave = runs_of(findings, TRAINED_ON);
-    let figure = |file: &str| figures.iter().position(|f| f.file == file);
+    header(&mut doc, findings);
+    claims(&mut doc, findings, replays);
+    evolutions(&mut doc, findings, &figure);
+    generalisation(&mut doc, replays, &figure);
+    hand_coded(&mut doc, replays, &figure);
+    training_cost(&mut doc, findings);
+    ablations(&mut doc, findings);
+    how_to(&mut doc, &findings.plan);
+    doc
+}
 
-    push(Block::Heading(
+/// The figure block of a file under `figures/`, if it was made.
+type FigureOf<'a> = dyn Fn(&str) -> Option<Block> + 'a;
+
+/// Title, and the command, version, machine and plan it came from.
+fn header(doc: &mut Vec<Block>, findings: &Findings) {
+    let plan = &findings.plan;
+    doc.push(Block::Heading(
         "Reproducing Keymeulen et al. (1998) with gatebot".into(),
     ));
-    push(Block::Para(format!(
+    doc.push(Block::Para(format!(
         "Made by `{}` with gatebot {} (model version {}) on {}, {} threads, in {}. \
          {}, at most {} generations per evolution{}.",
         command(plan),
@@ -294,8 +304,13 @@ fn document(findings: &Findings, replays: &Replays, figures: &[Figure]) -> Vec<B
             ""
         }
     )));
+}
 
-    push(Block::Subheading("The paper's claims beside ours".into()));
+/// Each claim of the paper beside what was measured.
+fn claims(doc: &mut Vec<Block>, findings: &Findings, replays: &Replays) {
+    let convex = runs_of(findings, "convex");
+    let concave = runs_of(findings, TRAINED_ON);
+    doc.push(Block::Subheading("The paper's claims beside ours".into()));
     let hand = |w: &str| {
         replays
             .handcoded
@@ -311,9 +326,9 @@ fn document(findings: &Findings, replays: &Replays, figures: &[Figure]) -> Vec<B
         .find(|(w, _)| w == "complex")
         .and_then(|(_, r)| Spread::of(r.iter().map(|&(_, l)| f64::from(l))));
     let steps_solved = Spread::of(convex.iter().filter(|r| r.solved()).map(|r| r.steps as f64));
-    push(Block::Table {
-        head: vec!["claim".into(), "paper (one run)".into(), "gatebot".into()],
-        rows: vec![
+    doc.push(table(
+        &["claim", "paper (one run)", "gatebot"],
+        vec![
             vec![
                 "Convex world (§7.1): the best controller reaches every target".into(),
                 "by generation 200".into(),
@@ -372,8 +387,11 @@ fn document(findings: &Findings, replays: &Replays, figures: &[Figure]) -> Vec<B
                 ),
             ],
         ],
-    });
+    ));
+}
 
+/// Sections 1 and 2: evolution in `convex` and `concave`, seed by seed, with their figures.
+fn evolutions(doc: &mut Vec<Block>, findings: &Findings, figure: &FigureOf) {
     for (n, (name, title, figs)) in [
         (
             "convex",
@@ -390,25 +408,26 @@ fn document(findings: &Findings, replays: &Replays, figures: &[Figure]) -> Vec<B
     .enumerate()
     {
         let runs = runs_of(findings, name);
-        push(Block::Subheading(format!("{}. {title}", n + 1)));
-        push(Block::Para(format!(
+        doc.push(Block::Subheading(format!("{}. {title}", n + 1)));
+        doc.push(Block::Para(format!(
             "{}; generation of success {}; steps of the best at the end {}.",
             solved_text(runs),
             spread_text(solved_at(runs)),
             spread_text(Spread::of(runs.iter().map(|r| r.steps as f64)))
         )));
-        push(runs_table(runs));
+        doc.push(runs_table(runs));
         for f in figs {
-            if let Some(i) = figure(f) {
-                push(Block::Figure(i));
-            }
+            doc.extend(figure(f));
         }
     }
+}
 
-    push(Block::Subheading(
+/// Section 3: the `concave` controllers in every world.
+fn generalisation(doc: &mut Vec<Block>, replays: &Replays, figure: &FigureOf) {
+    doc.push(Block::Subheading(
         "3. Generalisation (§7.2, Fig. 10)".into(),
     ));
-    push(Block::Para(format!(
+    doc.push(Block::Para(format!(
         "Every controller evolved in `{TRAINED_ON}` (one per seed, solved or not), replayed \
          with no learning in every world, two ways: the paper's episode, where the first hit or \
          loop ends everything after it, and leg by leg, each of the 64 legs driven on its own \
@@ -426,16 +445,16 @@ fn document(findings: &Findings, replays: &Replays, figures: &[Figure]) -> Vec<B
     let mean = |r: &[(u32, u32)], pick: fn(&(u32, u32)) -> u32| {
         Spread::of(r.iter().map(|x| f64::from(pick(x)))).map_or(0.0, |s| s.mean)
     };
-    push(Block::Table {
-        head: vec![
-            "world".into(),
-            "seen in training".into(),
-            "leg by leg, per seed".into(),
-            "mean".into(),
-            "episode reaches, per seed".into(),
-            "mean".into(),
+    doc.push(table(
+        &[
+            "world",
+            "seen in training",
+            "leg by leg, per seed",
+            "mean",
+            "episode reaches, per seed",
+            "mean",
         ],
-        rows: replays
+        replays
             .generalisation
             .iter()
             .map(|(w, r)| {
@@ -449,27 +468,23 @@ fn document(findings: &Findings, replays: &Replays, figures: &[Figure]) -> Vec<B
                 ]
             })
             .collect(),
-    });
-    if let Some(i) = figure("fig10-complex.svg") {
-        push(Block::Figure(i));
-    }
+    ));
+    doc.extend(figure("fig10-complex.svg"));
+}
 
-    push(Block::Subheading(
+/// Section 4: the hand-coded controller in every world.
+fn hand_coded(doc: &mut Vec<Block>, replays: &Replays, figure: &FigureOf) {
+    doc.push(Block::Subheading(
         "4. The hand-coded controller (Fig. 11)".into(),
     ));
-    push(Block::Para(
+    doc.push(Block::Para(
         "The hand-coded controller of `controllers/handcoded.json` (mutually exclusive rows: \
          avoid when an obstacle is sensed, else turn towards the target) in every world."
             .into(),
     ));
-    push(Block::Table {
-        head: vec![
-            "world".into(),
-            "reaches".into(),
-            "steps".into(),
-            "outcome".into(),
-        ],
-        rows: replays
+    doc.push(table(
+        &["world", "reaches", "steps", "outcome"],
+        replays
             .handcoded
             .iter()
             .map(|(w, e)| {
@@ -481,15 +496,16 @@ fn document(findings: &Findings, replays: &Replays, figures: &[Figure]) -> Vec<B
                 ]
             })
             .collect(),
-    });
-    if let Some(i) = figure("fig11-handcoded.svg") {
-        push(Block::Figure(i));
-    }
+    ));
+    doc.extend(figure("fig11-handcoded.svg"));
+}
 
-    push(Block::Subheading(
+/// Section 5: robot steps spent in training, and random search on the same budget.
+fn training_cost(doc: &mut Vec<Block>, findings: &Findings) {
+    doc.push(Block::Subheading(
         "5. Training cost, and random search on the same budget".into(),
     ));
-    push(Block::Para(
+    doc.push(Block::Para(
         "Robot steps simulated in training (every motion of every episode of every generation; \
          elites are not simulated again) until the best reached all 64 targets, or in the whole \
          run when it did not. Random search spends the same number of robot steps, per seed, on \
@@ -513,44 +529,50 @@ fn document(findings: &Findings, replays: &Replays, figures: &[Figure]) -> Vec<B
             ]);
         }
     }
-    push(Block::Table {
-        head: vec![
-            "world".into(),
-            "seed".into(),
-            "GA robot steps".into(),
-            "GA reaches".into(),
-            "random individuals".into(),
-            "random search best reaches".into(),
+    doc.push(table(
+        &[
+            "world",
+            "seed",
+            "GA robot steps",
+            "GA reaches",
+            "random individuals",
+            "random search best reaches",
         ],
         rows,
-    });
+    ));
+}
 
-    push(Block::Subheading(format!(
+/// Section 6: the ablations.
+fn ablations(doc: &mut Vec<Block>, findings: &Findings) {
+    doc.push(Block::Subheading(format!(
         "6. Ablations (in `{}`)",
         reproduce::ABLATION_WORLD
     )));
-    push(Block::Para(
+    doc.push(Block::Para(
         "Each design choice of the paper turned off or changed alone, everything else default."
             .into(),
     ));
-    push(Block::Table {
-        head: vec![
-            "variant".into(),
-            "change".into(),
-            "success".into(),
-            "generation of success".into(),
-            "reaches at the end".into(),
+    doc.push(table(
+        &[
+            "variant",
+            "change",
+            "success",
+            "generation of success",
+            "reaches at the end",
         ],
-        rows: findings
+        findings
             .runs
             .iter()
             .filter(|(e, _)| e.world == reproduce::ABLATION_WORLD)
             .map(|(e, runs)| ablation_row(e, runs))
             .collect(),
-    });
+    ));
+}
 
-    push(Block::Subheading("How to make this again".into()));
-    push(Block::Para(format!(
+/// How to make the document again.
+fn how_to(doc: &mut Vec<Block>, plan: &Plan) {
+    doc.push(Block::Subheading("How to make this again".into()));
+    doc.push(Block::Para(format!(
         "`{}` writes `reproduction.json` (every number), `reproduction.md`, \
          `reproduction.html` and `figures/` into its output directory (default \
          `runs/reproduce/`). Every run is kept in `jobs/` as it finishes, so \
@@ -558,7 +580,6 @@ fn document(findings: &Findings, replays: &Replays, figures: &[Figure]) -> Vec<B
          bit-identical for any thread count.",
         command(plan)
     )));
-    doc
 }
 
 fn ablation_row(e: &Experiment, runs: &[SeedRun]) -> Vec<String> {
@@ -577,17 +598,16 @@ fn ablation_row(e: &Experiment, runs: &[SeedRun]) -> Vec<String> {
 }
 
 fn runs_table(runs: &[SeedRun]) -> Block {
-    Block::Table {
-        head: vec![
-            "seed".into(),
-            "all 64 at generation".into(),
-            "reaches".into(),
-            "steps".into(),
-            "outcome".into(),
-            "training robot steps".into(),
+    table(
+        &[
+            "seed",
+            "all 64 at generation",
+            "reaches",
+            "steps",
+            "outcome",
+            "training robot steps",
         ],
-        rows: runs
-            .iter()
+        runs.iter()
             .map(|r| {
                 vec![
                     r.seed.to_string(),
@@ -599,7 +619,7 @@ fn runs_table(runs: &[SeedRun]) -> Block {
                 ]
             })
             .collect(),
-    }
+    )
 }
 
 fn random_text(findings: &Findings, world: &str) -> String {
@@ -811,4 +831,12 @@ fn inline(text: &str) -> String {
         }
     }
     out
+}
+
+/// A table with the column names `head`.
+fn table(head: &[&str], rows: Vec<Vec<String>>) -> Block {
+    Block::Table {
+        head: head.iter().map(|h| h.to_string()).collect(),
+        rows,
+    }
 }
