@@ -29,6 +29,9 @@ use crate::reproduction_doc;
 /// The plan file in a reproduction directory.
 const PLAN: &str = "plan.json";
 
+/// Most seeds of a reproduction.
+const MAX_SEEDS: u64 = 1000;
+
 /// What a reproduction runs; stored in `plan.json` so that `--resume` needs nothing else.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -94,6 +97,9 @@ pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
         None => {
             let plan = Plan::from_args(args);
             let out = args.out.clone().unwrap_or(PathBuf::from("runs/reproduce"));
+            if !(1..=MAX_SEEDS).contains(&args.seeds) {
+                return bad("--seeds", format!("must be 1 to {MAX_SEEDS}"));
+            }
             if let Err(e) = plan.experiments()[0].ga.validate() {
                 return bad("--generations", e);
             }
@@ -156,8 +162,11 @@ fn read_plan(dir: &Path) -> anyhow::Result<Plan> {
             format!("format: expected {} version 1", Plan::FORMAT),
         );
     }
-    if plan.seeds.is_empty() || plan.seeds.len() > 1000 {
-        return bad(path.display(), "seeds: must hold 1 to 1000 seeds");
+    if plan.seeds.is_empty() || plan.seeds.len() as u64 > MAX_SEEDS {
+        return bad(
+            path.display(),
+            format!("seeds: must hold 1 to {MAX_SEEDS} seeds"),
+        );
     }
     if let Err(e) = plan.experiments()[0].ga.validate() {
         return bad(path.display(), e);

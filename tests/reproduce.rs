@@ -151,6 +151,14 @@ fn reproduction_refuses_to_overwrite_and_names_broken_files() {
     assert_eq!(code(&again), 2);
     assert!(stderr(&again).contains("--force"), "{}", stderr(&again));
 
+    let no_seeds = gatebot(tmp.path(), &["reproduce", "--seeds", "0", "--out", "none"]);
+    assert_eq!(code(&no_seeds), 2);
+    assert!(
+        stderr(&no_seeds).starts_with("gatebot: --seeds: "),
+        "{}",
+        stderr(&no_seeds)
+    );
+
     std::fs::write(tmp.path().join("rq/jobs/convex-seed1.json"), "{\"run\": 1}").unwrap();
     let broken = gatebot(tmp.path(), &["reproduce", "--resume", "rq"]);
     assert_eq!(code(&broken), 2);
