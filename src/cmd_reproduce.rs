@@ -136,13 +136,22 @@ pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Refuses to overwrite an earlier reproduction unless `force`; writes the plan.
+/// Refuses to overwrite an earlier reproduction unless `force`, which clears its runs;
+/// writes the plan.
 fn prepare_out_dir(out: &Path, plan: &Plan, force: bool) -> anyhow::Result<()> {
-    if out.join(PLAN).exists() && !force {
-        return bad(
-            out.display(),
-            "holds a reproduction already; use --resume to continue it or --force to replace it",
-        );
+    if out.join(PLAN).exists() {
+        if !force {
+            return bad(
+                out.display(),
+                "holds a reproduction already; use --resume to continue it or --force to \
+                 replace it",
+            );
+        }
+        let jobs = out.join("jobs");
+        if jobs.exists() {
+            std::fs::remove_dir_all(&jobs)
+                .with_context(|| format!("cannot clear {}", jobs.display()))?;
+        }
     }
     create_dir(&out.join("jobs"))?;
     let mut text = serde_json::to_string_pretty(plan)?;
@@ -183,26 +192,40 @@ fn read_json<T: DeserializeOwned>(path: &Path) -> anyhow::Result<T> {
     }
 }
 
-/// A finished evolution run in `jobs/`, with its definition.
-#[derive(Debug, Serialize, Deserialize)]
+/// What defines an evolution run: a job file is reused only for the same definition.
+#[derive(Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct EvolutionJob {
+struct EvolutionDef {
     model_version: u32,
     experiment: Experiment,
     world_text: String,
     seed: u64,
+}
+
+/// A finished evolution run in `jobs/`.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct EvolutionJob {
+    definition: EvolutionDef,
     run: SeedRun,
 }
 
-/// A finished random search in `jobs/`, with its definition.
-#[derive(Debug, Serialize, Deserialize)]
+/// What defines a random search.
+#[derive(Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct RandomJob {
+struct SearchDef {
     model_version: u32,
     world_text: String,
     ga: GaParams,
     seed: u64,
     budget: u64,
+}
+
+/// A finished random search in `jobs/`.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SearchJob {
+    definition: SearchDef,
     search: RandomSearch,
 }
 
@@ -211,30 +234,68 @@ type Runs = (
     Vec<(String, Vec<RandomSearch>)>,
 );
 
-/// Runs every evolution of the plan, then random search on each training world with the
+/// The worlds evolution is trained in, where random search is compared with it.
+const TRAINING: [&str; 2] = ["convex", "concave"];
+
+/// Runs every evolution of the plan, then random search in each training world with the
 /// budget the GA spent on the same seed; finished runs found in `jobs/` are kept.
 fn run_plan(plan: &Plan, tasks: &BTreeMap<String, Task>, out: &Path) -> anyhow::Result<Runs> {
     let experiments = plan.experiments();
-    let training: Vec<&str> = vec!["convex", "concave"];
-    let n_seeds = plan.seeds.len();
-    let total_runs = (experiments.len() + training.len()) * n_seeds;
-    let generations = plan.generations as u64;
-    let bar = ProgressBar::new(total_runs as u64 * generations);
-    bar.set_style(
-        ProgressStyle::with_template(
-            "reproduce [{bar:30}] {percent:>3}%  {msg}  {elapsed_precise} ETA {eta}",
-        )
-        .expect("a valid template")
-        .progress_chars("=> "),
+    let progress = Progress::new(
+        (experiments.len() + TRAINING.len()) * plan.seeds.len(),
+        plan.generations,
     );
-    let done = AtomicUsize::new(0);
-    let finish_one = |advanced: u64| {
-        bar.inc(generations.saturating_sub(advanced));
-        let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-        bar.set_message(format!("{n}/{total_runs} runs"));
-    };
-    bar.set_message(format!("0/{total_runs} runs"));
+    let runs = evolve_all(plan, experiments, tasks, out, &progress)?;
+    let random = search_all(plan, &runs, tasks, out, &progress)?;
+    progress.bar.finish_and_clear();
+    Ok((runs, random))
+}
 
+/// One bar over the whole plan, counted in generations; a random search counts as one
+/// evolution's worth.
+struct Progress {
+    bar: ProgressBar,
+    generations: u64,
+    runs: usize,
+    done: AtomicUsize,
+}
+
+impl Progress {
+    fn new(runs: usize, generations: u32) -> Self {
+        let generations = u64::from(generations);
+        let bar = ProgressBar::new(runs as u64 * generations);
+        bar.set_style(
+            ProgressStyle::with_template(
+                "reproduce [{bar:30}] {percent:>3}%  {msg}  {elapsed_precise} ETA {eta}",
+            )
+            .expect("a valid template")
+            .progress_chars("=> "),
+        );
+        bar.set_message(format!("0/{runs} runs"));
+        Self {
+            bar,
+            generations,
+            runs,
+            done: AtomicUsize::new(0),
+        }
+    }
+
+    /// A run finished after showing `shown` of its generations.
+    fn finished(&self, shown: u64) {
+        self.bar.inc(self.generations.saturating_sub(shown));
+        let n = self.done.fetch_add(1, Ordering::Relaxed) + 1;
+        self.bar.set_message(format!("{n}/{} runs", self.runs));
+    }
+}
+
+/// Every experiment × seed, in parallel; per experiment, its runs in seed order.
+fn evolve_all(
+    plan: &Plan,
+    experiments: Vec<Experiment>,
+    tasks: &BTreeMap<String, Task>,
+    out: &Path,
+    progress: &Progress,
+) -> anyhow::Result<Vec<(Experiment, Vec<SeedRun>)>> {
     let jobs: Vec<(usize, u64)> = (0..experiments.len())
         .flat_map(|e| plan.seeds.iter().map(move |&s| (e, s)))
         .collect();
@@ -242,47 +303,49 @@ fn run_plan(plan: &Plan, tasks: &BTreeMap<String, Task>, out: &Path) -> anyhow::
         .par_iter()
         .map(|&(e, seed)| {
             let experiment = &experiments[e];
-            let task = &tasks[&experiment.world];
             let path = out
                 .join("jobs")
                 .join(format!("{}-seed{seed}.json", experiment.name));
-            let world_text = world::builtin(&experiment.world).expect("built in");
-            if let Some(job) = read_job::<EvolutionJob>(&path)?
-                && job.model_version == gatebot_core::MODEL_VERSION
-                && &job.experiment == experiment
-                && job.world_text == world_text
-                && job.seed == seed
-            {
-                finish_one(0);
-                return Ok(job.run);
-            }
-            let mut advanced = 0;
-            let run = reproduce::evolve_seed(task, experiment, seed, |_| {
-                bar.inc(1);
-                advanced += 1;
-            });
-            let job = EvolutionJob {
+            let definition = EvolutionDef {
                 model_version: gatebot_core::MODEL_VERSION,
                 experiment: experiment.clone(),
-                world_text: world_text.into(),
+                world_text: world::builtin(&experiment.world).expect("built in").into(),
                 seed,
-                run,
             };
+            if let Some(job) = read_job::<EvolutionJob>(&path)?
+                && job.definition == definition
+            {
+                progress.finished(0);
+                return Ok(job.run);
+            }
+            let mut shown = 0;
+            let run = reproduce::evolve_seed(&tasks[&experiment.world], experiment, seed, |_| {
+                progress.bar.inc(1);
+                shown += 1;
+            });
+            let job = EvolutionJob { definition, run };
             write_atomic(&path, serde_json::to_string(&job)?.as_bytes(), true)?;
-            finish_one(advanced);
+            progress.finished(shown);
             Ok(job.run)
         })
         .collect::<anyhow::Result<_>>()?;
     let mut finished = finished.into_iter();
-    let runs: Vec<(Experiment, Vec<SeedRun>)> = experiments
+    Ok(experiments
         .into_iter()
-        .map(|e| {
-            let runs = finished.by_ref().take(n_seeds).collect();
-            (e, runs)
-        })
-        .collect();
+        .map(|e| (e, finished.by_ref().take(plan.seeds.len()).collect()))
+        .collect())
+}
 
-    let searches: Vec<(&str, u64, u64)> = training
+/// Random search in each training world for every seed, in parallel, on the budget of robot
+/// steps the GA spent on that seed.
+fn search_all(
+    plan: &Plan,
+    runs: &[(Experiment, Vec<SeedRun>)],
+    tasks: &BTreeMap<String, Task>,
+    out: &Path,
+    progress: &Progress,
+) -> anyhow::Result<Vec<(String, Vec<RandomSearch>)>> {
+    let searches: Vec<(&str, u64, u64)> = TRAINING
         .iter()
         .flat_map(|&w| {
             let (_, seed_runs) = runs.iter().find(|(e, _)| e.name == w).expect("planned");
@@ -294,38 +357,36 @@ fn run_plan(plan: &Plan, tasks: &BTreeMap<String, Task>, out: &Path) -> anyhow::
         .par_iter()
         .map(|&(w, seed, budget)| {
             let path = out.join("jobs").join(format!("random-{w}-seed{seed}.json"));
-            let world_text = world::builtin(w).expect("built in");
-            if let Some(job) = read_job::<RandomJob>(&path)?
-                && job.model_version == gatebot_core::MODEL_VERSION
-                && job.world_text == world_text
-                && job.ga == ga
-                && job.seed == seed
-                && job.budget == budget
-            {
-                finish_one(0);
-                return Ok(job.search);
-            }
-            let search = reproduce::random_search(&tasks[w], &ga, seed, budget);
-            let job = RandomJob {
+            let definition = SearchDef {
                 model_version: gatebot_core::MODEL_VERSION,
-                world_text: world_text.into(),
+                world_text: world::builtin(w).expect("built in").into(),
                 ga,
                 seed,
                 budget,
-                search,
             };
+            if let Some(job) = read_job::<SearchJob>(&path)?
+                && job.definition == definition
+            {
+                progress.finished(0);
+                return Ok(job.search);
+            }
+            let search = reproduce::random_search(&tasks[w], &ga, seed, budget);
+            let job = SearchJob { definition, search };
             write_atomic(&path, serde_json::to_string(&job)?.as_bytes(), true)?;
-            finish_one(0);
+            progress.finished(0);
             Ok(job.search)
         })
         .collect::<anyhow::Result<_>>()?;
-    bar.finish_and_clear();
     let mut found = found.into_iter();
-    let random = training
+    Ok(TRAINING
         .iter()
-        .map(|w| (w.to_string(), found.by_ref().take(n_seeds).collect()))
-        .collect();
-    Ok((runs, random))
+        .map(|w| {
+            (
+                w.to_string(),
+                found.by_ref().take(plan.seeds.len()).collect(),
+            )
+        })
+        .collect())
 }
 
 /// A job file if there is one; a file that does not parse is bad input.

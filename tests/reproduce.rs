@@ -142,7 +142,7 @@ fn reproduction_is_deterministic_and_resumable() {
 }
 
 /// A directory holding a reproduction is not overwritten without --force; a broken job file
-/// is bad input naming the file.
+/// is bad input naming the file when resuming, and cleared by --force.
 #[test]
 fn reproduction_refuses_to_overwrite_and_names_broken_files() {
     let tmp = tempfile::tempdir().unwrap();
@@ -165,6 +165,8 @@ fn reproduction_refuses_to_overwrite_and_names_broken_files() {
     let message = stderr(&broken);
     assert!(message.contains("convex-seed1.json"), "{message}");
     assert_eq!(message.lines().count(), 1, "{message}");
+    // --force replaces the reproduction, broken runs and all
+    quick(tmp.path(), "rq", &["--force"]);
 }
 
 /// The committed reproduction (`docs/reproduction.md`) was made by the current model: when
