@@ -42,6 +42,15 @@ pub const TEST: [(&str, &str); 5] = [
     ("cross5", include_str!("../../../worlds/test/cross5.toml")),
 ];
 
+/// Whether `name` is safe as part of a file name: it can never lead out of a directory.
+fn is_plain_name(name: &str) -> bool {
+    (1..=64).contains(&name.len())
+        && !name.starts_with('.')
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
+}
+
 /// The TOML text of a built-in world or test world.
 pub fn builtin(name: &str) -> Option<&'static str> {
     BUILTIN
@@ -128,8 +137,20 @@ impl World {
         for (k, p) in raw.restarts.iter().flatten().enumerate() {
             tuple(&format!("restarts[{k}]"), p, "[x, y, heading_deg]")?;
         }
+        let name = match raw.name {
+            Some(name) if !is_plain_name(&name) => {
+                return Err(WorldError::new(
+                    "name",
+                    "must be 1 to 64 letters, digits, '-', '_' or '.', not starting with '.' \
+                     (it names output directories)",
+                ));
+            }
+            Some(name) => name,
+            None if is_plain_name(default_name) => default_name.to_string(),
+            None => "world".to_string(),
+        };
         let world = Self {
-            name: raw.name.unwrap_or_else(|| default_name.to_string()),
+            name,
             width: raw.arena.width,
             height: raw.arena.height,
             start: Pose::new(raw.start.x, raw.start.y, raw.start.heading_deg.to_radians()),
