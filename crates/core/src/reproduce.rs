@@ -196,8 +196,9 @@ pub struct RandomSearch {
     pub solved_after: Option<u64>,
 }
 
-/// Random search in `task` from `seed` with at most `budget` robot steps: individual `i` comes
-/// from the stream (seed, 0, i, [`Purpose::Sample`]). Batches are evaluated in parallel and
+/// Random search in `task` from `seed` on a budget of robot steps (the episode that crosses
+/// the budget is finished): individual `i` comes from the stream (seed, 0, i,
+/// [`Purpose::Sample`]). Batches are evaluated in parallel and
 /// read in order, so the result does not depend on the thread count.
 pub fn random_search(task: &Task, ga: &GaParams, seed: u64, budget: u64) -> RandomSearch {
     const BATCH: usize = 64;
