@@ -340,7 +340,7 @@ impl Scene {
     /// motion chosen by `decide` from the sensed input state; it returns the input, the motion
     /// and what it did. Faster, with the same arithmetic: the near edges are found once for
     /// both; the rays are laid out only when some edge is near, and tested together against
-    /// each ([`RayFan`]); only edges within a robot radius + one step length (+ 1 nm) of the
+    /// each; only edges within a robot radius + one step length (+ 1 nm) of the
     /// centre get the exact swept-disc test, since no other can come within a robot radius of a
     /// path at most one step long; and the arc's angles are only taken for those.
     pub fn step(&self, pose: &Pose, decide: impl FnOnce(u8) -> Motion) -> (u8, Motion, Step) {
