@@ -10,7 +10,7 @@ use gatebot_core::ga::{self, Purpose};
 use gatebot_core::handcoded;
 use gatebot_core::params::{GaParams, ModelParams};
 use gatebot_core::pla::Pla;
-use gatebot_core::robot::Pose;
+use gatebot_core::robot::Frame;
 use gatebot_core::task::{Controller, Task};
 use gatebot_core::world::World;
 
@@ -54,12 +54,16 @@ fn robot_step(c: &mut Criterion) {
     // the poses the hand-coded controller passes through in convex, replayed step by step
     let mut trajectory = gatebot_core::task::Trajectory::default();
     task.run(&controller, &mut trajectory);
-    let poses: Vec<Pose> = trajectory.steps.iter().map(|s| s.from).collect();
+    let frames: Vec<Frame> = trajectory
+        .steps
+        .iter()
+        .map(|s| Frame::new(s.from))
+        .collect();
     let mut i = 0;
     c.bench_function("robot step/convex", |b| {
         b.iter(|| {
-            i = (i + 1) % poses.len();
-            scene.step(black_box(&poses[i]), |x| controller.motion(x))
+            i = (i + 1) % frames.len();
+            scene.step(black_box(&frames[i]), |x| controller.motion(x))
         })
     });
     c.bench_function("episode/convex hand-coded", |b| {

@@ -152,39 +152,42 @@ fn on_segment(s: &Segment, p: Vec2) -> bool {
         && p.y <= s.a.y.max(s.b.y)
 }
 
-/// A circular arc: the points `center + radius·(cos φ, sin φ)` for φ from `start` through
-/// `start + sweep` (counter-clockwise when `sweep > 0`).
+/// A circular arc of less than half a turn, given by its centre, radius and end points: the
+/// points of the circle from `start` to `end`, counter-clockwise when `ccw`. Which directions
+/// the arc spans is decided by the signs of two cross products, so it needs no angle (and no
+/// `atan2`); one step of the robot turns at most a radian, well within half a turn.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Arc {
     /// Centre of the circle.
     pub center: Vec2,
     /// Radius, positive.
     pub radius: f64,
-    /// Angle of the first end.
-    pub start: f64,
-    /// Signed angle swept, |sweep| < 2π.
-    pub sweep: f64,
+    /// The first end, on the circle.
+    pub start: Vec2,
+    /// The last end, on the circle.
+    pub end: Vec2,
+    /// Whether the arc runs counter-clockwise from `start` to `end`.
+    pub ccw: bool,
 }
 
 impl Arc {
-    /// The point of the circle at angle `phi`.
-    pub fn point_at(&self, phi: f64) -> Vec2 {
-        self.center + Vec2::from_angle(phi) * self.radius
-    }
-
-    /// Whether the direction at angle `phi` from the centre falls within the arc.
-    pub fn contains_angle(&self, phi: f64) -> bool {
-        let offset = (phi - self.start) * self.sweep.signum();
-        offset.rem_euclid(TAU) <= self.sweep.abs()
+    /// Whether the direction `v` from the centre falls within the arc (its ends included): it
+    /// lies left of (or on) the ray to the clockwise-first end and right of (or on) the ray to
+    /// the other, which for an arc of less than half a turn is the arc's sector.
+    pub fn contains_direction(&self, v: Vec2) -> bool {
+        let (first, last) = if self.ccw {
+            (self.start, self.end)
+        } else {
+            (self.end, self.start)
+        };
+        (first - self.center).cross(v) >= 0.0 && v.cross(last - self.center) >= 0.0
     }
 
     /// Distance from `p` to the arc.
     pub fn dist_to_point(&self, p: Vec2) -> f64 {
         let r = p - self.center;
-        let ends = p
-            .dist(self.point_at(self.start))
-            .min(p.dist(self.point_at(self.start + self.sweep)));
-        if r.norm() > 0.0 && self.contains_angle(r.angle()) {
+        let ends = p.dist(self.start).min(p.dist(self.end));
+        if r.norm() > 0.0 && self.contains_direction(r) {
             (r.norm() - self.radius).abs().min(ends)
         } else {
             ends
@@ -194,11 +197,9 @@ impl Arc {
     /// Shortest distance between the arc and a segment (0 when they meet). Exact: the minimum
     /// is at an end of one of them, at a crossing, or where the segment is nearest the centre.
     pub fn dist_to_segment(&self, s: &Segment) -> f64 {
-        let p0 = self.point_at(self.start);
-        let p1 = self.point_at(self.start + self.sweep);
         let mut best = s
-            .dist_to_point(p0)
-            .min(s.dist_to_point(p1))
+            .dist_to_point(self.start)
+            .min(s.dist_to_point(self.end))
             .min(self.dist_to_point(s.a))
             .min(self.dist_to_point(s.b));
         let d = s.b - s.a;
@@ -210,8 +211,7 @@ impl Arc {
         let t = (self.center - s.a).dot(d) / len2;
         let foot = s.a + d * t;
         let h = foot.dist(self.center);
-        if (0.0..=1.0).contains(&t) && h > 0.0 && self.contains_angle((foot - self.center).angle())
-        {
+        if (0.0..=1.0).contains(&t) && h > 0.0 && self.contains_direction(foot - self.center) {
             best = best.min((h - self.radius).abs());
         }
         // crossings of the line with the circle
@@ -220,7 +220,7 @@ impl Arc {
             for u in [t - half, t + half] {
                 if (0.0..=1.0).contains(&u) {
                     let q = s.a + d * u;
-                    if self.contains_angle((q - self.center).angle()) {
+                    if self.contains_direction(q - self.center) {
                         return 0.0;
                     }
                 }
@@ -314,11 +314,14 @@ mod tests {
 
     #[test]
     fn arc_distance_matches_dense_sampling() {
+        let (center, radius, start, sweep) = (Vec2::new(0.3, -0.2), 0.7, 0.4, -1.3);
+        let at = |phi: f64| center + Vec2::from_angle(phi) * radius;
         let arc = Arc {
-            center: Vec2::new(0.3, -0.2),
-            radius: 0.7,
-            start: 0.4,
-            sweep: -1.3,
+            center,
+            radius,
+            start: at(start),
+            end: at(start + sweep),
+            ccw: false,
         };
         let segs = [
             seg(1.5, -2., 1.5, 2.),
@@ -330,10 +333,7 @@ mod tests {
         for s in &segs {
             let n = 20_000;
             let sampled = (0..=n)
-                .map(|k| {
-                    let phi = arc.start + arc.sweep * k as f64 / n as f64;
-                    s.dist_to_point(arc.point_at(phi))
-                })
+                .map(|k| s.dist_to_point(at(start + sweep * k as f64 / n as f64)))
                 .fold(f64::INFINITY, f64::min);
             let exact = arc.dist_to_segment(s);
             assert!(exact <= sampled + 1e-12, "{s:?}: {exact} > {sampled}");

@@ -5,7 +5,10 @@
 //! A [`Scene`] is a world made ready for simulation: its edges (walls and obstacles) and the
 //! robot's geometry. [`Scene::sense`] gives the 8 input bits of the controller at a pose and
 //! [`Scene::advance`] applies one motion with a swept-disc collision test: a step whose swept
-//! disc touches an edge is a hit and leaves the robot where it was, so nothing tunnels.
+//! disc touches an edge is a hit and leaves the robot where it was, so nothing tunnels. Both
+//! take a [`Frame`], which carries the heading as a unit vector from step to step.
+
+use std::f64::consts::{PI, TAU};
 
 use crate::geom::{Arc, Segment, Vec2, wrap_angle};
 use crate::params::ModelParams;
@@ -30,6 +33,44 @@ impl Pose {
     /// The centre as a point.
     pub fn position(&self) -> Vec2 {
         Vec2::new(self.x, self.y)
+    }
+}
+
+/// The robot as the simulator carries it from step to step: its pose and the unit vector of
+/// its heading. Sensing and motion read only the vector, which each motion turns by a rotation
+/// computed once per scene, so a step takes no sine or cosine; the angle in `pose` is turned by
+/// the same angle beside it, for records and pictures, and never feeds back into the simulation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Frame {
+    /// Position and heading angle, the angle in [−π, π).
+    pub pose: Pose,
+    /// (cos, sin) of the heading.
+    pub dir: Vec2,
+}
+
+impl Frame {
+    /// The frame of `pose`, its heading angle wrapped into [−π, π) if it is not already.
+    pub fn new(pose: Pose) -> Self {
+        let heading = if (-PI..PI).contains(&pose.heading) {
+            pose.heading
+        } else {
+            wrap_angle(pose.heading)
+        };
+        Self {
+            pose: Pose { heading, ..pose },
+            dir: Vec2::from_angle(heading),
+        }
+    }
+
+    /// The centre as a point.
+    pub fn position(&self) -> Vec2 {
+        self.pose.position()
+    }
+
+    /// The vector `v`, given in the robot's frame (x ahead, y to the left), in the world's.
+    fn in_world(&self, v: Vec2) -> Vec2 {
+        let Vec2 { x: c, y: s } = self.dir;
+        Vec2::new(c * v.x - s * v.y, s * v.x + c * v.y)
     }
 }
 
@@ -142,9 +183,8 @@ const FOLDED: [u8; 1024] = {
 
 /// The target's sector as seen from `pose` (SPEC §2): 0 front [−45°, 45°), 1 right
 /// [45°, 135°), 2 back, 3 left [−135°, −45°), bearings clockwise from the heading.
-pub fn target_sector(pose: &Pose, target: Vec2) -> u8 {
-    let (s, c) = pose.heading.sin_cos();
-    sector_of(target - pose.position(), Vec2::new(c, s))
+pub fn target_sector(frame: &Frame, target: Vec2) -> u8 {
+    sector_of(target - frame.position(), frame.dir)
 }
 
 /// The sector of direction `to` seen along the unit `heading`, without an angle: with
@@ -166,8 +206,8 @@ fn sector_of(to: Vec2, heading: Vec2) -> u8 {
 /// What one motion did.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Step {
-    /// The robot moved to this pose.
-    Moved(Pose),
+    /// The robot moved to this frame.
+    Moved(Frame),
     /// The swept disc touched an edge; the robot stays where it was.
     Hit,
 }
@@ -180,18 +220,116 @@ pub struct Scene {
     radius: f64,
     range: f64,
     step_length: f64,
-    /// (cos, sin) of each ray's bearing, counter-clockwise from the heading.
-    rays: [(f64, f64); 10],
-    /// Centre distance within which an edge can matter to one step's sensing or motion.
-    near: f64,
+    /// Each ray's unit direction in the robot's frame (x ahead, y to the left).
+    rays: [Vec2; 10],
+    /// Each motion, by code, as a whole step applies it.
+    moves: [Move; 8],
+    /// Each edge as the near-edge filter and the ray tests read it, by edge index.
+    prepared: Vec<Prepared>,
+    /// The square of the centre distance within which an edge can matter to one step's
+    /// sensing or motion.
+    near2: f64,
+    /// The square of the centre distance within which an edge can come within a robot radius
+    /// of a path at most one step long: a robot radius + one step length (+ 1 nm).
+    reach2: f64,
     grid: EdgeGrid,
+}
+
+/// One motion as a step applies it, computed once from the model (SPEC §2).
+#[derive(Debug, Clone, Copy)]
+struct Move {
+    /// Heading change, radians counter-clockwise: (r − l) / (2 · robot radius).
+    dtheta: f64,
+    /// (cos, sin) of `dtheta`: the rotation of the heading vector.
+    turn: Vec2,
+    /// The centre's displacement in the robot's frame at the start (x ahead, y to the left):
+    /// the chord of the exact arc, `(ds, 0)` when straight, zero when turning in place.
+    shift: Vec2,
+    /// The centre's path.
+    kind: MoveKind,
+}
+
+/// The shape of a motion's path.
+#[derive(Debug, Clone, Copy)]
+enum MoveKind {
+    /// Turning in place.
+    Point,
+    /// Straight ahead or back.
+    Line,
+    /// An arc about the instantaneous centre, `rho` to the left of the heading (to the right
+    /// when negative).
+    Arc { rho: f64 },
+}
+
+impl Move {
+    /// The motion whose (left, right) wheels travel `(l, r)` metres on a robot of `radius`.
+    fn new(l: f64, r: f64, radius: f64) -> Self {
+        let ds = (l + r) / 2.0;
+        let dtheta = (r - l) / (2.0 * radius);
+        let (sin, cos) = dtheta.sin_cos();
+        let (shift, kind) = if ds == 0.0 {
+            (Vec2::default(), MoveKind::Point)
+        } else if dtheta == 0.0 {
+            (Vec2::new(ds, 0.0), MoveKind::Line)
+        } else {
+            // the chord from (0, 0) to rho·(sin dθ, 1 − cos dθ); 1 − cos dθ as 2 sin²(dθ/2),
+            // which does not cancel
+            let rho = ds / dtheta;
+            let half = (dtheta / 2.0).sin();
+            (
+                Vec2::new(rho * sin, 2.0 * rho * half * half),
+                MoveKind::Arc { rho },
+            )
+        };
+        Self {
+            dtheta,
+            turn: Vec2::new(cos, sin),
+            shift,
+            kind,
+        }
+    }
+}
+
+/// An edge prepared for the hot loop: what the squared distance to a point and the ray tests
+/// need, computed once.
+#[derive(Debug, Clone, Copy)]
+struct Prepared {
+    /// `b − a`.
+    d: Vec2,
+    /// 1 / |b − a|², or 0 for an edge of no length (so its distance is that to `a`).
+    inv_len2: f64,
+    /// The bounding box: min x, max x, min y, max y.
+    bbox: [f64; 4],
+}
+
+impl Prepared {
+    fn new(e: &Segment) -> Self {
+        let d = e.b - e.a;
+        let len2 = d.dot(d);
+        Self {
+            d,
+            inv_len2: if len2 > 0.0 { 1.0 / len2 } else { 0.0 },
+            bbox: bounding_box(e),
+        }
+    }
+
+    /// The squared distance from `p` to edge `e` (of which this is the preparation): a
+    /// multiplication by the inverse squared length where [`Segment::dist_to_point`] divides,
+    /// and no square root.
+    fn dist2(&self, e: &Segment, p: Vec2) -> f64 {
+        let q = p - e.a;
+        let t = (q.dot(self.d) * self.inv_len2).clamp(0.0, 1.0);
+        let off = q - self.d * t;
+        off.dot(off)
+    }
 }
 
 /// The broad phase: a uniform grid over the arena whose every cell lists the edges that can
 /// lie within `near` of a point in the cell. Built once per scene.
 #[derive(Debug, Clone)]
 struct EdgeGrid {
-    cell: f64,
+    /// 1 / the cell's side.
+    inv_cell: f64,
     nx: usize,
     ny: usize,
     /// For each cell, the range of `indices` holding its edges.
@@ -229,7 +367,7 @@ impl EdgeGrid {
             }
         }
         Self {
-            cell,
+            inv_cell: 1.0 / cell,
             nx,
             ny,
             spans,
@@ -240,7 +378,7 @@ impl EdgeGrid {
 
     /// The indices of the edges that can be within `near` of `p`.
     fn candidates(&self, p: Vec2) -> &[u32] {
-        let (fx, fy) = (p.x / self.cell, p.y / self.cell);
+        let (fx, fy) = (p.x * self.inv_cell, p.y * self.inv_cell);
         if !(fx >= 0.0 && fy >= 0.0 && fx < self.nx as f64 && fy < self.ny as f64) {
             return &self.all;
         }
@@ -252,21 +390,26 @@ impl EdgeGrid {
 impl Scene {
     /// The scene of the given edges and target for a robot of `model`.
     pub fn new(edges: Vec<Segment>, target: Vec2, model: &ModelParams) -> Self {
-        let rays = RAY_BEARINGS_DEG.map(|b| {
-            let (s, c) = (-b.to_radians()).sin_cos();
-            (c, s)
-        });
+        let rays = RAY_BEARINGS_DEG.map(|b| Vec2::from_angle(-b.to_radians()));
         let radius = model.robot_radius();
         let near = radius + model.sensor_range.max(model.step_length);
+        let reach = radius + model.step_length + 1e-9;
+        let moves = Motion::ALL.map(|m| {
+            let (l, r) = m.wheel_travel();
+            Move::new(l * model.step_length, r * model.step_length, radius)
+        });
         Self {
             grid: EdgeGrid::new(&edges, near),
+            prepared: edges.iter().map(Prepared::new).collect(),
             edges,
             target,
             radius,
             range: model.sensor_range,
             step_length: model.step_length,
             rays,
-            near,
+            moves,
+            near2: near * near,
+            reach2: reach * reach,
         }
     }
 
@@ -280,21 +423,26 @@ impl Scene {
         self.target
     }
 
+    /// The squared distance from `p` to edge `k`.
+    fn dist2(&self, k: u32, p: Vec2) -> f64 {
+        self.prepared[k as usize].dist2(&self.edges[k as usize], p)
+    }
+
     /// The edges close enough to `p` to meet a ray or the swept disc of one step.
     fn near_edges(&self, p: Vec2) -> impl Iterator<Item = &Segment> + '_ {
         self.grid
             .candidates(p)
             .iter()
+            .filter(move |&&k| self.dist2(k, p) <= self.near2)
             .map(|&k| &self.edges[k as usize])
-            .filter(move |e| e.dist_to_point(p) <= self.near)
     }
 
-    /// The 10 ray bits at `pose`: bit k is set when ray k of [`RAY_BEARINGS_DEG`] meets an edge.
-    pub fn rays(&self, pose: &Pose) -> u16 {
-        let p = pose.position();
-        let segments = self.ray_segments(pose, pose.heading.sin_cos());
+    /// The 10 ray bits at `frame`: bit k is set when ray k of [`RAY_BEARINGS_DEG`] meets an
+    /// edge.
+    pub fn rays(&self, frame: &Frame) -> u16 {
+        let segments: [Segment; 10] = std::array::from_fn(|r| self.ray(frame, r));
         let mut bits = 0u16;
-        for e in self.near_edges(p) {
+        for e in self.near_edges(frame.position()) {
             for (k, ray) in segments.iter().enumerate() {
                 if ray.intersects(e) {
                     bits |= 1 << k;
@@ -304,30 +452,24 @@ impl Scene {
         bits
     }
 
-    /// The 10 IR rays at `pose`, from the periphery outwards.
-    fn ray_segments(&self, pose: &Pose, heading: (f64, f64)) -> [Segment; 10] {
-        std::array::from_fn(|r| self.ray(pose.position(), heading, r))
-    }
-
-    /// Ray `r` from centre `p` with heading sine and cosine `(s, c)`.
-    fn ray(&self, p: Vec2, (s, c): (f64, f64), r: usize) -> Segment {
-        let (rc, rs) = self.rays[r];
-        let u = Vec2::new(c * rc - s * rs, s * rc + c * rs);
+    /// Ray `r` of a robot at `frame`, from the periphery outwards.
+    fn ray(&self, frame: &Frame, r: usize) -> Segment {
+        let (p, u) = (frame.position(), frame.in_world(self.rays[r]));
         Segment::new(p + u * self.radius, p + u * (self.radius + self.range))
     }
 
-    /// The controller's input state at `pose`: x0..x5 proximity, x6 x7 target sector, as the
+    /// The controller's input state at `frame`: x0..x5 proximity, x6 x7 target sector, as the
     /// truth-table index Σ xi·2^i.
-    pub fn sense(&self, pose: &Pose) -> u8 {
-        fold_rays(self.rays(pose)) | target_sector(pose, self.target) << 6
+    pub fn sense(&self, frame: &Frame) -> u8 {
+        fold_rays(self.rays(frame)) | target_sector(frame, self.target) << 6
     }
 
-    /// Applies one motion from `pose`, testing the swept disc against every nearby edge.
+    /// Applies one motion from `frame`, testing the swept disc against every nearby edge.
     /// The reference for [`Scene::step`].
-    pub fn advance(&self, pose: &Pose, motion: Motion) -> Step {
-        let (next, path) = self.path(pose, motion, pose.heading.sin_cos());
+    pub fn advance(&self, frame: &Frame, motion: Motion) -> Step {
+        let (next, path) = self.apply(frame, &self.moves[motion as usize]);
         if self
-            .near_edges(pose.position())
+            .near_edges(frame.position())
             .any(|e| path.dist_to_segment(e) <= self.radius)
         {
             Step::Hit
@@ -340,42 +482,41 @@ impl Scene {
     /// motion chosen by `decide` from the sensed input state; it returns the input, the motion
     /// and what it did. Faster, with the same arithmetic: the near edges are found once for
     /// both; the rays are laid out only when some edge is near, and tested together against
-    /// each ([`RayFan`]); only edges within a robot radius + one step length (+ 1 nm) of the
-    /// centre get the exact swept-disc test, since no other can come within a robot radius of a
-    /// path at most one step long; and the arc's angles are only taken for those.
-    pub fn step(&self, pose: &Pose, decide: impl FnOnce(u8) -> Motion) -> (u8, Motion, Step) {
+    /// each ([`RayFan`]); and only edges within a robot radius + one step length (+ 1 nm) of
+    /// the centre get the exact swept-disc test, since no other can come within a robot radius
+    /// of a path at most one step long.
+    pub fn step(&self, frame: &Frame, decide: impl FnOnce(u8) -> Motion) -> (u8, Motion, Step) {
         const NEAR: usize = 32;
-        let p = pose.position();
-        let reach = self.radius + self.step_length + 1e-9;
+        let p = frame.position();
         // the edges that can meet a ray, and (bit i) which of them the swept disc
         let mut near = [0u32; NEAR];
         let (mut n_near, mut close) = (0, 0u32);
         for &k in self.grid.candidates(p) {
-            let d = self.edges[k as usize].dist_to_point(p);
-            if d <= self.near {
+            let d2 = self.dist2(k, p);
+            if d2 <= self.near2 {
                 if n_near == NEAR {
-                    let inputs = self.sense(pose);
+                    let inputs = self.sense(frame);
                     let motion = decide(inputs);
-                    return (inputs, motion, self.advance(pose, motion));
+                    return (inputs, motion, self.advance(frame, motion));
                 }
                 near[n_near] = k;
-                close |= u32::from(d <= reach) << n_near;
+                close |= u32::from(d2 <= self.reach2) << n_near;
                 n_near += 1;
             }
         }
         let near = &near[..n_near];
-        let heading = pose.heading.sin_cos();
         let mut rays = 0u16;
         if !near.is_empty() {
-            let fan = RayFan::new(self, p, heading);
+            let fan = RayFan::new(self, frame);
             for &k in near {
-                rays |= fan.hits(&self.edges[k as usize]);
+                let k = k as usize;
+                rays |= fan.hits(&self.edges[k], &self.prepared[k]);
             }
         }
-        let sector = sector_of(self.target - p, Vec2::new(heading.1, heading.0));
+        let sector = sector_of(self.target - p, frame.dir);
         let inputs = fold_rays(rays) | sector << 6;
         let motion = decide(inputs);
-        let (next, path) = self.path(pose, motion, heading);
+        let (next, path) = self.apply(frame, &self.moves[motion as usize]);
         let hit = near.iter().enumerate().any(|(i, &k)| {
             close >> i & 1 == 1 && path.dist_to_segment(&self.edges[k as usize]) <= self.radius
         });
@@ -386,58 +527,48 @@ impl Scene {
         )
     }
 
-    /// Where `motion` takes the robot from `pose` (whose heading has sine and cosine `s0`,
-    /// `c0`), and the path of its centre on the way.
-    fn path(&self, pose: &Pose, motion: Motion, heading: (f64, f64)) -> (Pose, SweptPath) {
-        self.partial_path(pose, motion, 1.0, heading)
-    }
-
     /// The pose after `fraction` (0 to 1) of `motion` from `pose`, along the same exact arc as
     /// a whole step; no collision test (pictures use it to find where a hit touched).
     pub fn pose_after(&self, pose: &Pose, motion: Motion, fraction: f64) -> Pose {
-        self.partial_path(pose, motion, fraction, pose.heading.sin_cos())
-            .0
+        let (l, r) = motion.wheel_travel();
+        let d = self.step_length * fraction;
+        let part = Move::new(l * d, r * d, self.radius);
+        self.apply(&Frame::new(*pose), &part).0.pose
     }
 
-    /// [`Scene::path`] for `fraction` of the step.
-    fn partial_path(
-        &self,
-        pose: &Pose,
-        motion: Motion,
-        fraction: f64,
-        (s0, c0): (f64, f64),
-    ) -> (Pose, SweptPath) {
-        let (l, r) = motion.wheel_travel();
-        let (l, r) = (
-            l * self.step_length * fraction,
-            r * self.step_length * fraction,
-        );
-        let ds = (l + r) / 2.0;
-        let dtheta = (r - l) / (2.0 * self.radius);
-        let p0 = pose.position();
-        let next_heading = wrap_angle(pose.heading + dtheta);
-        let (next, path) = if ds == 0.0 {
-            (p0, SweptPath::Point(p0))
-        } else if dtheta == 0.0 {
-            let p1 = p0 + Vec2::new(c0, s0) * ds;
-            (p1, SweptPath::Line(Segment::new(p0, p1)))
-        } else {
-            // exact arc about the instantaneous centre, `rho` to the left of the heading
-            let rho = ds / dtheta;
-            let center = p0 + Vec2::new(-s0, c0) * rho;
-            let (s1, c1) = (pose.heading + dtheta).sin_cos();
-            let p1 = center + Vec2::new(s1, -c1) * rho;
-            (
-                p1,
-                SweptPath::Arc {
-                    center,
-                    radius: rho.abs(),
-                    from: p0,
-                    sweep: dtheta,
-                },
-            )
+    /// Where `m` takes the robot from `frame`, and the path of its centre on the way.
+    fn apply(&self, frame: &Frame, m: &Move) -> (Frame, SweptPath) {
+        let p0 = frame.position();
+        let p1 = p0 + frame.in_world(m.shift);
+        let next = Frame {
+            pose: Pose::new(p1.x, p1.y, turn_angle(frame.pose.heading, m.dtheta)),
+            dir: frame.in_world(m.turn),
         };
-        (Pose::new(next.x, next.y, next_heading), path)
+        let path = match m.kind {
+            MoveKind::Point => SweptPath::Point(p0),
+            MoveKind::Line => SweptPath::Line(Segment::new(p0, p1)),
+            MoveKind::Arc { rho } => SweptPath::Arc(Arc {
+                center: p0 + frame.in_world(Vec2::new(0.0, rho)),
+                radius: rho.abs(),
+                start: p0,
+                end: p1,
+                ccw: m.dtheta > 0.0,
+            }),
+        };
+        (next, path)
+    }
+}
+
+/// `heading + dtheta` wrapped into [−π, π), for a heading already in it and |dtheta| ≤ π (a
+/// step turns at most a radian): a comparison each way instead of a floating-point remainder.
+fn turn_angle(heading: f64, dtheta: f64) -> f64 {
+    let h = heading + dtheta;
+    if h >= PI {
+        h - TAU
+    } else if h < -PI {
+        h + TAU
+    } else {
+        h
     }
 }
 
@@ -446,35 +577,15 @@ impl Scene {
 enum SweptPath {
     Point(Vec2),
     Line(Segment),
-    /// The arc of `radius` about `center` from `from`, sweeping `sweep` radians; made an
-    /// [`Arc`] (which takes an `atan2`) only when an edge is close enough to need it.
-    Arc {
-        center: Vec2,
-        radius: f64,
-        from: Vec2,
-        sweep: f64,
-    },
+    Arc(Arc),
 }
 
 impl SweptPath {
     fn dist_to_segment(&self, e: &Segment) -> f64 {
-        match *self {
-            SweptPath::Point(p) => e.dist_to_point(p),
+        match self {
+            SweptPath::Point(p) => e.dist_to_point(*p),
             SweptPath::Line(s) => s.dist_to_segment(e),
-            SweptPath::Arc {
-                center,
-                radius,
-                from,
-                sweep,
-            } => {
-                let arc = Arc {
-                    center,
-                    radius,
-                    start: (from - center).angle(),
-                    sweep,
-                };
-                arc.dist_to_segment(e)
-            }
+            SweptPath::Arc(arc) => arc.dist_to_segment(e),
         }
     }
 }
@@ -495,8 +606,8 @@ struct RayFan {
 }
 
 impl RayFan {
-    /// The rays of a robot at `p` with heading sine and cosine `heading`.
-    fn new(scene: &Scene, p: Vec2, heading: (f64, f64)) -> Self {
+    /// The rays of a robot at `frame`.
+    fn new(scene: &Scene, frame: &Frame) -> Self {
         let mut fan = Self {
             a: [Vec2::default(); 10],
             b: [Vec2::default(); 10],
@@ -507,7 +618,7 @@ impl RayFan {
             max_y: [0.0; 10],
         };
         for r in 0..10 {
-            let ray = scene.ray(p, heading, r);
+            let ray = scene.ray(frame, r);
             fan.a[r] = ray.a;
             fan.b[r] = ray.b;
             fan.dir[r] = ray.b - ray.a;
@@ -522,10 +633,10 @@ impl RayFan {
     }
 
     /// Bit k set: ray k meets `e` (touching counts), exactly as [`Segment::intersects`]: the
-    /// rays whose bounding box meets the edge's are found first, all at once, and only they get
-    /// the orientation tests.
-    fn hits(&self, e: &Segment) -> u16 {
-        let e_box = bounding_box(e);
+    /// rays whose bounding box meets the edge's (prepared once per scene) are found first, all
+    /// at once, and only they get the orientation tests.
+    fn hits(&self, e: &Segment, prepared: &Prepared) -> u16 {
+        let e_box = prepared.bbox;
         let [e_min_x, e_max_x, e_min_y, e_max_y] = e_box;
         let mut overlap = 0u16;
         for r in 0..10 {
@@ -535,7 +646,7 @@ impl RayFan {
                 | (e_max_y < self.min_y[r]);
             overlap |= u16::from(!apart) << r;
         }
-        let e_dir = e.b - e.a;
+        let e_dir = prepared.d;
         let mut bits = 0u16;
         while overlap != 0 {
             let r = overlap.trailing_zeros() as usize;
@@ -584,6 +695,11 @@ mod tests {
     use super::*;
     use std::f64::consts::PI;
 
+    /// The frame of the pose at `(x, y)` facing `heading`.
+    fn at(x: f64, y: f64, heading: f64) -> Frame {
+        Frame::new(Pose::new(x, y, heading))
+    }
+
     /// A 4 × 4 arena with one wall segment at x = 2 from y = 1 to y = 3.
     fn scene() -> Scene {
         let w = 4.0;
@@ -602,13 +718,13 @@ mod tests {
     fn rays_see_the_wall_ahead_only_within_range() {
         let s = scene();
         // the front ray reaches 0.125 + 0.30 = 0.425 m from the centre
-        let within = Pose::new(2.0 - 0.424, 2.0, 0.0);
+        let within = at(2.0 - 0.424, 2.0, 0.0);
         assert_eq!(s.rays(&within), 1 << 0);
         assert_eq!(s.sense(&within), 1 << 2); // x2 front; target ahead: sector 0
-        let far = Pose::new(2.0 - 0.426, 2.0, 0.0);
+        let far = at(2.0 - 0.426, 2.0, 0.0);
         assert_eq!(s.rays(&far), 0);
         // closer: the ±36° rays reach it too ((0.125 + 0.3)·cos 36° ≈ 0.344)
-        let close = Pose::new(2.0 - 0.34, 2.0, 0.0);
+        let close = at(2.0 - 0.34, 2.0, 0.0);
         assert_eq!(s.rays(&close), 1 << 0 | 1 << 1 | 1 << 9);
         assert_eq!(fold_rays(s.rays(&close)), 0b01110);
     }
@@ -616,23 +732,23 @@ mod tests {
     #[test]
     fn side_and_back_bits_follow_the_heading() {
         let s = scene();
-        let p = Pose::new(2.0 - 0.3, 2.0, PI / 2.0); // facing up, the wall on the right
+        let p = at(2.0 - 0.3, 2.0, PI / 2.0); // facing up, the wall on the right
         assert_eq!(fold_rays(s.rays(&p)), 1 << 4);
-        let p = Pose::new(2.0 - 0.3, 2.0, -PI / 2.0); // facing down, the wall on the left
+        let p = at(2.0 - 0.3, 2.0, -PI / 2.0); // facing down, the wall on the left
         assert_eq!(fold_rays(s.rays(&p)), 1 << 0);
-        let p = Pose::new(2.0 - 0.3, 2.0, PI); // facing away
+        let p = at(2.0 - 0.3, 2.0, PI); // facing away
         assert_eq!(fold_rays(s.rays(&p)), 1 << 5);
     }
 
     #[test]
     fn target_sectors() {
         let t = Vec2::new(1.0, 0.0);
-        assert_eq!(target_sector(&Pose::new(0.0, 0.0, 0.0), t), 0);
-        assert_eq!(target_sector(&Pose::new(0.0, 0.0, PI / 2.0), t), 1); // target on the right
-        assert_eq!(target_sector(&Pose::new(0.0, 0.0, PI), t), 2);
-        assert_eq!(target_sector(&Pose::new(0.0, 0.0, -PI / 2.0), t), 3);
+        assert_eq!(target_sector(&at(0.0, 0.0, 0.0), t), 0);
+        assert_eq!(target_sector(&at(0.0, 0.0, PI / 2.0), t), 1); // target on the right
+        assert_eq!(target_sector(&at(0.0, 0.0, PI), t), 2);
+        assert_eq!(target_sector(&at(0.0, 0.0, -PI / 2.0), t), 3);
         // the boundaries, exactly: each sector holds its bearing's lower end, [−45°, 45°) front
-        let east = Pose::new(0.0, 0.0, 0.0);
+        let east = at(0.0, 0.0, 0.0);
         let at = |x: f64, y: f64| target_sector(&east, Vec2::new(x, y));
         assert_eq!(at(1.0, 1.0), 0, "bearing −45°");
         assert_eq!(at(1.0, -1.0), 1, "bearing 45°");
@@ -646,7 +762,7 @@ mod tests {
         let s = scene();
         // from x = 1.0 the disc edge is 0.875 m from the wall: 17 steps of 5 cm leave 0.025 m,
         // the 18th would overlap
-        let mut pose = Pose::new(1.0, 2.0, 0.0);
+        let mut pose = at(1.0, 2.0, 0.0);
         let mut steps = 0;
         loop {
             steps += 1;
@@ -657,7 +773,7 @@ mod tests {
             assert!(steps < 100);
         }
         assert_eq!(steps, 18);
-        assert!((pose.x - 1.85).abs() < 1e-9);
+        assert!((pose.pose.x - 1.85).abs() < 1e-9);
     }
 
     #[test]
@@ -669,7 +785,7 @@ mod tests {
         let wall = Segment::new(Vec2::new(1.0, 0.0), Vec2::new(1.0, 2.0));
         let s = Scene::new(vec![wall], Vec2::new(3.0, 1.0), &model);
         // centre 0.9 from the wall line... start 0.13 left of it: any forward step sweeps through
-        let p = Pose::new(1.0 - 0.13, 1.0, 0.0);
+        let p = at(1.0 - 0.13, 1.0, 0.0);
         assert_eq!(s.advance(&p, Motion::Forward), Step::Hit);
         assert_eq!(s.advance(&p, Motion::ForwardLeft), Step::Hit);
     }
@@ -677,7 +793,7 @@ mod tests {
     #[test]
     fn rotation_in_place_never_moves_the_centre() {
         let s = scene();
-        let mut pose = Pose::new(1.0, 2.0, 0.3);
+        let mut pose = at(1.0, 2.0, 0.3);
         for k in 0..100 {
             let m = if k % 3 == 0 {
                 Motion::RotationLeft
@@ -686,17 +802,17 @@ mod tests {
             };
             match s.advance(&pose, m) {
                 Step::Moved(p) => {
-                    assert_eq!((p.x, p.y), (1.0, 2.0));
+                    assert_eq!((p.pose.x, p.pose.y), (1.0, 2.0));
                     pose = p;
                 }
                 Step::Hit => panic!("rotation hit"),
             }
         }
         // a quarter turn per 0.025/0.125 = 0.2 rad per step, clockwise for Rotation-Right
-        let Step::Moved(p) = s.advance(&Pose::new(1.0, 2.0, 0.0), Motion::RotationRight) else {
+        let Step::Moved(p) = s.advance(&at(1.0, 2.0, 0.0), Motion::RotationRight) else {
             panic!()
         };
-        assert!((p.heading + 0.2).abs() < 1e-12);
+        assert!((p.pose.heading + 0.2).abs() < 1e-12);
     }
 
     #[test]
@@ -707,7 +823,7 @@ mod tests {
             (Motion::ForwardRight, Motion::BackwardRight),
             (Motion::Forward, Motion::Backward),
         ] {
-            let p0 = Pose::new(1.0, 1.5, 0.7);
+            let p0 = at(1.0, 1.5, 0.7);
             let Step::Moved(p1) = s.advance(&p0, fwd) else {
                 panic!()
             };
@@ -716,7 +832,7 @@ mod tests {
                 panic!()
             };
             assert!(p2.position().dist(p0.position()) < 1e-12, "{fwd:?}");
-            assert!((p2.heading - p0.heading).abs() < 1e-12);
+            assert!((p2.pose.heading - p0.pose.heading).abs() < 1e-12);
         }
     }
 
@@ -732,7 +848,7 @@ mod tests {
         let mut rng = stream(9, 0, 0, Purpose::Sample);
         let mut hits = 0;
         for _ in 0..20_000 {
-            let pose = Pose::new(
+            let pose = at(
                 rng.random_range(0.0..world.width),
                 rng.random_range(0.0..world.height),
                 rng.random_range(-PI..PI),
@@ -754,10 +870,10 @@ mod tests {
         let s = scene();
         let p = Pose::new(1.0, 1.0, 0.3);
         for m in Motion::ALL {
-            let Step::Moved(whole) = s.advance(&p, m) else {
+            let Step::Moved(whole) = s.advance(&Frame::new(p), m) else {
                 panic!()
             };
-            assert_eq!(s.pose_after(&p, m, 1.0), whole, "{m:?}");
+            assert_eq!(s.pose_after(&p, m, 1.0), whole.pose, "{m:?}");
             assert_eq!(s.pose_after(&p, m, 0.0).position(), p.position());
         }
         let half = s.pose_after(&p, Motion::Forward, 0.5);
@@ -767,13 +883,13 @@ mod tests {
     #[test]
     fn forward_left_pivots_about_the_left_wheel() {
         let s = scene();
-        let p0 = Pose::new(1.0, 1.0, 0.0);
+        let p0 = at(1.0, 1.0, 0.0);
         let Step::Moved(p1) = s.advance(&p0, Motion::ForwardLeft) else {
             panic!()
         };
         // the left wheel sits at (1.0, 1.125); the centre stays 0.125 m from it
         let wheel = Vec2::new(1.0, 1.125);
         assert!((p1.position().dist(wheel) - 0.125).abs() < 1e-12);
-        assert!((p1.heading - 0.2).abs() < 1e-12);
+        assert!((p1.pose.heading - 0.2).abs() < 1e-12);
     }
 }

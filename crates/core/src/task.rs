@@ -12,7 +12,7 @@
 use crate::error::{ControllerError, WorldError};
 use crate::params::ModelParams;
 use crate::pla::Pla;
-use crate::robot::{Motion, Pose, Scene, Step};
+use crate::robot::{Frame, Motion, Pose, Scene, Step};
 use crate::world::{RESTARTS, World};
 
 /// The reactive controller as the robot runs it: the motion code for each of the 256 input
@@ -177,17 +177,25 @@ impl Task {
     }
 
     /// Whether one leg from `pose` reaches the target.
-    fn leg_reaches(&self, controller: &Controller, mut pose: Pose) -> bool {
+    fn leg_reaches(&self, controller: &Controller, pose: Pose) -> bool {
+        let mut frame = Frame::new(pose);
         for _ in 0..self.model.max_steps {
-            match self.scene.step(&pose, |x| controller.motion(x)).2 {
+            match self.scene.step(&frame, |x| controller.motion(x)).2 {
                 Step::Hit => return false,
-                Step::Moved(p) => pose = p,
+                Step::Moved(f) => frame = f,
             }
-            if pose.position().dist(self.world.target) <= self.model.reach_radius {
+            if self.reached(&frame) {
                 return true;
             }
         }
         false
+    }
+
+    /// Whether the robot's centre is within the reach radius of the target, compared
+    /// squared, without a square root.
+    fn reached(&self, frame: &Frame) -> bool {
+        let to = frame.position() - self.world.target;
+        to.dot(to) <= self.model.reach_radius * self.model.reach_radius
     }
 
     /// One episode of `controller`, reported to `observer`.
@@ -198,39 +206,40 @@ impl Task {
     ) -> Evaluation {
         let target = self.world.target;
         let max_steps = self.model.max_steps;
-        let mut pose = self.world.start;
+        let mut frame = Frame::new(self.world.start);
         let mut reaches = 0u32;
         let mut steps = 0u64;
         let mut leg_steps = 0u32;
-        observer.start(&pose);
+        observer.start(&self.world.start);
         let outcome = loop {
-            let (inputs, motion, step) = self.scene.step(&pose, |x| controller.motion(x));
+            let (inputs, motion, step) = self.scene.step(&frame, |x| controller.motion(x));
             steps += 1;
             leg_steps += 1;
             let to = match step {
-                Step::Moved(p) => p,
-                Step::Hit => pose,
+                Step::Moved(f) => f,
+                Step::Hit => frame,
             };
             observer.step(&StepRecord {
                 leg: reaches,
-                from: pose,
+                from: frame.pose,
                 inputs,
                 motion,
-                to,
+                to: to.pose,
                 hit: step == Step::Hit,
             });
             if step == Step::Hit {
                 break Outcome::Hit;
             }
-            pose = to;
-            if pose.position().dist(target) <= self.model.reach_radius {
+            frame = to;
+            if self.reached(&frame) {
                 reaches += 1;
                 if reaches as usize == RESTARTS {
                     observer.reach(reaches, None);
                     break Outcome::Done;
                 }
-                pose = self.restarts[reaches as usize - 1];
-                observer.reach(reaches, Some(&pose));
+                let next = self.restarts[reaches as usize - 1];
+                observer.reach(reaches, Some(&next));
+                frame = Frame::new(next);
                 leg_steps = 0;
                 continue;
             }
@@ -238,7 +247,7 @@ impl Task {
                 break Outcome::Stuck;
             }
         };
-        let distance = pose.position().dist(target);
+        let distance = frame.position().dist(target);
         let s = if outcome == Outcome::Hit {
             max_steps
         } else {

@@ -78,12 +78,12 @@ fn concave_evolution_digest_is_unchanged() {
 }
 
 /// The digests of the runs above.
-const GOLDEN: u64 = 0x0279_8f96_284b_96d2;
-const GOLDEN_CONCAVE: u64 = 0xc786_3820_c099_241a;
+const GOLDEN: u64 = 0xaea8_9acf_948e_c8d6;
+const GOLDEN_CONCAVE: u64 = 0x3357_e0c8_10c0_9d12;
 
 /// The model version the digest belongs to: a new digest comes with a new
 /// [`gatebot_core::MODEL_VERSION`] (and a new `docs/reproduction.md`).
-const GOLDEN_MODEL_VERSION: u32 = 2;
+const GOLDEN_MODEL_VERSION: u32 = 3;
 
 #[test]
 fn the_digest_belongs_to_this_model_version() {
