@@ -90,18 +90,25 @@ pub fn bench(args: &BenchArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Mean time of one `motion_table` of a random 50-row PLA.
+/// Time of one `motion_table` of a random 50-row PLA: the median of 15 batches' means, so
+/// that a batch slowed by another process does not count.
 fn truth_table_ns() -> f64 {
     let ga = GaParams::default();
     let plas: Vec<Pla> = (0..64)
         .map(|i| ga::random_individual(&mut ga::stream(7, 0, i, Purpose::Sample), &ga, 8, 3))
         .collect();
-    let rounds = 20_000;
-    let start = Instant::now();
-    for r in 0..rounds {
-        black_box(black_box(&plas[r % plas.len()]).motion_table());
-    }
-    start.elapsed().as_secs_f64() * 1e9 / rounds as f64
+    let rounds = 5_000;
+    let mut batches: Vec<f64> = (0..15)
+        .map(|_| {
+            let start = Instant::now();
+            for r in 0..rounds {
+                black_box(black_box(&plas[r % plas.len()]).motion_table());
+            }
+            start.elapsed().as_secs_f64() * 1e9 / rounds as f64
+        })
+        .collect();
+    batches.sort_by(f64::total_cmp);
+    batches[batches.len() / 2]
 }
 
 /// Mean time of one step (sense, look up, move with collision) over hand-coded episodes.
