@@ -95,11 +95,11 @@ pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
     let (plan, out) = match &args.resume {
         Some(dir) => (read_plan(dir)?, dir.clone()),
         None => {
-            let plan = Plan::from_args(args);
-            let out = args.out.clone().unwrap_or(PathBuf::from("runs/reproduce"));
             if !(1..=MAX_SEEDS).contains(&args.seeds) {
                 return bad("--seeds", format!("must be 1 to {MAX_SEEDS}"));
             }
+            let plan = Plan::from_args(args);
+            let out = args.out.clone().unwrap_or(PathBuf::from("runs/reproduce"));
             if let Err(e) = plan.experiments()[0].ga.validate() {
                 return bad("--generations", e);
             }
@@ -176,6 +176,12 @@ fn read_plan(dir: &Path) -> anyhow::Result<Plan> {
             path.display(),
             format!("seeds: must hold 1 to {MAX_SEEDS} seeds"),
         );
+    }
+    let mut distinct = plan.seeds.clone();
+    distinct.sort_unstable();
+    distinct.dedup();
+    if distinct.len() != plan.seeds.len() {
+        return bad(path.display(), "seeds: must all differ");
     }
     if let Err(e) = plan.experiments()[0].ga.validate() {
         return bad(path.display(), e);
@@ -315,6 +321,9 @@ fn evolve_all(
             if let Some(job) = read_job::<EvolutionJob>(&path)?
                 && job.definition == definition
             {
+                if let Err(e) = job.run.best_pla() {
+                    return bad(path.display(), format!("run.best: {e}"));
+                }
                 progress.finished(0);
                 return Ok(job.run);
             }

@@ -94,7 +94,7 @@ impl Replays {
     fn of(findings: &Findings) -> Self {
         let controllers: Vec<Controller> = runs_of(findings, TRAINED_ON)
             .iter()
-            .filter_map(|r| r.best_pla().ok())
+            .map(|r| r.best_pla().expect("checked when its job was read"))
             .map(|pla| Controller::from_pla(&pla).expect("robot-sized"))
             .collect();
         let hand = Controller::from_pla(&handcoded::pla()).expect("robot-sized");

@@ -151,13 +151,32 @@ fn reproduction_refuses_to_overwrite_and_names_broken_files() {
     assert_eq!(code(&again), 2);
     assert!(stderr(&again).contains("--force"), "{}", stderr(&again));
 
-    let no_seeds = gatebot(tmp.path(), &["reproduce", "--seeds", "0", "--out", "none"]);
-    assert_eq!(code(&no_seeds), 2);
+    for seeds in ["0", "18446744073709551615"] {
+        let o = gatebot(
+            tmp.path(),
+            &["reproduce", "--seeds", seeds, "--out", "none"],
+        );
+        assert_eq!(code(&o), 2, "--seeds {seeds}");
+        assert!(
+            stderr(&o).starts_with("gatebot: --seeds: "),
+            "{}",
+            stderr(&o)
+        );
+    }
+    // a plan whose seeds repeat would run the same job twice at once
+    let plan = tmp.path().join("rq/plan.json");
+    let original = std::fs::read_to_string(&plan).unwrap();
+    let mut repeated = read_json(&plan);
+    repeated["seeds"] = serde_json::json!([1, 1]);
+    std::fs::write(&plan, repeated.to_string()).unwrap();
+    let o = gatebot(tmp.path(), &["reproduce", "--resume", "rq"]);
+    assert_eq!(code(&o), 2);
     assert!(
-        stderr(&no_seeds).starts_with("gatebot: --seeds: "),
+        stderr(&o).contains("seeds: must all differ"),
         "{}",
-        stderr(&no_seeds)
+        stderr(&o)
     );
+    std::fs::write(&plan, original).unwrap();
 
     std::fs::write(tmp.path().join("rq/jobs/convex-seed1.json"), "{\"run\": 1}").unwrap();
     let broken = gatebot(tmp.path(), &["reproduce", "--resume", "rq"]);

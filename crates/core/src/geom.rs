@@ -233,7 +233,11 @@ impl Arc {
 /// The convex hull of `points`, counter-clockwise (Andrew's monotone chain); collinear points
 /// on the hull are dropped.
 pub fn convex_hull(points: &[Vec2]) -> Vec<Vec2> {
-    let mut p = points.to_vec();
+    // `+ 0.0` makes −0 into +0, which `total_cmp` would otherwise sort before it
+    let mut p: Vec<Vec2> = points
+        .iter()
+        .map(|q| Vec2::new(q.x + 0.0, q.y + 0.0))
+        .collect();
     p.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
     p.dedup();
     if p.len() < 3 {
@@ -369,6 +373,16 @@ mod tests {
             v(0.0, 2.0),
         ];
         assert_eq!(convex_hull(&with_inner).len(), 4);
+        // a −0 coordinate sorts as 0: the corner (0, 0) stays
+        let negative_zero = [
+            v(0.0, 0.0),
+            v(1.0, 0.0),
+            v(1.0, 1.0),
+            v(0.0, 1.0),
+            v(-0.0, 0.5),
+        ];
+        assert_eq!(convex_hull(&negative_zero).len(), 4);
+        assert!(convex_hull(&negative_zero).contains(&v(0.0, 0.0)));
     }
 
     #[test]

@@ -190,7 +190,7 @@ pub struct RandomSearch {
     pub steps: u64,
     /// Most reaches of any individual.
     pub best_reaches: u32,
-    /// Best fitness of any individual.
+    /// Best fitness of any individual (0 when none was evaluated; fitness is never below).
     pub best_fitness: f64,
     /// Robot steps spent when one first reached all 64, if one did.
     pub solved_after: Option<u64>,
@@ -209,7 +209,7 @@ pub fn random_search(task: &Task, ga: &GaParams, seed: u64, budget: u64) -> Rand
         evaluations: 0,
         steps: 0,
         best_reaches: 0,
-        best_fitness: f64::NEG_INFINITY,
+        best_fitness: 0.0,
         solved_after: None,
     };
     let mut next = 0usize;
@@ -296,14 +296,8 @@ pub fn median_run(runs: &[SeedRun]) -> Option<usize> {
     } else {
         solved
     };
-    order.sort_by_key(|&i| {
-        let r = &runs[i];
-        (
-            r.solved_at.unwrap_or(0),
-            std::cmp::Reverse(r.reaches),
-            r.seed,
-        )
-    });
+    // the solved all have 64 reaches, the unsolved no generation of success
+    order.sort_by_key(|&i| (runs[i].solved_at, runs[i].reaches, runs[i].seed));
     order.get(order.len().saturating_sub(1) / 2).copied()
 }
 
@@ -321,6 +315,49 @@ mod tests {
         let s = Spread::of([1.0, 2.0, 3.0, 4.0]).unwrap();
         assert_eq!((s.q1, s.median, s.q3, s.mean), (1.75, 2.5, 3.25, 2.5));
         assert_eq!(Spread::of([]), None);
+    }
+
+    fn run(seed: u64, solved_at: Option<u32>, reaches: u32) -> SeedRun {
+        SeedRun {
+            experiment: "t".into(),
+            seed,
+            solved_at,
+            generations: 500,
+            reaches,
+            steps: 0,
+            outcome: "hit".into(),
+            fitness: 0.0,
+            training_steps: 0,
+            best: String::new(),
+            history: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn the_median_run_is_the_lower_median() {
+        let unsolved = [
+            run(1, None, 4),
+            run(2, None, 1),
+            run(3, None, 3),
+            run(4, None, 2),
+        ];
+        assert_eq!(
+            median_run(&unsolved),
+            Some(3),
+            "reaches 1 2 3 4: the seed with 2"
+        );
+        let mixed = [
+            run(1, Some(40), 64),
+            run(2, None, 50),
+            run(3, Some(10), 64),
+            run(4, Some(20), 64),
+        ];
+        assert_eq!(
+            median_run(&mixed),
+            Some(3),
+            "solved at 10 20 40: the seed at 20"
+        );
+        assert_eq!(median_run(&[]), None);
     }
 
     #[test]
