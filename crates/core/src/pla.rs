@@ -133,8 +133,10 @@ impl Pla {
         &self.rows
     }
 
-    /// The rows of the array, to change fuses in place.
-    pub fn rows_mut(&mut self) -> &mut [Row] {
+    /// The rows of the array, to change fuses in place. Crate-only: every fuse set must stay
+    /// within the array's inputs and outputs, which the evaluators rely on (outside the crate,
+    /// [`Pla::from_rows`] checks the rows and [`Pla::set_bit`] can only name real fuses).
+    pub(crate) fn rows_mut(&mut self) -> &mut [Row] {
         &mut self.rows
     }
 
