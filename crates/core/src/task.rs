@@ -117,6 +117,21 @@ pub trait Observer {
 
 impl Observer for () {}
 
+/// How one leg ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum LegEnd {
+    Reached,
+    Hit,
+    Stuck,
+}
+
+/// One leg driven: how it ended, where the robot was then, and its steps.
+struct Leg {
+    end: LegEnd,
+    frame: Frame,
+    steps: u32,
+}
+
 /// A world made ready for episodes: the scene, the 64 new positions, and the model.
 #[derive(Debug, Clone)]
 pub struct Task {
@@ -172,23 +187,51 @@ impl Task {
         let starts =
             std::iter::once(self.world.start).chain(self.restarts[..RESTARTS - 1].iter().copied());
         starts
-            .filter(|start| self.leg_reaches(controller, *start))
+            .filter(|&start| {
+                let leg = self.drive_leg(controller, Frame::new(start), 0, &mut ());
+                leg.end == LegEnd::Reached
+            })
             .count() as u32
     }
 
-    /// Whether one leg from `pose` reaches the target.
-    fn leg_reaches(&self, controller: &Controller, pose: Pose) -> bool {
-        let mut frame = Frame::new(pose);
-        for _ in 0..self.model.max_steps {
-            match self.scene.step(&frame, |x| controller.motion(x)).2 {
-                Step::Hit => return false,
-                Step::Moved(f) => frame = f,
+    /// Drives one leg (number `leg`) from `frame` until a reach, a hit or `max_steps` steps,
+    /// reporting every step to `observer`.
+    fn drive_leg<O: Observer + ?Sized>(
+        &self,
+        controller: &Controller,
+        mut frame: Frame,
+        leg: u32,
+        observer: &mut O,
+    ) -> Leg {
+        let mut steps = 0u32;
+        let end = loop {
+            let (inputs, motion, step) = self.scene.step(&frame, |x| controller.motion(x));
+            steps += 1;
+            let to = match step {
+                Step::Moved(f) => f,
+                Step::Hit => frame,
+            };
+            observer.step(&StepRecord {
+                leg,
+                from: frame.pose,
+                inputs,
+                motion,
+                to: to.pose,
+                hit: step == Step::Hit,
+            });
+            if step == Step::Hit {
+                break LegEnd::Hit;
             }
+            frame = to;
+            // a reach on the last allowed step counts
             if self.reached(&frame) {
-                return true;
+                break LegEnd::Reached;
             }
-        }
-        false
+            if steps >= self.model.max_steps {
+                break LegEnd::Stuck;
+            }
+        };
+        Leg { end, frame, steps }
     }
 
     /// Whether the robot's centre is within the reach radius of the target, compared
@@ -198,7 +241,8 @@ impl Task {
         to.dot(to) <= self.model.reach_radius * self.model.reach_radius
     }
 
-    /// One episode of `controller`, reported to `observer`.
+    /// One episode of `controller`, reported to `observer`: legs driven one after another
+    /// from the start and then from the new positions, until the 64th reach or a failed leg.
     pub fn run<O: Observer + ?Sized>(
         &self,
         controller: &Controller,
@@ -209,43 +253,24 @@ impl Task {
         let mut frame = Frame::new(self.world.start);
         let mut reaches = 0u32;
         let mut steps = 0u64;
-        let mut leg_steps = 0u32;
         observer.start(&self.world.start);
-        let outcome = loop {
-            let (inputs, motion, step) = self.scene.step(&frame, |x| controller.motion(x));
-            steps += 1;
-            leg_steps += 1;
-            let to = match step {
-                Step::Moved(f) => f,
-                Step::Hit => frame,
-            };
-            observer.step(&StepRecord {
-                leg: reaches,
-                from: frame.pose,
-                inputs,
-                motion,
-                to: to.pose,
-                hit: step == Step::Hit,
-            });
-            if step == Step::Hit {
-                break Outcome::Hit;
+        let (outcome, leg_steps) = loop {
+            let leg = self.drive_leg(controller, frame, reaches, observer);
+            steps += u64::from(leg.steps);
+            frame = leg.frame;
+            match leg.end {
+                LegEnd::Hit => break (Outcome::Hit, leg.steps),
+                LegEnd::Stuck => break (Outcome::Stuck, leg.steps),
+                LegEnd::Reached => {}
             }
-            frame = to;
-            if self.reached(&frame) {
-                reaches += 1;
-                if reaches as usize == RESTARTS {
-                    observer.reach(reaches, None);
-                    break Outcome::Done;
-                }
-                let next = self.restarts[reaches as usize - 1];
-                observer.reach(reaches, Some(&next));
-                frame = Frame::new(next);
-                leg_steps = 0;
-                continue;
+            reaches += 1;
+            if reaches as usize == RESTARTS {
+                observer.reach(reaches, None);
+                break (Outcome::Done, leg.steps);
             }
-            if leg_steps >= max_steps {
-                break Outcome::Stuck;
-            }
+            let next = self.restarts[reaches as usize - 1];
+            observer.reach(reaches, Some(&next));
+            frame = Frame::new(next);
         };
         let distance = frame.position().dist(target);
         let s = if outcome == Outcome::Hit {
