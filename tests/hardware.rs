@@ -247,32 +247,28 @@ fn with_changed_fuse(pla: &Pla) -> (usize, Pla) {
         .expect("some fuse matters")
 }
 
-#[test]
-fn icarus_ctrl_matches_the_truth_table() {
+/// Simulates every case with `simulate` (one of the two modules), in a directory `prefix-NAME`.
+fn simulate_every_case(prefix: &str, simulate: fn(&Path, &str, &Pla) -> (bool, String)) {
     if tools::iverilog().is_none() {
         return;
     }
     let tmp = tempfile::tempdir().unwrap();
     for case in cases(tmp.path()) {
-        let dir = subdir(tmp.path(), &format!("ctrl-{}", case.name));
-        let (ok, text) = simulate_ctrl(&dir, &case.spec, &case.pla);
+        let dir = subdir(tmp.path(), &format!("{prefix}-{}", case.name));
+        let (ok, text) = simulate(&dir, &case.spec, &case.pla);
         assert!(ok, "{}: {text}", case.name);
-        eprintln!("gatebot_ctrl {}: {}", case.name, text.trim());
+        eprintln!("{prefix} {}: {}", case.name, text.trim());
     }
 }
 
 #[test]
+fn icarus_ctrl_matches_the_truth_table() {
+    simulate_every_case("ctrl", simulate_ctrl);
+}
+
+#[test]
 fn icarus_fabric_matches_the_truth_table() {
-    if tools::iverilog().is_none() {
-        return;
-    }
-    let tmp = tempfile::tempdir().unwrap();
-    for case in cases(tmp.path()) {
-        let dir = subdir(tmp.path(), &format!("ehw-{}", case.name));
-        let (ok, text) = simulate_ehw(&dir, &case.spec, &case.pla);
-        assert!(ok, "{}: {text}", case.name);
-        eprintln!("gatebot_ehw {}: {}", case.name, text.trim());
-    }
+    simulate_every_case("ehw", simulate_ehw);
 }
 
 /// Testing the tests: the circuit of a controller with one fuse changed fails the simulation
