@@ -655,23 +655,15 @@ fn parse_cube(
 mod tests {
     use super::*;
 
-    fn row(direct: u32, inverse: u32, or: u32) -> Row {
-        Row {
-            direct,
-            inverse,
-            or,
-        }
-    }
-
     fn sample() -> Pla {
         Pla::from_rows(
             4,
             2,
             vec![
-                row(0b0001, 0b1000, 0b01), // x0 & ~x3 -> y0
-                row(0b0010, 0b0010, 0b11), // contradictory: dropped
-                row(0b0100, 0, 0),         // drives nothing: dropped
-                row(0, 0b0100, 0b01),      // ~x2 -> y0
+                Row::new(0b0001, 0b1000, 0b01), // x0 & ~x3 -> y0
+                Row::new(0b0010, 0b0010, 0b11), // contradictory: dropped
+                Row::new(0b0100, 0, 0),         // drives nothing: dropped
+                Row::new(0, 0b0100, 0b01),      // ~x2 -> y0
             ],
         )
         .unwrap()
@@ -692,7 +684,7 @@ mod tests {
 
     #[test]
     fn verilog_constant_one_row() {
-        let pla = Pla::from_rows(3, 1, vec![row(1, 0, 1), row(0, 0, 1)]).unwrap();
+        let pla = Pla::from_rows(3, 1, vec![Row::new(1, 0, 1), Row::new(0, 0, 1)]).unwrap();
         let v = verilog(&pla, &Provenance::new("c"));
         assert!(v.contains("assign y[0] = 1'b1;"), "{v}");
     }
@@ -753,9 +745,9 @@ mod tests {
         let p = parse_berkeley_pla(text).unwrap();
         assert_eq!(p.kind, PlaType::Fd);
         assert_eq!(p.cubes.len(), 2);
-        assert_eq!(p.cubes[0].row, row(0b001, 0b100, 0b01));
+        assert_eq!(p.cubes[0].row, Row::new(0b001, 0b100, 0b01));
         assert_eq!(p.cubes[0].dont_care, 0b10);
-        assert_eq!(p.cubes[1].row, row(0b101, 0b001, 0b10));
+        assert_eq!(p.cubes[1].row, Row::new(0b101, 0b001, 0b10));
         assert_eq!(p.cubes[1].line, 6);
         assert_eq!(p.input_names, ["x0", "x1", "x2"]);
         assert_eq!(p.dont_care_cubes(), 1);

@@ -42,6 +42,15 @@ pub struct Row {
 }
 
 impl Row {
+    /// The row with these direct, inverse and OR fuse masks.
+    pub const fn new(direct: u32, inverse: u32, or: u32) -> Self {
+        Self {
+            direct,
+            inverse,
+            or,
+        }
+    }
+
     /// True when some input has both fuses connected: the product is the constant 0.
     pub fn is_contradictory(&self) -> bool {
         self.direct & self.inverse != 0
@@ -576,17 +585,9 @@ impl ControllerFile {
 mod tests {
     use super::*;
 
-    fn row(direct: u32, inverse: u32, or: u32) -> Row {
-        Row {
-            direct,
-            inverse,
-            or,
-        }
-    }
-
     #[test]
     fn empty_row_is_constant_one() {
-        let pla = Pla::from_rows(8, 3, vec![row(0, 0, 0b101)]).unwrap();
+        let pla = Pla::from_rows(8, 3, vec![Row::new(0, 0, 0b101)]).unwrap();
         let tt = pla.truth_table();
         for x in 0..256 {
             assert_eq!(tt.output(x), 0b101);
@@ -598,7 +599,7 @@ mod tests {
     #[test]
     fn contradictory_row_is_constant_zero() {
         // x3 and ¬x3 on one row
-        let pla = Pla::from_rows(8, 3, vec![row(1 << 3, 1 << 3 | 1, 0b111)]).unwrap();
+        let pla = Pla::from_rows(8, 3, vec![Row::new(1 << 3, 1 << 3 | 1, 0b111)]).unwrap();
         let tt = pla.truth_table();
         for x in 0..256 {
             assert_eq!(tt.output(x), 0);
@@ -609,7 +610,7 @@ mod tests {
 
     #[test]
     fn single_literal_row_covers_half() {
-        let pla = Pla::from_rows(8, 3, vec![row(0, 1 << 7, 0b010)]).unwrap();
+        let pla = Pla::from_rows(8, 3, vec![Row::new(0, 1 << 7, 0b010)]).unwrap();
         let tt = pla.truth_table();
         assert_eq!(tt.support(1).count(), 128);
         assert!(tt.support(1).iter().all(|x| x < 128));
@@ -622,8 +623,8 @@ mod tests {
         pla.set_bit(19 + 5, true); // row 1, inverse fuse of x2
         pla.set_bit(19 + 17, true); // row 1, OR fuse to y1
         pla.set_bit(0, true); // row 0, direct fuse of x0
-        assert_eq!(pla.row_slice()[1], row(0, 1 << 2, 1 << 1));
-        assert_eq!(pla.row_slice()[0], row(1, 0, 0));
+        assert_eq!(pla.row_slice()[1], Row::new(0, 1 << 2, 1 << 1));
+        assert_eq!(pla.row_slice()[0], Row::new(1, 0, 0));
         let s = pla.to_bit_string();
         assert_eq!(s.len(), 38);
         assert_eq!(s.find('1'), Some(0));
@@ -634,7 +635,7 @@ mod tests {
     #[test]
     fn small_tables_mask_unused_states() {
         // 3 inputs: 8 states in a 64-bit word; an empty row covers exactly 8
-        let pla = Pla::from_rows(3, 1, vec![row(0, 0, 1), row(0, 0b100, 1)]).unwrap();
+        let pla = Pla::from_rows(3, 1, vec![Row::new(0, 0, 1), Row::new(0, 0b100, 1)]).unwrap();
         assert_eq!(pla.truth_table().support(0).count(), 8);
         assert_eq!(pla.row_supports()[1].count(), 4);
     }
@@ -665,7 +666,7 @@ mod tests {
 
     #[test]
     fn controller_file_round_trip() {
-        let pla = Pla::from_rows(8, 3, vec![row(3, 4, 5), row(0, 0, 2)]).unwrap();
+        let pla = Pla::from_rows(8, 3, vec![Row::new(3, 4, 5), Row::new(0, 0, 2)]).unwrap();
         let mut extra = serde_json::Map::new();
         extra.insert("seed".into(), 7.into());
         let text = ControllerFile::new(&pla, extra).to_json();
