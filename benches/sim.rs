@@ -6,7 +6,7 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use gatebot_core::evolve::Evolution;
-use gatebot_core::ga::{self, Purpose};
+use gatebot_core::ga;
 use gatebot_core::handcoded;
 use gatebot_core::params::{GaParams, ModelParams};
 use gatebot_core::pla::Pla;
@@ -25,9 +25,7 @@ fn convex() -> Task {
 /// Random 50-row PLAs as the GA initialises them.
 fn random_plas() -> Vec<Pla> {
     let ga = GaParams::default();
-    (0..64)
-        .map(|i| ga::random_individual(&mut ga::stream(7, 0, i, Purpose::Sample), &ga, 8, 3))
-        .collect()
+    (0..64).map(|i| ga::sample(7, i, &ga)).collect()
 }
 
 fn truth_table(c: &mut Criterion) {

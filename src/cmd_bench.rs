@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use anyhow::Context;
 use gatebot_core::evolve::Evolution;
-use gatebot_core::ga::{self, Purpose};
+use gatebot_core::ga;
 use gatebot_core::handcoded;
 use gatebot_core::params::{GaParams, ModelParams};
 use gatebot_core::pla::Pla;
@@ -94,9 +94,7 @@ pub fn bench(args: &BenchArgs) -> anyhow::Result<()> {
 /// that a batch slowed by another process does not count.
 fn truth_table_ns() -> f64 {
     let ga = GaParams::default();
-    let plas: Vec<Pla> = (0..64)
-        .map(|i| ga::random_individual(&mut ga::stream(7, 0, i, Purpose::Sample), &ga, 8, 3))
-        .collect();
+    let plas: Vec<Pla> = (0..64).map(|i| ga::sample(7, i, &ga)).collect();
     let rounds = 5_000;
     let mut batches: Vec<f64> = (0..15)
         .map(|_| {

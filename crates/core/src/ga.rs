@@ -38,6 +38,13 @@ pub fn stream(seed: u64, generation: u32, individual: usize, purpose: Purpose) -
     rng
 }
 
+/// Sample `i` of `seed`: a robot-sized random individual drawn like the first generation, from
+/// the stream (seed, 0, i, [`Purpose::Sample`]) — for random search and benchmarks.
+pub fn sample(seed: u64, i: usize, ga: &GaParams) -> Pla {
+    let mut rng = stream(seed, 0, i, Purpose::Sample);
+    random_individual(&mut rng, ga, Pla::ROBOT_INPUTS, Pla::ROBOT_OUTPUTS)
+}
+
 /// A random individual: per (row, input) a direct fuse with probability `init_direct`, an
 /// inverse one with `init_inverse`, else none; per (row, output) an OR fuse with `init_or`.
 pub fn random_individual(rng: &mut Prng, ga: &GaParams, inputs: usize, outputs: usize) -> Pla {

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::ControllerError;
 use crate::evolve::{Evolution, GenerationStats, State};
-use crate::ga::{self, Purpose};
+use crate::ga;
 use crate::params::{GaParams, MutationWeights};
 use crate::pla::Pla;
 use crate::task::{Controller, Task};
@@ -198,7 +198,7 @@ pub struct RandomSearch {
 
 /// Random search in `task` from `seed` on a budget of robot steps (the episode that crosses
 /// the budget is finished): individual `i` comes from the stream (seed, 0, i,
-/// [`Purpose::Sample`]). Batches are evaluated in parallel and
+/// [`ga::Purpose::Sample`]), as [`ga::sample`] draws it. Batches are evaluated in parallel and
 /// read in order, so the result does not depend on the thread count.
 pub fn random_search(task: &Task, ga: &GaParams, seed: u64, budget: u64) -> RandomSearch {
     const BATCH: usize = 64;
@@ -217,9 +217,7 @@ pub fn random_search(task: &Task, ga: &GaParams, seed: u64, budget: u64) -> Rand
         let batch: Vec<_> = (next..next + BATCH)
             .into_par_iter()
             .map(|i| {
-                let mut rng = ga::stream(seed, 0, i, Purpose::Sample);
-                let pla =
-                    ga::random_individual(&mut rng, ga, Pla::ROBOT_INPUTS, Pla::ROBOT_OUTPUTS);
+                let pla = ga::sample(seed, i, ga);
                 task.evaluate(&Controller::from_pla(&pla).expect("robot-sized"))
             })
             .collect();
