@@ -67,6 +67,24 @@ impl Plan {
     pub fn experiments(&self) -> Vec<Experiment> {
         reproduce::experiments(self.generations)
     }
+
+    /// Bad input from `source` unless the seeds are 1 to [`MAX_SEEDS`] different ones and the
+    /// generations valid (the flags cannot give other seeds; a `plan.json` can).
+    fn check(&self, source: impl std::fmt::Display) -> anyhow::Result<()> {
+        if self.seeds.is_empty() || self.seeds.len() as u64 > MAX_SEEDS {
+            return bad(source, format!("seeds: must hold 1 to {MAX_SEEDS} seeds"));
+        }
+        let mut distinct = self.seeds.clone();
+        distinct.sort_unstable();
+        distinct.dedup();
+        if distinct.len() != self.seeds.len() {
+            return bad(source, "seeds: must all differ");
+        }
+        match self.experiments()[0].ga.validate() {
+            Ok(()) => Ok(()),
+            Err(e) => bad(source, e),
+        }
+    }
 }
 
 /// Everything a reproduction found, before it is written up.
@@ -100,9 +118,7 @@ pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
             }
             let plan = Plan::from_args(args);
             let out = args.out.clone().unwrap_or(PathBuf::from("runs/reproduce"));
-            if let Err(e) = plan.experiments()[0].ga.validate() {
-                return bad("--generations", e);
-            }
+            plan.check("--generations")?;
             prepare_out_dir(&out, &plan, args.force)?;
             (plan, out)
         }
@@ -171,21 +187,7 @@ fn read_plan(dir: &Path) -> anyhow::Result<Plan> {
             format!("format: expected {} version 1", Plan::FORMAT),
         );
     }
-    if plan.seeds.is_empty() || plan.seeds.len() as u64 > MAX_SEEDS {
-        return bad(
-            path.display(),
-            format!("seeds: must hold 1 to {MAX_SEEDS} seeds"),
-        );
-    }
-    let mut distinct = plan.seeds.clone();
-    distinct.sort_unstable();
-    distinct.dedup();
-    if distinct.len() != plan.seeds.len() {
-        return bad(path.display(), "seeds: must all differ");
-    }
-    if let Err(e) = plan.experiments()[0].ga.validate() {
-        return bad(path.display(), e);
-    }
+    plan.check(path.display())?;
     create_dir(&dir.join("jobs"))?;
     Ok(plan)
 }
