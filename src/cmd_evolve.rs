@@ -176,7 +176,7 @@ fn run_with_progress(
     let mut failure: Option<anyhow::Error> = None;
     let mut last_sync = Instant::now();
     let mut after = |state: &State| {
-        let best = &state.best.1;
+        let best = &state.best.1.episode;
         bar.set_position(state.generation as u64 + 1);
         bar.set_message(format!(
             "best {}/{RESTARTS} reaches, fitness {:.3}",
@@ -240,7 +240,8 @@ fn write_checkpoint(
 }
 
 fn best_file(evolution: &Evolution, state: &State) -> ControllerFile {
-    let (pla, eval, generation) = &state.best;
+    let (pla, scored, generation) = &state.best;
+    let eval = &scored.episode;
     let extra = json!({
         "world": evolution.task().world().name,
         "seed": evolution.seed(),
@@ -249,6 +250,7 @@ fn best_file(evolution: &Evolution, state: &State) -> ControllerFile {
         "reaches": eval.reaches,
         "steps": eval.steps,
         "outcome": eval.outcome.as_str(),
+        "legs": scored.legs,
         "gatebot_version": gatebot_core::VERSION,
     });
     let serde_json::Value::Object(extra) = extra else {
@@ -264,7 +266,8 @@ fn write_outputs(
     out: &Path,
 ) -> anyhow::Result<serde_json::Value> {
     write_checkpoint(evolution, spec, state, out, true)?;
-    let (_, eval, best_generation) = &state.best;
+    let (_, scored, best_generation) = &state.best;
+    let eval = &scored.episode;
     let last = state.history.last().expect("at least one generation");
     let summary = json!({
         "format": "gatebot-run",
@@ -281,6 +284,8 @@ fn write_outputs(
             "steps": eval.steps,
             "outcome": eval.outcome.as_str(),
             "fitness": eval.fitness,
+            "legs": scored.legs,
+            "score": scored.score,
             "evaluations": last.evaluations,
             "robot_steps": last.robot_steps,
         },
@@ -332,7 +337,8 @@ fn print_summary(
     seconds: f64,
     threads: usize,
 ) -> anyhow::Result<()> {
-    let (_, eval, generation) = &state.best;
+    let (_, scored, generation) = &state.best;
+    let eval = &scored.episode;
     let last = state.history.last().expect("at least one generation");
     let result = if eval.reaches as usize == RESTARTS {
         format!(
@@ -354,7 +360,7 @@ fn print_summary(
         )
     };
     outln!(
-        "Evolved on {} (seed {}): the best controller {result} (fitness {:.4}). \
+        "Evolved on {} (seed {}): the best controller {result} (fitness {:.4}{legs}). \
          {} episodes, {} robot steps, {seconds:.1} s on {threads} thread{}. \
          Wrote {dir}/: run.json, best.json, generations.csv, {CHECKPOINT}, the pictures \
          (trajectory, fitness, map) and report.html.",
@@ -364,6 +370,9 @@ fn print_summary(
         last.evaluations,
         last.robot_steps,
         if threads == 1 { "" } else { "s" },
+        legs = scored.legs.map_or(String::new(), |l| format!(
+            "; {l}/{RESTARTS} legs driven on their own"
+        )),
         dir = out.display(),
     )
 }

@@ -85,7 +85,7 @@ fn solved_at(runs: &[SeedRun]) -> Option<Spread> {
 /// hand-coded controller in every world.
 struct Replays {
     /// Per world: its name, and for each seed's controller the reaches of its episode and the
-    /// legs it completes on their own ([`Task::legs_reached`]).
+    /// legs it completes on their own ([`Task::assess`]).
     generalisation: Vec<(String, Vec<(u32, u32)>)>,
     handcoded: Vec<(String, Evaluation)>,
 }
@@ -104,7 +104,8 @@ impl Replays {
             let task = &findings.tasks[name];
             let reaches = controllers
                 .iter()
-                .map(|c| (task.evaluate(c).reaches, task.legs_reached(c)))
+                .map(|c| task.assess(c))
+                .map(|a| (a.episode.reaches, a.legs))
                 .collect();
             generalisation.push((name.to_string(), reaches));
             handcoded.push((name.to_string(), task.evaluate(&hand)));
@@ -304,6 +305,15 @@ fn header(doc: &mut Vec<Block>, findings: &Findings) {
             ""
         }
     )));
+    doc.push(Block::Para(
+        "The GA is the paper's (§6.1) but for one change: selection gives *leg credit*. An \
+         individual's score is the paper's fitness (the episode's reaches plus Φ) plus the number \
+         of the 64 legs it completes when each is driven on its own from its new position, so the \
+         legs after the episode's first hit or loop count too. Every number below about an \
+         episode (reaches, steps, outcome) is the paper's episode; the `paper-fitness` ablation \
+         selects on the paper's fitness alone."
+            .into(),
+    ));
 }
 
 /// Each claim of the paper beside what was measured.
@@ -513,10 +523,11 @@ fn training_cost(doc: &mut Vec<Block>, findings: &Findings) {
         "5. Training cost, and random search on the same budget".into(),
     ));
     doc.push(Block::Para(
-        "Robot steps simulated in training (every motion of every episode of every generation; \
-         elites are not simulated again) until the best reached all 64 targets, or in the whole \
-         run when it did not. Random search spends the same number of robot steps, per seed, on \
-         fresh individuals drawn like the GA's first generation."
+        "Robot steps simulated in training (every motion of every episode, and of the legs \
+         driven for leg credit, of every generation; elites are not simulated again) until the \
+         best reached all 64 targets, or in the whole run when it did not. Random search spends \
+         the same number of robot steps, per seed, on fresh individuals drawn like the GA's \
+         first generation."
             .into(),
     ));
     let mut rows = Vec::new();
@@ -556,7 +567,8 @@ fn ablations(doc: &mut Vec<Block>, findings: &Findings) {
         reproduce::ABLATION_WORLD
     )));
     doc.push(Block::Para(
-        "Each design choice of the paper turned off or changed alone, everything else default."
+        "Each design choice of the paper turned off or changed alone, everything else default; \
+         `paper-fitness` drops leg credit, the one change to the paper's GA."
             .into(),
     ));
     doc.push(table(
@@ -591,7 +603,7 @@ fn how_to(doc: &mut Vec<Block>, plan: &Plan) {
 
 fn ablation_row(e: &Experiment, runs: &[SeedRun]) -> Vec<String> {
     let change = if e.name == TRAINED_ON {
-        "none (the paper's GA)".to_string()
+        "none (the defaults, with leg credit)".to_string()
     } else {
         e.what.clone()
     };

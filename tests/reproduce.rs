@@ -41,6 +41,7 @@ fn quick_reproduction_writes_every_table_and_figure() {
         [
             "convex",
             "concave",
+            "paper-fitness",
             "no-crossover",
             "no-elitism",
             "uniform-mutation",

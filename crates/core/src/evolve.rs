@@ -12,9 +12,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{CheckpointError, ParamError};
 use crate::ga::{self, Purpose};
-use crate::params::GaParams;
+use crate::params::{GaParams, Selection};
 use crate::pla::Pla;
 use crate::task::{Controller, Evaluation, Task};
+
 use crate::world::RESTARTS;
 
 /// One line of `generations.csv`.
@@ -22,13 +23,13 @@ use crate::world::RESTARTS;
 pub struct GenerationStats {
     /// Generation number, 0 for the initial population.
     pub generation: u32,
-    /// Fitness of the generation's best individual.
+    /// Fitness (the paper's) of the generation's best individual, the one of highest score.
     pub best_fitness: f64,
     /// Reaches of the generation's best individual.
     pub best_reaches: u32,
     /// Total steps of the generation's best individual.
     pub best_steps: u64,
-    /// Mean fitness of the generation.
+    /// Mean fitness (the paper's) of the generation.
     pub mean_fitness: f64,
     /// Episodes simulated so far (elites are not simulated again).
     pub evaluations: u64,
@@ -57,6 +58,46 @@ impl GenerationStats {
     }
 }
 
+/// What the GA knows of one individual: its episode, and the score it is selected on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Scored {
+    /// The paper's episode (its `fitness` is the paper's Φ plus the reaches).
+    pub episode: Evaluation,
+    /// With [`Selection::LegCredit`], the legs completed when each is driven on its own.
+    pub legs: Option<u32>,
+    /// Robot steps simulated to score it.
+    pub steps: u64,
+    /// What selection and elitism compare: the episode's fitness, plus `legs`.
+    pub score: f64,
+}
+
+impl Selection {
+    /// Scores `controller` in `task`: the episode alone, or with every leg after its first
+    /// failure driven too.
+    pub fn score(self, task: &Task, controller: &Controller) -> Scored {
+        match self {
+            Selection::Paper => {
+                let episode = task.evaluate(controller);
+                Scored {
+                    episode,
+                    legs: None,
+                    steps: episode.steps,
+                    score: episode.fitness,
+                }
+            }
+            Selection::LegCredit => {
+                let a = task.assess(controller);
+                Scored {
+                    episode: a.episode,
+                    legs: Some(a.legs),
+                    steps: a.steps,
+                    score: a.episode.fitness + f64::from(a.legs),
+                }
+            }
+        }
+    }
+}
+
 /// An evolution: the task, the GA parameters and the seed.
 #[derive(Debug, Clone)]
 pub struct Evolution {
@@ -72,12 +113,12 @@ pub struct State {
     pub generation: u32,
     /// The individuals.
     pub population: Vec<Pla>,
-    /// Their evaluations, in the same order.
-    pub evaluations: Vec<Evaluation>,
+    /// Their scores, in the same order.
+    pub evaluations: Vec<Scored>,
     /// One entry per generation so far.
     pub history: Vec<GenerationStats>,
-    /// The best individual found so far, its evaluation and generation.
-    pub best: (Pla, Evaluation, u32),
+    /// The best individual found so far (by score), its score and generation.
+    pub best: (Pla, Scored, u32),
 }
 
 /// A [`State`] as plain data, for a checkpoint file. Evaluations are not stored: they are
@@ -137,7 +178,7 @@ impl Evolution {
     /// Whether the run stops after `state`: the last generation is done, or the best reached
     /// every target (unless `stop_when_solved` is off).
     pub fn is_finished(&self, state: &State) -> bool {
-        let solved = state.best.1.reaches as usize >= RESTARTS;
+        let solved = state.best.1.episode.reaches as usize >= RESTARTS;
         (solved && self.ga.stop_when_solved) || state.generation + 1 >= self.ga.generations
     }
 
@@ -145,7 +186,7 @@ impl Evolution {
     /// rest bred from `state` and evaluated.
     pub fn next(&self, state: &State) -> State {
         let generation = state.generation + 1;
-        let fitness: Vec<f64> = state.evaluations.iter().map(|e| e.fitness).collect();
+        let fitness: Vec<f64> = state.evaluations.iter().map(|e| e.score).collect();
         let elite = self.ga.elitism.then(|| best_index(&fitness));
         let bred: Vec<Pla> = (elite.is_some() as usize..self.ga.population)
             .map(|i| {
@@ -254,13 +295,13 @@ impl Evolution {
         })
     }
 
-    fn evaluate_one(&self, pla: &Pla) -> Evaluation {
+    fn evaluate_one(&self, pla: &Pla) -> Scored {
         let controller = Controller::from_pla(pla).expect("individuals are robot-sized");
-        self.task.evaluate(&controller)
+        self.ga.selection.score(&self.task, &controller)
     }
 
     /// Evaluates in parallel, keeping order.
-    fn evaluate_all(&self, population: &[Pla]) -> Vec<Evaluation> {
+    fn evaluate_all(&self, population: &[Pla]) -> Vec<Scored> {
         population
             .par_iter()
             .map(|p| self.evaluate_one(p))
@@ -269,8 +310,8 @@ impl Evolution {
 }
 
 impl State {
-    fn first(population: Vec<Pla>, evaluations: Vec<Evaluation>, fresh: &[bool]) -> Self {
-        let b = best_index(&fitness_of(&evaluations));
+    fn first(population: Vec<Pla>, evaluations: Vec<Scored>, fresh: &[bool]) -> Self {
+        let b = best_index(&scores_of(&evaluations));
         let best = (population[b].clone(), evaluations[b], 0);
         let mut state = Self {
             generation: 0,
@@ -287,11 +328,11 @@ impl State {
         &self,
         generation: u32,
         population: Vec<Pla>,
-        evaluations: Vec<Evaluation>,
+        evaluations: Vec<Scored>,
         fresh: &[bool],
     ) -> Self {
-        let b = best_index(&fitness_of(&evaluations));
-        let best = if evaluations[b].fitness > self.best.1.fitness {
+        let b = best_index(&scores_of(&evaluations));
+        let best = if evaluations[b].score > self.best.1.score {
             (population[b].clone(), evaluations[b], generation)
         } else {
             self.best.clone()
@@ -309,8 +350,9 @@ impl State {
 
     /// Appends this generation's statistics; `fresh` marks the individuals simulated now.
     fn record(&mut self, fresh: &[bool]) {
-        let fitness = fitness_of(&self.evaluations);
-        let b = best_index(&fitness);
+        let b = best_index(&scores_of(&self.evaluations));
+        let fitness: Vec<f64> = self.evaluations.iter().map(|e| e.episode.fitness).collect();
+        let best = &self.evaluations[b].episode;
         let (prev_evals, prev_steps) = self
             .history
             .last()
@@ -320,8 +362,8 @@ impl State {
         self.history.push(GenerationStats {
             generation: self.generation,
             best_fitness: fitness[b],
-            best_reaches: self.evaluations[b].reaches,
-            best_steps: self.evaluations[b].steps,
+            best_reaches: best.reaches,
+            best_steps: best.steps,
             mean_fitness: fitness.iter().sum::<f64>() / fitness.len() as f64,
             evaluations: prev_evals + evals,
             robot_steps: prev_steps + steps,
@@ -352,11 +394,11 @@ impl State {
     }
 }
 
-fn fitness_of(evaluations: &[Evaluation]) -> Vec<f64> {
-    evaluations.iter().map(|e| e.fitness).collect()
+fn scores_of(evaluations: &[Scored]) -> Vec<f64> {
+    evaluations.iter().map(|e| e.score).collect()
 }
 
-/// The index of the highest fitness, the first among equals.
+/// The index of the highest score, the first among equals.
 fn best_index(fitness: &[f64]) -> usize {
     let mut best = 0;
     for (i, f) in fitness.iter().enumerate() {

@@ -46,4 +46,4 @@ pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 /// The version of the numeric model: raised with every change that changes results (the
 /// simulator's arithmetic, the GA, the defaults, the built-in worlds). The golden test pins it
 /// with its digest, and `docs/reproduction.md` names the version it was made with.
-pub const MODEL_VERSION: u32 = 3;
+pub const MODEL_VERSION: u32 = 4;

@@ -125,6 +125,20 @@ pub enum MutationReading {
     PerArray,
 }
 
+/// What the GA selects on (paper §6.2 gives the fitness; whether a failed leg ends what is
+/// learnt from an individual is the question).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Selection {
+    /// The paper's fitness alone: the episode's reaches plus Φ of its last leg. The first hit
+    /// or loop ends the episode, so nothing after it counts.
+    Paper,
+    /// The paper's fitness plus one for each of the 64 legs the controller completes when
+    /// every leg is driven on its own from its new position, so the legs after the first
+    /// failure count too (a departure from the paper; see the README).
+    LegCredit,
+}
+
 /// The genetic algorithm (paper §6.1, SPEC §2).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -146,6 +160,8 @@ pub struct GaParams {
     pub crossover: f64,
     /// Whether the best individual survives unchanged.
     pub elitism: bool,
+    /// What selection and elitism compare (default: leg credit).
+    pub selection: Selection,
     /// Initialisation: probability of a direct AND fuse per (row, input) (paper: 0.3).
     pub init_direct: f64,
     /// Initialisation: probability of an inverse AND fuse per (row, input) (paper: 0.3).
@@ -169,6 +185,7 @@ impl Default for GaParams {
             mutation_reading: MutationReading::PerArray,
             crossover: 0.5,
             elitism: true,
+            selection: Selection::LegCredit,
             init_direct: 0.3,
             init_inverse: 0.3,
             init_or: 0.5,

@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::ControllerError;
 use crate::evolve::{Evolution, GenerationStats, State};
 use crate::ga;
-use crate::params::{GaParams, MutationWeights};
+use crate::params::{GaParams, MutationWeights, Selection};
 use crate::pla::Pla;
 use crate::task::{Controller, Task};
 use crate::world::RESTARTS;
@@ -54,6 +54,15 @@ pub fn experiments(generations: u32) -> Vec<Experiment> {
     vec![
         experiment("convex", "convex", "paper §7.1, Figs. 6–8", base),
         experiment("concave", "concave", "paper §7.2, Fig. 9", base),
+        experiment(
+            "paper-fitness",
+            ABLATION_WORLD,
+            "selection on the paper's fitness alone (no leg credit)",
+            GaParams {
+                selection: Selection::Paper,
+                ..base
+            },
+        ),
         experiment(
             "no-crossover",
             ABLATION_WORLD,
@@ -148,7 +157,8 @@ pub fn evolve_seed(
     let evolution = Evolution::new(task.clone(), experiment.ga, seed)
         .expect("the experiments' parameters are valid");
     let state = evolution.run(after);
-    let (pla, eval, _) = &state.best;
+    let (pla, scored, _) = &state.best;
+    let eval = &scored.episode;
     let solved_at = state
         .history
         .iter()

@@ -86,6 +86,18 @@ pub struct Evaluation {
     pub fitness: f64,
 }
 
+/// An episode, and every leg after its first failure driven on its own.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Assessment {
+    /// The paper's episode.
+    pub episode: Evaluation,
+    /// Legs completed when each of the 64 is driven on its own from its new position: the
+    /// episode's reaches plus the later legs that reach.
+    pub legs: u32,
+    /// Robot steps simulated: the episode's and those of the legs driven after it.
+    pub steps: u64,
+}
+
 /// One simulated step, as an [`Observer`] sees it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepRecord {
@@ -179,19 +191,25 @@ impl Task {
         self.run(controller, &mut ())
     }
 
-    /// How many of the 64 legs `controller` completes when each is driven on its own: leg 0
-    /// from the start, leg k from new position k, each until a reach, a hit or `max_steps`.
-    /// In an episode the first failure ends everything after it; this counts every target a
-    /// controller can reach (used to judge generalisation to unseen worlds).
-    pub fn legs_reached(&self, controller: &Controller) -> u32 {
-        let starts =
-            std::iter::once(self.world.start).chain(self.restarts[..RESTARTS - 1].iter().copied());
-        starts
-            .filter(|&start| {
-                let leg = self.drive_leg(controller, Frame::new(start), 0, &mut ());
-                leg.end == LegEnd::Reached
-            })
-            .count() as u32
+    /// The episode of `controller`, and how many of the 64 legs it completes when each is
+    /// driven on its own: leg 0 from the start, leg k from new position k, each until a reach,
+    /// a hit or `max_steps`. The episode drives the same legs in the same order and stops at
+    /// the first failure, so only the legs after that one are driven again.
+    pub fn assess(&self, controller: &Controller) -> Assessment {
+        let episode = self.evaluate(controller);
+        let mut assessment = Assessment {
+            episode,
+            legs: episode.reaches,
+            steps: episode.steps,
+        };
+        // leg k + 1 starts at new position k + 1, which is `restarts[k]`
+        let failed = (episode.reaches as usize).min(RESTARTS - 1);
+        for &start in &self.restarts[failed..RESTARTS - 1] {
+            let leg = self.drive_leg(controller, Frame::new(start), 0, &mut ());
+            assessment.steps += u64::from(leg.steps);
+            assessment.legs += u32::from(leg.end == LegEnd::Reached);
+        }
+        assessment
     }
 
     /// Drives one leg (number `leg`) from `frame` until a reach, a hit or `max_steps` steps,

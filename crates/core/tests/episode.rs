@@ -4,7 +4,7 @@
 use gatebot_core::handcoded;
 use gatebot_core::params::ModelParams;
 use gatebot_core::pla::{Pla, Row};
-use gatebot_core::task::{Controller, Evaluation, Outcome, Task, Trajectory};
+use gatebot_core::task::{Controller, Evaluation, Observer, Outcome, StepRecord, Task, Trajectory};
 use gatebot_core::world::{RESTARTS, World};
 
 fn convex() -> Task {
@@ -168,25 +168,49 @@ fn fitness_follows_the_formula() {
     assert_eq!((stuck.steps, stuck.leg_steps, stuck.reaches), (400, 400, 0));
 }
 
-/// Legs driven one by one: the first legs of an episode are the same legs, so a controller
-/// completes at least as many legs on their own as its episode reaches targets, and exactly 64
-/// when the episode is done.
+/// Leg `k` driven on its own, as the first leg of a world whose start is that leg's start:
+/// whether it reached, and its steps.
+fn leg_alone(task: &Task, k: usize, c: &Controller) -> (bool, u64) {
+    struct FirstLeg(u64);
+    impl Observer for FirstLeg {
+        fn step(&mut self, step: &StepRecord) {
+            self.0 += u64::from(step.leg == 0);
+        }
+    }
+    let mut world = task.world().clone();
+    if k > 0 {
+        world.start = task.restarts()[k - 1];
+    }
+    world.restarts = Some(task.restarts().to_vec());
+    let alone = Task::new(world, *task.model()).unwrap();
+    let mut first = FirstLeg(0);
+    let e = alone.run(c, &mut first);
+    (e.reaches > 0, first.0)
+}
+
+/// `assess` drives only the legs after the episode's first failure, because the episode's
+/// legs are the same legs: driving each of the 64 on its own must count the same legs and the
+/// same steps, and a done episode completes all 64.
 #[test]
-fn legs_on_their_own_count_at_least_the_episode_reaches() {
+fn assess_counts_what_every_leg_driven_on_its_own_does() {
     let model = ModelParams::default();
     for name in ["convex", "concave", "complex"] {
         let world = World::builtin(name, &model).unwrap().unwrap();
         let task = Task::new(world, model).unwrap();
         for c in [handcoded(), constant(0), constant(1)] {
-            let e = task.evaluate(&c);
-            let legs = task.legs_reached(&c);
-            assert!(
-                legs >= e.reaches && legs <= RESTARTS as u32,
-                "{name}: {legs} < {}",
-                e.reaches
+            let a = task.assess(&c);
+            assert_eq!(a.episode, task.evaluate(&c));
+            let legs: Vec<(bool, u64)> = (0..RESTARTS).map(|k| leg_alone(&task, k, &c)).collect();
+            let reached = legs.iter().filter(|l| l.0).count() as u32;
+            assert_eq!(a.legs, reached, "{name}: legs reached");
+            assert_eq!(
+                a.steps,
+                legs.iter().map(|l| l.1).sum::<u64>(),
+                "{name}: steps"
             );
-            if e.outcome == Outcome::Done {
-                assert_eq!(legs, RESTARTS as u32);
+            assert!(a.legs >= a.episode.reaches);
+            if a.episode.outcome == Outcome::Done {
+                assert_eq!(a.legs, RESTARTS as u32);
             }
         }
     }
@@ -195,7 +219,7 @@ fn legs_on_their_own_count_at_least_the_episode_reaches() {
         let task = Task::new(world, model).unwrap();
         (
             task.evaluate(&handcoded()).reaches,
-            task.legs_reached(&handcoded()),
+            task.assess(&handcoded()).legs,
         )
     };
     assert!(

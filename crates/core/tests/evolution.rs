@@ -2,7 +2,7 @@
 //! never gets worse (SPEC §2).
 
 use gatebot_core::evolve::{Checkpoint, Evolution, GenerationStats, State};
-use gatebot_core::params::{GaParams, ModelParams};
+use gatebot_core::params::{GaParams, ModelParams, Selection};
 use gatebot_core::task::Task;
 use gatebot_core::world::World;
 
@@ -124,29 +124,46 @@ fn checkpoint_json_keeps_fitness_exactly() {
     assert_eq!(back, checkpoint);
 }
 
-/// With elitism the best fitness of each generation never decreases, and the run's best is the
-/// best of its history.
+/// With elitism the best score of each generation never decreases, and the run's best is the
+/// best of its history. With the paper's selection the score is the fitness, so the best
+/// fitness of `generations.csv` never decreases either.
 #[test]
-fn elite_fitness_never_decreases() {
-    let ga = short();
-    assert!(ga.elitism);
-    let state = run_on(2, &evolution(ga));
-    let best: Vec<f64> = state.history.iter().map(|h| h.best_fitness).collect();
-    assert!(
-        best.windows(2).all(|w| w[0] <= w[1]),
-        "best fitness decreased: {best:?}"
-    );
-    assert_eq!(state.best.1.fitness, *best.last().unwrap());
-    let g = state.best.2 as usize;
-    assert_eq!(
-        state.history[g].best_fitness, state.best.1.fitness,
-        "found in its generation"
-    );
-    assert!(
-        state
-            .history
-            .iter()
-            .enumerate()
-            .all(|(i, h)| h.generation as usize == i)
-    );
+fn elite_score_never_decreases() {
+    for selection in [Selection::Paper, Selection::LegCredit] {
+        let ga = GaParams {
+            selection,
+            ..short()
+        };
+        assert!(ga.elitism);
+        let mut scores = Vec::new();
+        let state = evolution(ga).run(|s| {
+            let best = s
+                .evaluations
+                .iter()
+                .map(|e| e.score)
+                .fold(f64::MIN, f64::max);
+            scores.push(best);
+        });
+        assert!(
+            scores.windows(2).all(|w| w[0] <= w[1]),
+            "{selection:?}: best score decreased: {scores:?}"
+        );
+        assert_eq!(state.best.1.score, *scores.last().unwrap());
+        let g = state.best.2 as usize;
+        assert_eq!(
+            state.history[g].best_fitness, state.best.1.episode.fitness,
+            "found in its generation"
+        );
+        if selection == Selection::Paper {
+            let fitness: Vec<f64> = state.history.iter().map(|h| h.best_fitness).collect();
+            assert_eq!(fitness, scores, "the score is the paper's fitness");
+        }
+        assert!(
+            state
+                .history
+                .iter()
+                .enumerate()
+                .all(|(i, h)| h.generation as usize == i)
+        );
+    }
 }

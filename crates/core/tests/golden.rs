@@ -4,7 +4,7 @@
 //! single result). Parameters are spelled out so that changing a default does not move it.
 
 use gatebot_core::evolve::Evolution;
-use gatebot_core::params::{GaParams, ModelParams, MutationReading, MutationWeights};
+use gatebot_core::params::{GaParams, ModelParams, MutationReading, MutationWeights, Selection};
 use gatebot_core::task::Task;
 use gatebot_core::world::World;
 
@@ -18,7 +18,7 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 }
 
 /// The digest of an evolution in `world` from `seed`: its `generations.csv` and best bits.
-fn digest(world: &str, name: &str, seed: u64, generations: u32) -> u64 {
+fn digest(world: &str, name: &str, seed: u64, generations: u32, selection: Selection) -> u64 {
     let model = ModelParams {
         robot_diameter: 0.25,
         sensor_range: 0.30,
@@ -42,6 +42,7 @@ fn digest(world: &str, name: &str, seed: u64, generations: u32) -> u64 {
         mutation_reading: MutationReading::PerRow,
         crossover: 0.5,
         elitism: true,
+        selection,
         init_direct: 0.3,
         init_inverse: 0.3,
         init_or: 0.5,
@@ -58,7 +59,7 @@ fn digest(world: &str, name: &str, seed: u64, generations: u32) -> u64 {
 
 #[test]
 fn evolution_digest_is_unchanged() {
-    let digest = digest(WORLD, "golden", 11, 60);
+    let digest = digest(WORLD, "golden", 11, 60, Selection::Paper);
     assert_eq!(
         digest, GOLDEN,
         "the evolution changed: digest {digest:#018x}"
@@ -67,10 +68,11 @@ fn evolution_digest_is_unchanged() {
 
 /// The built-in `concave` world: its start and target lie on a grid of 5 cm steps, so the
 /// target crosses sector boundaries exactly, and generated new positions are exercised too.
+/// It runs with leg credit (the default selection); the `golden` world runs with the paper's.
 #[test]
 fn concave_evolution_digest_is_unchanged() {
     let text = gatebot_core::world::builtin("concave").unwrap();
-    let digest = digest(text, "concave", 3, 40);
+    let digest = digest(text, "concave", 3, 40, Selection::LegCredit);
     assert_eq!(
         digest, GOLDEN_CONCAVE,
         "the evolution changed: digest {digest:#018x}"
@@ -79,11 +81,11 @@ fn concave_evolution_digest_is_unchanged() {
 
 /// The digests of the runs above.
 const GOLDEN: u64 = 0xaea8_9acf_948e_c8d6;
-const GOLDEN_CONCAVE: u64 = 0x3357_e0c8_10c0_9d12;
+const GOLDEN_CONCAVE: u64 = 0x74e5_9b3a_6920_6099;
 
 /// The model version the digest belongs to: a new digest comes with a new
 /// [`gatebot_core::MODEL_VERSION`] (and a new `docs/reproduction.md`).
-const GOLDEN_MODEL_VERSION: u32 = 3;
+const GOLDEN_MODEL_VERSION: u32 = 4;
 
 #[test]
 fn the_digest_belongs_to_this_model_version() {
