@@ -1,6 +1,8 @@
 //! The evolution loop of paper §4 and §6: a population of architecture-bit strings, each
 //! evaluated in the task, bred by tournament selection, row-wise crossover and mutation, the
 //! best kept by elitism, until the best reaches every target or the generation limit.
+//! Selection compares a [`Scored`] individual's score: the paper's fitness, plus by default
+//! the legs it completes on its own ([`Selection::LegCredit`]).
 //!
 //! Evaluation runs in parallel (rayon, on whatever pool the caller installs); every random draw
 //! comes from a stream keyed by (seed, generation, individual, purpose), so a run is
@@ -15,7 +17,6 @@ use crate::ga::{self, Purpose};
 use crate::params::{GaParams, Selection};
 use crate::pla::Pla;
 use crate::task::{Controller, Evaluation, Task};
-
 use crate::world::RESTARTS;
 
 /// One line of `generations.csv`.
@@ -186,12 +187,12 @@ impl Evolution {
     /// rest bred from `state` and evaluated.
     pub fn next(&self, state: &State) -> State {
         let generation = state.generation + 1;
-        let fitness: Vec<f64> = state.evaluations.iter().map(|e| e.score).collect();
-        let elite = self.ga.elitism.then(|| best_index(&fitness));
+        let scores = scores_of(&state.evaluations);
+        let elite = self.ga.elitism.then(|| best_index(&scores));
         let bred: Vec<Pla> = (elite.is_some() as usize..self.ga.population)
             .map(|i| {
                 let mut rng = ga::stream(self.seed, generation, i, Purpose::Breed);
-                ga::offspring(&state.population, &fitness, &mut rng, &self.ga)
+                ga::offspring(&state.population, &scores, &mut rng, &self.ga)
             })
             .collect();
         let bred_evaluations = self.evaluate_all(&bred);
@@ -399,10 +400,10 @@ fn scores_of(evaluations: &[Scored]) -> Vec<f64> {
 }
 
 /// The index of the highest score, the first among equals.
-fn best_index(fitness: &[f64]) -> usize {
+fn best_index(scores: &[f64]) -> usize {
     let mut best = 0;
-    for (i, f) in fitness.iter().enumerate() {
-        if *f > fitness[best] {
+    for (i, f) in scores.iter().enumerate() {
+        if *f > scores[best] {
             best = i;
         }
     }

@@ -125,8 +125,8 @@ pub enum MutationReading {
     PerArray,
 }
 
-/// What the GA selects on (paper §6.2 gives the fitness; whether a failed leg ends what is
-/// learnt from an individual is the question).
+/// What selection and elitism compare. The paper (§6.2) selects on its fitness, whose episode
+/// ends at the first failed leg; leg credit also counts the legs after it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Selection {
