@@ -164,9 +164,15 @@ pub fn evolve_seed(
         .iter()
         .find(|h| h.best_reaches as usize >= RESTARTS)
         .map(|h| h.generation);
-    let training = match solved_at {
-        Some(g) => &state.history[g as usize],
-        None => state.history.last().expect("at least generation 0"),
+    let training_steps = match solved_at {
+        Some(g) => state.history[g as usize].robot_steps,
+        None => {
+            state
+                .history
+                .last()
+                .expect("at least generation 0")
+                .robot_steps
+        }
     };
     SeedRun {
         experiment: experiment.name.clone(),
@@ -177,9 +183,9 @@ pub fn evolve_seed(
         steps: eval.steps,
         outcome: eval.outcome.as_str().into(),
         fitness: eval.fitness,
-        training_steps: training.robot_steps,
+        training_steps,
         best: pla.to_bit_string(),
-        history: state.history.clone(),
+        history: state.history,
     }
 }
 

@@ -513,7 +513,7 @@ impl Scene {
                 rays |= fan.hits(&self.edges[k], &self.prepared[k]);
             }
         }
-        let sector = sector_of(self.target - p, frame.dir);
+        let sector = target_sector(frame, self.target);
         let inputs = fold_rays(rays) | sector << 6;
         let motion = decide(inputs);
         let (next, path) = self.apply(frame, &self.moves[motion as usize]);
