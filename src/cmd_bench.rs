@@ -6,7 +6,6 @@ use std::hint::black_box;
 use std::io::Write as _;
 use std::time::Instant;
 
-use anyhow::Context;
 use gatebot_core::evolve::Evolution;
 use gatebot_core::ga;
 use gatebot_core::handcoded;
@@ -132,10 +131,7 @@ impl RunTime {
 
 fn paper_run(task: &Task, ga: GaParams, threads: usize) -> anyhow::Result<RunTime> {
     let evolution = Evolution::new(task.clone(), ga, 1)?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .context("cannot start worker threads")?;
+    let pool = crate::worker_pool(Some(threads))?;
     let start = Instant::now();
     let state = pool.install(|| evolution.run(|_| {}));
     let seconds = start.elapsed().as_secs_f64();

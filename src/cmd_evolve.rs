@@ -5,7 +5,6 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use anyhow::Context;
 use gatebot_core::evolve::{Checkpoint, Evolution, State};
 use gatebot_core::params::RunConfig;
 use gatebot_core::pla::ControllerFile;
@@ -18,7 +17,7 @@ use serde_json::json;
 use crate::args::EvolveArgs;
 use crate::figures;
 use crate::files::{create_dir, write_atomic};
-use crate::input::{WorldSource, bad, load_config, read_text, validate_config};
+use crate::input::{WorldSource, bad, load_config, read_json, validate_config};
 
 /// The checkpoint file in a run directory.
 const CHECKPOINT: &str = "checkpoint.json";
@@ -99,10 +98,7 @@ pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
     if start.is_none() {
         prepare_out_dir(&out, args.force)?;
     }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.threads.unwrap_or(0))
-        .build()
-        .context("cannot start worker threads")?;
+    let pool = crate::worker_pool(args.threads)?;
     let started = Instant::now();
     let final_state = pool.install(|| run_with_progress(&evolution, &spec, &out, start))?;
     let elapsed = started.elapsed().as_secs_f64();
@@ -140,11 +136,7 @@ fn read_checkpoint(dir: &Path) -> anyhow::Result<CheckpointFile> {
     if !path.exists() {
         return bad(dir.display(), format!("no {CHECKPOINT} to resume from"));
     }
-    let text = read_text(&path)?;
-    let file: CheckpointFile = match serde_json::from_str(&text) {
-        Ok(f) => f,
-        Err(e) => return bad(path.display(), e),
-    };
+    let file: CheckpointFile = read_json(&path)?;
     if file.format != CheckpointFile::FORMAT || file.version != 1 {
         return bad(
             path.display(),

@@ -23,7 +23,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::args::ReproduceArgs;
 use crate::files::{create_dir, write_atomic};
-use crate::input::{bad, read_text};
+use crate::input::{bad, read_json};
 use crate::reproduction_doc;
 
 /// The plan file in a reproduction directory.
@@ -48,18 +48,34 @@ pub struct Plan {
 
 impl Plan {
     const FORMAT: &'static str = "gatebot-reproduction-plan";
+    /// Seeds of a full reproduction unless `--seeds` says otherwise.
+    pub const DEFAULT_SEEDS: u64 = 10;
+    /// Seeds and generations of the `--quick` smoke test.
+    pub const QUICK: (u64, u32) = (2, 60);
+
+    /// Generations of each evolution unless `--generations` says otherwise: the quick test's,
+    /// or the GA's default (500).
+    pub fn default_generations(quick: bool) -> u32 {
+        if quick {
+            Self::QUICK.1
+        } else {
+            GaParams::default().generations
+        }
+    }
 
     fn from_args(args: &ReproduceArgs) -> Self {
-        let (seeds, generations) = if args.quick {
-            (2, 60)
+        let seeds = if args.quick {
+            Self::QUICK.0
         } else {
-            (args.seeds, 500)
+            args.seeds
         };
         Self {
             format: Self::FORMAT.into(),
             version: 1,
             seeds: (1..=seeds).collect(),
-            generations: args.generations.unwrap_or(generations),
+            generations: args
+                .generations
+                .unwrap_or(Self::default_generations(args.quick)),
             quick: args.quick,
         }
     }
@@ -123,10 +139,7 @@ pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
             (plan, out)
         }
     };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.threads.unwrap_or(0))
-        .build()
-        .context("cannot start worker threads")?;
+    let pool = crate::worker_pool(args.threads)?;
     let started = Instant::now();
     let model = ModelParams::default();
     let mut tasks = BTreeMap::new();
@@ -190,14 +203,6 @@ fn read_plan(dir: &Path) -> anyhow::Result<Plan> {
     plan.check(path.display())?;
     create_dir(&dir.join("jobs"))?;
     Ok(plan)
-}
-
-fn read_json<T: DeserializeOwned>(path: &Path) -> anyhow::Result<T> {
-    let text = read_text(path)?;
-    match serde_json::from_str(&text) {
-        Ok(v) => Ok(v),
-        Err(e) => bad(path.display(), e),
-    }
 }
 
 /// What defines an evolution run: a job file is reused only for the same definition.

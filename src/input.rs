@@ -9,6 +9,7 @@ use gatebot_core::params::{ModelParams, RunConfig};
 use gatebot_core::pla::{ControllerFile, Pla};
 use gatebot_core::task::{Controller, Task};
 use gatebot_core::world::{self, World};
+use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
 /// Bad input from the user: printed as one line, exit code 2.
@@ -33,6 +34,16 @@ pub fn bad<T>(
 
 /// Largest input file gatebot reads (64 MiB): anything bigger is refused before reading.
 const MAX_FILE_BYTES: u64 = 64 << 20;
+
+/// Reads and parses a JSON file the user named (a checkpoint, a plan, a job); either failure
+/// is bad input naming the file.
+pub fn read_json<T: DeserializeOwned>(path: &Path) -> anyhow::Result<T> {
+    let text = read_text(path)?;
+    match serde_json::from_str(&text) {
+        Ok(v) => Ok(v),
+        Err(e) => bad(path.display(), e),
+    }
+}
 
 /// Reads a text file the user named, as bad input when it cannot be read.
 pub fn read_text(path: &Path) -> anyhow::Result<String> {

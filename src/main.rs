@@ -29,6 +29,7 @@ mod reproduction_doc;
 use std::io::Write as _;
 use std::process::ExitCode;
 
+use anyhow::Context as _;
 use clap::Parser;
 
 use crate::args::{Cli, Command};
@@ -51,6 +52,14 @@ fn main() -> ExitCode {
             ExitCode::from(1)
         }
     }
+}
+
+/// The worker threads of an evolution: `threads` of them, or one per core for `None`.
+fn worker_pool(threads: Option<usize>) -> anyhow::Result<rayon::ThreadPool> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()
+        .context("cannot start worker threads")
 }
 
 fn run() -> anyhow::Result<ExitCode> {

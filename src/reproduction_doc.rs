@@ -49,10 +49,9 @@ pub fn write(findings: &Findings, out: &Path) -> anyhow::Result<String> {
 fn headline(findings: &Findings, replays: &Replays) -> String {
     let part = |name: &str| {
         let runs = runs_of(findings, name);
-        let solved = runs.iter().filter(|r| r.solved()).count();
         format!(
-            "{name}: {solved}/{} seeds reach all {RESTARTS}{}",
-            runs.len(),
+            "{name}: {}{}",
+            solved_text(runs),
             solved_at(runs).map_or(String::new(), |s| format!(
                 " (median generation {})",
                 s.median
@@ -662,11 +661,10 @@ fn command(plan: &Plan) -> String {
     let mut c = "gatebot reproduce".to_string();
     if plan.quick {
         c.push_str(" --quick");
-    } else if plan.seeds.len() != 10 {
+    } else if plan.seeds.len() as u64 != Plan::DEFAULT_SEEDS {
         c.push_str(&format!(" --seeds {}", plan.seeds.len()));
     }
-    let default_generations = if plan.quick { 60 } else { 500 };
-    if plan.generations != default_generations {
+    if plan.generations != Plan::default_generations(plan.quick) {
         c.push_str(&format!(" --generations {}", plan.generations));
     }
     c
