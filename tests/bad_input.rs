@@ -4,17 +4,11 @@ use std::path::Path;
 
 use gatebot_core::pla::{ControllerFile, Pla};
 
-use crate::common::{code, gatebot, repo_file, stderr, write};
+use crate::common::{assert_one_line_error, gatebot, repo_file, write};
 
 /// Runs `gatebot ARGS` and asserts exit 2 with one stderr line containing `name` and `phrase`.
 fn assert_bad(dir: &Path, args: &[&str], name: &str, phrase: &str) {
-    let o = gatebot(dir, args);
-    let err = stderr(&o);
-    assert_eq!(code(&o), 2, "{args:?}: stderr {err:?}");
-    assert_eq!(err.lines().count(), 1, "{args:?}: one line: {err:?}");
-    assert!(err.contains(name), "{args:?}: names {name:?}: {err:?}");
-    assert!(err.contains(phrase), "{args:?}: says {phrase:?}: {err:?}");
-    assert!(!err.contains("panicked"), "{err:?}");
+    assert_one_line_error(&gatebot(dir, args), 2, &[name, phrase]);
 }
 
 /// The built-in convex world with an unknown top-level key.

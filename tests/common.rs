@@ -28,6 +28,19 @@ pub fn stderr(out: &Output) -> String {
     String::from_utf8(out.stderr.clone()).expect("stderr is UTF-8")
 }
 
+/// Asserts a clean failure: exit `exit` (not 101, a panic), and one line on stderr, starting
+/// with `gatebot: `, that contains every one of `words`.
+pub fn assert_one_line_error(out: &Output, exit: i32, words: &[&str]) {
+    let err = stderr(out);
+    assert_eq!(code(out), exit, "exit {exit}: stderr {err:?}");
+    assert_eq!(err.lines().count(), 1, "one line: {err:?}");
+    assert!(err.starts_with("gatebot: "), "{err:?}");
+    for word in words {
+        assert!(err.contains(word), "names {word:?}: {err:?}");
+    }
+    assert!(!err.contains("panicked"), "{err:?}");
+}
+
 /// Asserts exit 0, showing stderr otherwise.
 pub fn assert_ok(out: &Output) {
     assert_eq!(code(out), 0, "stderr: {}", stderr(out));

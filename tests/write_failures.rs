@@ -14,7 +14,9 @@ use std::os::unix::fs::PermissionsExt as _;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
-use crate::common::{assert_ok, assert_same_files, code, files, gatebot, stderr};
+use crate::common::{
+    assert_ok, assert_one_line_error, assert_same_files, code, files, gatebot, stderr,
+};
 
 /// `gatebot ARGS` in `dir` with files limited to `blocks` blocks of `ulimit -f`.
 fn limited(dir: &Path, blocks: u64, args: &[&str]) -> Command {
@@ -50,12 +52,7 @@ fn block_bytes(dir: &Path) -> u64 {
 
 /// Asserts a clean failure: exit 1, not a panic, and one line on stderr that contains `names`.
 fn assert_one_line_failure(out: &Output, names: &str) {
-    let err = stderr(out);
-    assert_eq!(code(out), 1, "exit 1, not 101 (a panic): {err:?}");
-    assert_eq!(err.lines().count(), 1, "one line: {err:?}");
-    assert!(err.starts_with("gatebot: "), "{err:?}");
-    assert!(err.contains(names), "names {names}: {err:?}");
-    assert!(!err.contains("panicked"), "{err:?}");
+    assert_one_line_error(out, 1, &[names]);
 }
 
 /// Asserts that no temporary file of `write_atomic` (`.NAME.tmp`) is left in `dir`.
