@@ -37,12 +37,17 @@ struct CheckpointFile {
     format: String,
     version: u32,
     gatebot_version: String,
+    /// The model version that made the state; `None` only in files that lack it.
+    #[serde(default)]
+    model_version: Option<u32>,
     run: RunSpec,
     state: Checkpoint,
 }
 
 impl CheckpointFile {
     const FORMAT: &'static str = "gatebot-checkpoint";
+    /// Version 2 added `model_version`.
+    const VERSION: u32 = 2;
 }
 
 pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
@@ -137,10 +142,29 @@ fn read_checkpoint(dir: &Path) -> anyhow::Result<CheckpointFile> {
         return bad(dir.display(), format!("no {CHECKPOINT} to resume from"));
     }
     let file: CheckpointFile = read_json(&path)?;
-    if file.format != CheckpointFile::FORMAT || file.version != 1 {
+    if file.format != CheckpointFile::FORMAT || file.version != CheckpointFile::VERSION {
         return bad(
             path.display(),
-            format!("format: expected {} version 1", CheckpointFile::FORMAT),
+            format!(
+                "format: expected {} version {}",
+                CheckpointFile::FORMAT,
+                CheckpointFile::VERSION
+            ),
+        );
+    }
+    // A state scored by another model would go on under this one's worlds and GA: the run's
+    // history would mix two models.
+    let model = gatebot_core::MODEL_VERSION;
+    if file.model_version != Some(model) {
+        let found = file
+            .model_version
+            .map_or("missing".into(), |v| v.to_string());
+        return bad(
+            path.display(),
+            format!(
+                "model_version: {found}, but this gatebot is model version {model}; \
+                 start a new run"
+            ),
         );
     }
     validate_config(&file.run.config, &path.display().to_string())?;
@@ -210,8 +234,9 @@ fn write_checkpoint(
 ) -> anyhow::Result<()> {
     let file = CheckpointFile {
         format: CheckpointFile::FORMAT.into(),
-        version: 1,
+        version: CheckpointFile::VERSION,
         gatebot_version: gatebot_core::VERSION.into(),
+        model_version: Some(gatebot_core::MODEL_VERSION),
         run: spec.clone(),
         state: state.checkpoint(evolution.seed()),
     };
