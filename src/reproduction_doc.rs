@@ -8,7 +8,7 @@
 use std::path::Path;
 
 use gatebot_core::handcoded;
-use gatebot_core::reproduce::{self, Experiment, RandomSearch, SeedRun, Spread};
+use gatebot_core::reproduce::{self, Experiment, RandomSearch, SeedRun, Spread, StateUse};
 use gatebot_core::task::{Controller, Evaluation, Task, Trajectory};
 use gatebot_core::world::RESTARTS;
 use gatebot_render as render;
@@ -86,6 +86,10 @@ struct Replays {
     /// Per world: its name, and for each seed's controller the reaches of its episode and the
     /// legs it completes on their own ([`Task::assess`]).
     generalisation: Vec<(String, Vec<(u32, u32)>)>,
+    /// Per seed: how many of the 256 input states its controller sensed in training.
+    trained_states: Vec<usize>,
+    /// Per unseen world, per seed: its legs there beside the states it sensed in training.
+    state_use: Vec<(String, Vec<StateUse>)>,
     handcoded: Vec<(String, Evaluation)>,
 }
 
@@ -97,10 +101,23 @@ impl Replays {
             .map(|pla| Controller::from_pla(&pla).expect("robot-sized"))
             .collect();
         let hand = Controller::from_pla(&handcoded::pla()).expect("robot-sized");
+        let trained: Vec<_> = controllers
+            .iter()
+            .map(|c| reproduce::states_sensed(&findings.tasks[TRAINED_ON], c))
+            .collect();
         let mut generalisation = Vec::new();
+        let mut state_use = Vec::new();
         let mut handcoded = Vec::new();
         for name in replay_worlds() {
             let task = &findings.tasks[name];
+            if name != TRAINED_ON {
+                let used = controllers
+                    .iter()
+                    .zip(&trained)
+                    .map(|(c, t)| reproduce::state_use(task, c, t))
+                    .collect();
+                state_use.push((name.to_string(), used));
+            }
             let reaches = controllers
                 .iter()
                 .map(|c| task.assess(c))
@@ -111,6 +128,8 @@ impl Replays {
         }
         Self {
             generalisation,
+            trained_states: trained.iter().map(|t| t.count()).collect(),
+            state_use,
             handcoded,
         }
     }
@@ -118,6 +137,25 @@ impl Replays {
     /// The worlds the controllers never saw, with their reaches.
     fn unseen(&self) -> impl Iterator<Item = &(String, Vec<(u32, u32)>)> {
         self.generalisation.iter().filter(|(w, _)| w != TRAINED_ON)
+    }
+
+    /// Share of the legs in unseen worlds, over worlds and seeds, that sense an input state
+    /// never sensed in training: of the legs that fail (`reached` false) or that reach.
+    fn through_new_percent(&self, reached: bool) -> f64 {
+        let uses = self.state_use.iter().flat_map(|(_, u)| u);
+        let (through, all) = uses.fold((0, 0), |(t, a), u| {
+            let ok = RESTARTS as u32 - u.failed;
+            if reached {
+                (t + u.reached_through_new, a + ok)
+            } else {
+                (t + u.failed_through_new, a + u.failed)
+            }
+        });
+        if all == 0 {
+            0.0
+        } else {
+            100.0 * f64::from(through) / f64::from(all)
+        }
     }
 
     /// Mean share of the 64 targets reached on unseen worlds, over worlds and seeds, in
@@ -486,6 +524,51 @@ fn generalisation(doc: &mut Vec<Block>, replays: &Replays, figure: &FigureOf) {
             .collect(),
     ));
     doc.extend(figure("fig10-complex.svg"));
+    input_states(doc, replays);
+}
+
+/// Section 3, continued: the legs in unseen worlds beside the input states met in training.
+fn input_states(doc: &mut Vec<Block>, replays: &Replays) {
+    let trained = Spread::of(replays.trained_states.iter().map(|&n| n as f64));
+    let Some(trained) = trained else { return };
+    doc.push(Block::Para(format!(
+        "Where they fail: in `{TRAINED_ON}` the controllers sense on average {:.0} of the \
+         256 input states (between {:.0} and {:.0}). In the unseen worlds, {:.0}% of the legs \
+         that fail sense at least one input state the controller never sensed in training, \
+         against {:.0}% of the legs that reach. In a state it never met, a controller does \
+         whatever its rows happen to give; the paper foresaw it (§7: \"it is unlikely that the \
+         robot will ever experience most of them in the simulation\").",
+        trained.mean,
+        trained.min,
+        trained.max,
+        replays.through_new_percent(false),
+        replays.through_new_percent(true),
+    )));
+    let mean = |u: &[StateUse], f: fn(&StateUse) -> u32| {
+        Spread::of(u.iter().map(|x| f64::from(f(x)))).map_or(0.0, |s| s.mean)
+    };
+    doc.push(table(
+        &[
+            "unseen world",
+            "new input states, mean",
+            "failed legs, mean",
+            "of which through a new state",
+            "reaching legs through a new state, mean",
+        ],
+        replays
+            .state_use
+            .iter()
+            .map(|(w, u)| {
+                vec![
+                    format!("`{w}`"),
+                    format!("{:.1}", mean(u, |x| x.new_states as u32)),
+                    format!("{:.1}", mean(u, |x| x.failed)),
+                    format!("{:.1}", mean(u, |x| x.failed_through_new)),
+                    format!("{:.1}", mean(u, |x| x.reached_through_new)),
+                ]
+            })
+            .collect(),
+    ));
 }
 
 /// Section 4: the hand-coded controller in every world.
@@ -747,6 +830,12 @@ fn summary_json(findings: &Findings, replays: &Replays) -> Value {
             })).collect::<Vec<_>>(),
             "unseen_percent_legs": replays.unseen_percent(true),
             "unseen_percent_episodes": replays.unseen_percent(false),
+            "input_states": {
+                "sensed_in_training": replays.trained_states,
+                "worlds": replays.state_use.iter().map(|(w, u)| json!({"world": w, "per_seed": u})).collect::<Vec<_>>(),
+                "failed_legs_through_new_percent": replays.through_new_percent(false),
+                "reached_legs_through_new_percent": replays.through_new_percent(true),
+            },
         },
         "handcoded": replays.handcoded.iter().map(|(w, e)| json!({
             "world": w,

@@ -89,6 +89,36 @@ fn quick_reproduction_writes_every_table_and_figure() {
     };
     assert_eq!(hand("convex"), 64);
     assert!(hand("concave") < 64);
+    // the unseen worlds' legs beside the input states met in training: per unseen world and
+    // seed, failed legs through a new state are among the failed legs
+    let states = &r["generalisation"]["input_states"];
+    let sensed = states["sensed_in_training"].as_array().unwrap();
+    assert_eq!(sensed.len(), 2);
+    assert!(
+        sensed
+            .iter()
+            .all(|n| (1..=256).contains(&n.as_u64().unwrap()))
+    );
+    let worlds = states["worlds"].as_array().unwrap();
+    assert_eq!(worlds.len(), 7, "every world but concave");
+    for w in worlds {
+        let replay = r["generalisation"]["worlds"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|g| g["world"] == w["world"])
+            .unwrap();
+        let legs = replay["legs_reached"].as_array().unwrap();
+        for (u, reached) in w["per_seed"].as_array().unwrap().iter().zip(legs) {
+            let failed = u["failed"].as_u64().unwrap();
+            assert_eq!(failed + reached.as_u64().unwrap(), 64, "{w}");
+            assert!(u["failed_through_new"].as_u64().unwrap() <= failed, "{w}");
+            assert!(
+                u["reached_through_new"].as_u64().unwrap() <= 64 - failed,
+                "{w}"
+            );
+        }
+    }
 
     let md = std::fs::read_to_string(out.join("reproduction.md")).unwrap();
     assert!(md.contains("The paper's claims beside ours"), "{md}");

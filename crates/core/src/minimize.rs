@@ -40,7 +40,7 @@ use std::collections::HashMap;
 use thiserror::Error;
 
 use crate::pla::{Limits, Pla, Row};
-use crate::task::{Observer, StepRecord};
+pub use crate::task::Visited;
 
 /// A function the minimiser refuses.
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
@@ -786,41 +786,6 @@ fn elements_of(s: &[u64]) -> impl Iterator<Item = usize> + '_ {
     })
 }
 
-/// An [`Observer`] recording which of the robot's 256 input states an episode visits.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Visited {
-    seen: [bool; 256],
-}
-
-impl Default for Visited {
-    fn default() -> Self {
-        Self { seen: [false; 256] }
-    }
-}
-
-impl Visited {
-    /// Whether state `x` was sensed at some step.
-    pub fn contains(&self, x: u8) -> bool {
-        self.seen[x as usize]
-    }
-
-    /// Number of states visited.
-    pub fn count(&self) -> usize {
-        self.seen.iter().filter(|&&s| s).count()
-    }
-
-    /// The states never visited, in increasing order.
-    pub fn unseen(&self) -> impl Iterator<Item = u8> + '_ {
-        (0..=255u8).filter(|&x| !self.seen[x as usize])
-    }
-}
-
-impl Observer for Visited {
-    fn step(&mut self, step: &StepRecord) {
-        self.seen[step.inputs as usize] = true;
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1029,23 +994,5 @@ mod tests {
             [state("1000"), state("1100"), state("1001"), state("1101")]
         );
         assert_eq!(cube_states(&Row::default(), 3).count(), 8);
-    }
-
-    #[test]
-    fn visited_records_states() {
-        use crate::robot::{Motion, Pose};
-        let mut v = Visited::default();
-        let pose = Pose::default();
-        v.step(&StepRecord {
-            leg: 0,
-            from: pose,
-            inputs: 7,
-            motion: Motion::from_code(0),
-            to: pose,
-            hit: false,
-        });
-        assert!(v.contains(7));
-        assert_eq!(v.count(), 1);
-        assert_eq!(v.unseen().count(), 255);
     }
 }

@@ -1,7 +1,8 @@
 //! The paper's experiments over many seeds (paper §7): the plan of evolutions (convex,
 //! concave, and the ablations of the paper's design choices), one seed's evolution reduced to
 //! the numbers a table needs, the random-search baseline on the same budget of robot steps,
-//! and the spread (quartiles) of a sample.
+//! the spread (quartiles) of a sample, and how a controller's legs in a world it never saw
+//! relate to the input states it met in training.
 //!
 //! Everything here is deterministic: a seed's result depends only on the experiment, the
 //! world and the seed, never on the thread count or on which seeds ran before.
@@ -14,7 +15,7 @@ use crate::evolve::{Evolution, GenerationStats, State};
 use crate::ga;
 use crate::params::{GaParams, MutationWeights, Selection};
 use crate::pla::Pla;
-use crate::task::{Controller, Task};
+use crate::task::{Controller, Task, Visited};
 use crate::world::RESTARTS;
 
 /// One evolution experiment: a world and GA parameters, run once per seed.
@@ -300,6 +301,53 @@ impl Spread {
     }
 }
 
+/// How the legs of a controller in one world relate to the input states it sensed in
+/// training. Where it never was, its motions are whatever its rows happen to give there (the
+/// paper, §7: "it is unlikely that the robot will ever experience most of them").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct StateUse {
+    /// Input states its legs here sense that its legs in training never did.
+    pub new_states: usize,
+    /// Legs (of the 64, each driven on its own) that fail.
+    pub failed: u32,
+    /// Of those, the legs that sense at least one new state.
+    pub failed_through_new: u32,
+    /// Of the legs that reach, the ones that sense at least one new state.
+    pub reached_through_new: u32,
+}
+
+/// The input states `controller` senses over the 64 legs of `task`, each driven on its own.
+pub fn states_sensed(task: &Task, controller: &Controller) -> Visited {
+    let mut all = Visited::default();
+    for leg in task.leg_visits(controller) {
+        all.add(&leg.visited);
+    }
+    all
+}
+
+/// The legs of `controller` in `task` beside `trained`, the states it sensed in training.
+pub fn state_use(task: &Task, controller: &Controller, trained: &Visited) -> StateUse {
+    let mut here = Visited::default();
+    let mut used = StateUse {
+        new_states: 0,
+        failed: 0,
+        failed_through_new: 0,
+        reached_through_new: 0,
+    };
+    for leg in task.leg_visits(controller) {
+        let through_new = u32::from(leg.visited.count_outside(trained) > 0);
+        if leg.reached {
+            used.reached_through_new += through_new;
+        } else {
+            used.failed += 1;
+            used.failed_through_new += through_new;
+        }
+        here.add(&leg.visited);
+    }
+    used.new_states = here.count_outside(trained);
+    used
+}
+
 /// The index of the median run of `runs` for the figures: among the solved ones the one with
 /// the median generation of success, else the one with the median reaches (lower median; ties
 /// to the smaller seed).
@@ -345,6 +393,35 @@ mod tests {
             best: String::new(),
             history: Vec::new(),
         }
+    }
+
+    /// In its own training world a controller meets no new state; the counts add up.
+    #[test]
+    fn state_use_counts_legs_through_states_never_met() {
+        use crate::params::ModelParams;
+        use crate::world::World;
+        let model = ModelParams::default();
+        let task = |name| Task::new(World::builtin(name, &model).unwrap().unwrap(), model);
+        let (convex, complex) = (task("convex").unwrap(), task("complex").unwrap());
+        let hand = Controller::from_pla(&crate::handcoded::pla()).unwrap();
+        let trained = states_sensed(&convex, &hand);
+        let own = state_use(&convex, &hand, &trained);
+        assert_eq!((own.new_states, own.failed_through_new), (0, 0));
+        assert_eq!(own.reached_through_new, 0);
+        let other = state_use(&complex, &hand, &trained);
+        assert_eq!(
+            RESTARTS as u32 - other.failed,
+            complex.assess(&hand).legs,
+            "failed legs"
+        );
+        assert!(other.failed_through_new <= other.failed);
+        let mut both = trained.clone();
+        both.add(&states_sensed(&complex, &hand));
+        assert_eq!(other.new_states, both.count() - trained.count());
+        // with nothing known, every leg senses a new state
+        let none = state_use(&complex, &hand, &Visited::default());
+        assert_eq!(none.failed_through_new, none.failed);
+        assert_eq!(none.reached_through_new, RESTARTS as u32 - none.failed);
     }
 
     #[test]

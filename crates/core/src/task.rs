@@ -212,6 +212,22 @@ impl Task {
         assessment
     }
 
+    /// Each of the 64 legs driven on its own, as [`Task::assess`] counts them (leg 0 from the
+    /// start, leg k from new position k): whether it reached, and which input states it met.
+    pub fn leg_visits(&self, controller: &Controller) -> Vec<LegVisit> {
+        std::iter::once(self.world.start)
+            .chain(self.restarts[..RESTARTS - 1].iter().copied())
+            .map(|start| {
+                let mut visited = Visited::default();
+                let leg = self.drive_leg(controller, Frame::new(start), 0, &mut visited);
+                LegVisit {
+                    reached: leg.end == LegEnd::Reached,
+                    visited,
+                }
+            })
+            .collect()
+    }
+
     /// Drives one leg (number `leg`) from `frame` until a reach, a hit or `max_steps` steps,
     /// reporting every step to `observer`.
     fn drive_leg<O: Observer + ?Sized>(
@@ -310,6 +326,64 @@ impl Task {
         observer.end(&evaluation);
         evaluation
     }
+}
+
+/// An [`Observer`] recording which of the robot's 256 input states an episode visits.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Visited {
+    seen: [bool; 256],
+}
+
+impl Default for Visited {
+    fn default() -> Self {
+        Self { seen: [false; 256] }
+    }
+}
+
+impl Visited {
+    /// Whether state `x` was sensed at some step.
+    pub fn contains(&self, x: u8) -> bool {
+        self.seen[x as usize]
+    }
+
+    /// Number of states visited.
+    pub fn count(&self) -> usize {
+        self.seen.iter().filter(|&&s| s).count()
+    }
+
+    /// The states never visited, in increasing order.
+    pub fn unseen(&self) -> impl Iterator<Item = u8> + '_ {
+        (0..=255u8).filter(|&x| !self.seen[x as usize])
+    }
+
+    /// Adds every state `other` visited.
+    pub fn add(&mut self, other: &Visited) {
+        for (s, o) in self.seen.iter_mut().zip(&other.seen) {
+            *s |= *o;
+        }
+    }
+
+    /// Number of states visited here but not in `known`.
+    pub fn count_outside(&self, known: &Visited) -> usize {
+        (0..=255u8)
+            .filter(|&x| self.contains(x) && !known.contains(x))
+            .count()
+    }
+}
+
+impl Observer for Visited {
+    fn step(&mut self, step: &StepRecord) {
+        self.seen[step.inputs as usize] = true;
+    }
+}
+
+/// One of the 64 legs driven on its own: whether it reached, and the input states it sensed.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LegVisit {
+    /// Whether the leg reached the target (rather than hit or ran out of steps).
+    pub reached: bool,
+    /// The input states sensed on the way.
+    pub visited: Visited,
 }
 
 /// An [`Observer`] that keeps the whole episode: every step and every reach.
@@ -420,5 +494,34 @@ target = { x = 3.0, y = 2.0 }
             Controller::from_pla(&pla),
             Err(ControllerError::NotRobotSized { .. })
         ));
+    }
+
+    #[test]
+    fn visited_records_states() {
+        let mut v = Visited::default();
+        let pose = Pose::default();
+        let record = StepRecord {
+            leg: 0,
+            from: pose,
+            inputs: 7,
+            motion: Motion::from_code(0),
+            to: pose,
+            hit: false,
+        };
+        v.step(&record);
+        assert!(v.contains(7));
+        assert_eq!(v.count(), 1);
+        assert_eq!(v.unseen().count(), 255);
+        let mut w = Visited::default();
+        w.step(&StepRecord {
+            inputs: 9,
+            ..record
+        });
+        assert_eq!((w.count_outside(&v), v.count_outside(&w)), (1, 1));
+        w.add(&v);
+        assert_eq!(
+            (w.count(), w.count_outside(&v), v.count_outside(&w)),
+            (2, 1, 0)
+        );
     }
 }

@@ -4,7 +4,9 @@
 use gatebot_core::handcoded;
 use gatebot_core::params::ModelParams;
 use gatebot_core::pla::{Pla, Row};
-use gatebot_core::task::{Controller, Evaluation, Observer, Outcome, StepRecord, Task, Trajectory};
+use gatebot_core::task::{
+    Controller, Evaluation, Observer, Outcome, StepRecord, Task, Trajectory, Visited,
+};
 use gatebot_core::world::{RESTARTS, World};
 
 fn convex() -> Task {
@@ -226,4 +228,36 @@ fn assess_counts_what_every_leg_driven_on_its_own_does() {
         hand_concave.1 > hand_concave.0,
         "the hand-coded controller fails one leg of concave, not all after it: {hand_concave:?}"
     );
+}
+
+/// `leg_visits` drives the legs that `assess` counts: as many reach, and a done episode, which
+/// drives the same 64 legs one after another, senses exactly the states the legs sensed.
+#[test]
+fn leg_visits_are_the_legs_assess_counts() {
+    let model = ModelParams::default();
+    for name in ["convex", "concave"] {
+        let world = World::builtin(name, &model).unwrap().unwrap();
+        let task = Task::new(world, model).unwrap();
+        for c in [handcoded(), constant(0), constant(3)] {
+            let legs = task.leg_visits(&c);
+            assert_eq!(legs.len(), RESTARTS);
+            let reached = legs.iter().filter(|l| l.reached).count() as u32;
+            assert_eq!(reached, task.assess(&c).legs, "{name}");
+            let mut union = Visited::default();
+            for l in &legs {
+                assert!(l.visited.count() > 0, "every leg senses at least once");
+                union.add(&l.visited);
+            }
+            let mut episode = Visited::default();
+            if task.run(&c, &mut episode).outcome == Outcome::Done {
+                assert_eq!(union, episode, "{name}");
+            }
+            assert!(
+                episode.count_outside(&union) == 0,
+                "the episode's legs are among them"
+            );
+        }
+    }
+    // the hand-coded controller completes convex, so the equality above was checked
+    assert_eq!(convex().evaluate(&handcoded()).outcome, Outcome::Done);
 }
