@@ -8,6 +8,7 @@
 use std::path::Path;
 
 use gatebot_core::handcoded;
+use gatebot_core::pla::Pla;
 use gatebot_core::reproduce::{self, Experiment, RandomSearch, SeedRun, Spread, StateUse};
 use gatebot_core::task::{Controller, Evaluation, Task, Trajectory};
 use gatebot_core::world::RESTARTS;
@@ -90,6 +91,11 @@ struct Replays {
     trained_states: Vec<usize>,
     /// Per unseen world, per seed: its legs there beside the states it sensed in training.
     state_use: Vec<(String, Vec<StateUse>)>,
+    /// Per seed: the rows of its controller minimised beyond the states it sensed in training
+    /// ([`reproduce::minimised_beyond`]).
+    minimised_rows: Vec<usize>,
+    /// Per unseen world, per seed: the legs the minimised controller completes there.
+    minimised_legs: Vec<(String, Vec<u32>)>,
     handcoded: Vec<(String, Evaluation)>,
 }
 
@@ -105,6 +111,19 @@ impl Replays {
             .iter()
             .map(|c| reproduce::states_sensed(&findings.tasks[TRAINED_ON], c))
             .collect();
+        let minimised: Vec<Pla> = runs_of(findings, TRAINED_ON)
+            .iter()
+            .zip(&trained)
+            .map(|(r, t)| {
+                let pla = r.best_pla().expect("checked when its job was read");
+                reproduce::minimised_beyond(&pla, t).expect("robot-sized")
+            })
+            .collect();
+        let minimised_controllers: Vec<Controller> = minimised
+            .iter()
+            .map(|pla| Controller::from_pla(pla).expect("robot-sized"))
+            .collect();
+        let mut minimised_legs = Vec::new();
         let mut generalisation = Vec::new();
         let mut state_use = Vec::new();
         let mut handcoded = Vec::new();
@@ -117,6 +136,11 @@ impl Replays {
                     .map(|(c, t)| reproduce::state_use(task, c, t))
                     .collect();
                 state_use.push((name.to_string(), used));
+                let legs = minimised_controllers
+                    .iter()
+                    .map(|c| task.assess(c).legs)
+                    .collect();
+                minimised_legs.push((name.to_string(), legs));
             }
             let reaches = controllers
                 .iter()
@@ -130,6 +154,8 @@ impl Replays {
             generalisation,
             trained_states: trained.iter().map(|t| t.count()).collect(),
             state_use,
+            minimised_rows: minimised.iter().map(|p| p.rows()).collect(),
+            minimised_legs,
             handcoded,
         }
     }
@@ -156,6 +182,13 @@ impl Replays {
         } else {
             100.0 * f64::from(through) / f64::from(all)
         }
+    }
+
+    /// Mean share of the 64 targets the minimised controllers reach on unseen worlds, leg by
+    /// leg, over worlds and seeds, in percent.
+    fn minimised_percent(&self) -> f64 {
+        let all = self.minimised_legs.iter().flat_map(|(_, l)| l);
+        Spread::of(all.map(|&l| f64::from(l))).map_or(0.0, |s| 100.0 * s.mean / RESTARTS as f64)
     }
 
     /// Mean share of the 64 targets reached on unseen worlds, over worlds and seeds, in
@@ -544,6 +577,22 @@ fn input_states(doc: &mut Vec<Block>, replays: &Replays) {
         replays.through_new_percent(false),
         replays.through_new_percent(true),
     )));
+    let rows = Spread::of(replays.minimised_rows.iter().map(|&n| n as f64));
+    doc.push(Block::Para(format!(
+        "Those states are free for any circuit that drives the same training legs. Left free \
+         and minimised exactly (fewest rows, then fewest AND fuses, as `gatebot minimize \
+         --dont-care unseen` does), the same controllers keep every leg in `{TRAINED_ON}` and \
+         need a median of {:.0} rows; on the unseen worlds they reach {:.1}% of the targets leg \
+         by leg, against {:.1}% as evolved. {}",
+        rows.map_or(0.0, |r| r.median),
+        replays.minimised_percent(),
+        replays.unseen_percent(true),
+        if replays.minimised_percent() > replays.unseen_percent(true) {
+            "The compact sum of products generalises better, as the paper argues (§7)."
+        } else {
+            "Here the compact sum of products does not generalise better."
+        }
+    )));
     let mean = |u: &[StateUse], f: fn(&StateUse) -> u32| {
         Spread::of(u.iter().map(|x| f64::from(f(x)))).map_or(0.0, |s| s.mean)
     };
@@ -554,17 +603,21 @@ fn input_states(doc: &mut Vec<Block>, replays: &Replays) {
             "failed legs, mean",
             "of which through a new state",
             "reaching legs through a new state, mean",
+            "minimised: legs reached, mean",
         ],
         replays
             .state_use
             .iter()
-            .map(|(w, u)| {
+            .zip(&replays.minimised_legs)
+            .map(|((w, u), (_, legs))| {
+                let legs = Spread::of(legs.iter().map(|&l| f64::from(l)));
                 vec![
                     format!("`{w}`"),
                     format!("{:.1}", mean(u, |x| x.new_states as u32)),
                     format!("{:.1}", mean(u, |x| x.failed)),
                     format!("{:.1}", mean(u, |x| x.failed_through_new)),
                     format!("{:.1}", mean(u, |x| x.reached_through_new)),
+                    format!("{:.1}", legs.map_or(0.0, |s| s.mean)),
                 ]
             })
             .collect(),
@@ -835,6 +888,11 @@ fn summary_json(findings: &Findings, replays: &Replays) -> Value {
                 "worlds": replays.state_use.iter().map(|(w, u)| json!({"world": w, "per_seed": u})).collect::<Vec<_>>(),
                 "failed_legs_through_new_percent": replays.through_new_percent(false),
                 "reached_legs_through_new_percent": replays.through_new_percent(true),
+            },
+            "minimised_beyond_training": {
+                "rows": replays.minimised_rows,
+                "worlds": replays.minimised_legs.iter().map(|(w, l)| json!({"world": w, "legs_reached": l})).collect::<Vec<_>>(),
+                "unseen_percent_legs": replays.minimised_percent(),
             },
         },
         "handcoded": replays.handcoded.iter().map(|(w, e)| json!({

@@ -119,6 +119,14 @@ fn quick_reproduction_writes_every_table_and_figure() {
             );
         }
     }
+    // the same controllers minimised beyond the states met in training: at most as many rows
+    let minimised = &r["generalisation"]["minimised_beyond_training"];
+    for n in minimised["rows"].as_array().unwrap() {
+        assert!((1..=50).contains(&n.as_u64().unwrap()), "{minimised}");
+    }
+    assert_eq!(minimised["worlds"].as_array().unwrap().len(), 7);
+    let percent = minimised["unseen_percent_legs"].as_f64().unwrap();
+    assert!((0.0..=100.0).contains(&percent));
 
     let md = std::fs::read_to_string(out.join("reproduction.md")).unwrap();
     assert!(md.contains("The paper's claims beside ours"), "{md}");

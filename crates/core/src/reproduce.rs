@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::ControllerError;
 use crate::evolve::{Evolution, GenerationStats, State};
 use crate::ga;
+use crate::minimize::{self, Function, MinimizeError};
 use crate::params::{GaParams, MutationWeights, Selection};
 use crate::pla::Pla;
 use crate::task::{Controller, Task, Visited};
@@ -348,6 +349,18 @@ pub fn state_use(task: &Task, controller: &Controller, trained: &Visited) -> Sta
     used
 }
 
+/// `pla` with the input states it never sensed in training (`trained`) left free, then
+/// minimised exactly (fewest rows, then fewest AND fuses): the compact disjunctive normal form
+/// the paper credits with generalisation (§7). It computes what `pla` computes on every state
+/// in `trained`, so it drives every training leg the same way.
+pub fn minimised_beyond(pla: &Pla, trained: &Visited) -> Result<Pla, MinimizeError> {
+    let mut function = Function::from_pla(pla)?;
+    for x in trained.unseen() {
+        function.set_dont_care_state(u32::from(x));
+    }
+    Ok(minimize::minimize(&function, &minimize::Options::default()).pla)
+}
+
 /// The index of the median run of `runs` for the figures: among the solved ones the one with
 /// the median generation of success, else the one with the median reaches (lower median; ties
 /// to the smaller seed).
@@ -418,6 +431,11 @@ mod tests {
         let mut both = trained.clone();
         both.add(&states_sensed(&complex, &hand));
         assert_eq!(other.new_states, both.count() - trained.count());
+        // minimised beyond the states met, the controller keeps its legs in training
+        let min =
+            Controller::from_pla(&minimised_beyond(&crate::handcoded::pla(), &trained).unwrap())
+                .unwrap();
+        assert_eq!(convex.assess(&min), convex.assess(&hand));
         // with nothing known, every leg senses a new state
         let none = state_use(&complex, &hand, &Visited::default());
         assert_eq!(none.failed_through_new, none.failed);
