@@ -114,6 +114,13 @@ pub struct MapArgs {
     /// Controller file (JSON), or `handcoded`.
     #[arg(long)]
     pub controller: String,
+    /// Fade, in map-full, the input states the controller never senses in this world's 64
+    /// legs (a built-in name or a TOML file).
+    #[arg(long)]
+    pub world: Option<String>,
+    /// A TOML file whose `[model]` table overrides the robot model (with --world).
+    #[arg(long, requires = "world")]
+    pub config: Option<PathBuf>,
     /// Directory to write the map into.
     #[arg(long, value_name = "DIR", default_value = ".")]
     pub out: std::path::PathBuf,

@@ -339,8 +339,11 @@ fn write_figures(
     let name = format!("best of generation {}", state.best.2);
     figures::write_trajectory(out, task, &trajectory, &name)?;
     figures::write_curve(out, &state.history, true)?;
-    figures::write_map(out, controller.table())?;
+    let sensed = task.states_sensed(&controller);
+    let world = &task.world().name;
+    figures::write_map(out, controller.table(), Some((&sensed, world)))?;
     let mut report = gatebot_render::Report::new(task, &trajectory, &name, controller.table());
+    report.sensed = Some(&sensed);
     report.history = &state.history;
     report.seed = Some(evolution.seed());
     report.config = gatebot_render::config_pairs(&summary["config"]);

@@ -23,8 +23,10 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         create_dir(dir)?;
         write_replay(dir, &summary, &trajectory)?;
         figures::write_trajectory(dir, &task, &trajectory, &args.controller)?;
-        let report =
+        let mut report =
             gatebot_render::Report::new(&task, &trajectory, &args.controller, controller.table());
+        let sensed = task.states_sensed(&controller);
+        report.sensed = Some(&sensed);
         figures::write_report(dir, &report)?;
     }
     if args.json {

@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use gatebot_core::evolve::GenerationStats;
-use gatebot_core::task::{Task, Trajectory};
+use gatebot_core::task::{Task, Trajectory, Visited};
 use gatebot_render as render;
 
 use crate::files::write_atomic;
@@ -31,16 +31,21 @@ pub fn write_trajectory(
     write_atomic(&dir.join(TRAJECTORY[1]), &png, false)
 }
 
-/// `map.svg`/`.png` (the 48 states of Fig. 7) and `map-full.svg`/`.png` (all 256 states).
-pub fn write_map(dir: &Path, table: &[u8; 256]) -> anyhow::Result<()> {
+/// `map.svg`/`.png` (the 48 states of Fig. 7) and `map-full.svg`/`.png` (all 256 states;
+/// with `sensed`, the states sensed in a world and its name, the others faded).
+pub fn write_map(
+    dir: &Path,
+    table: &[u8; 256],
+    sensed: Option<(&Visited, &str)>,
+) -> anyhow::Result<()> {
     write_atomic(&dir.join(MAP[0]), render::map_svg(table).as_bytes(), false)?;
     write_atomic(&dir.join(MAP[1]), &render::map_png(table)?, false)?;
     write_atomic(
         &dir.join(MAP[2]),
-        render::table_svg(table).as_bytes(),
+        render::table_svg(table, sensed).as_bytes(),
         false,
     )?;
-    write_atomic(&dir.join(MAP[3]), &render::table_png(table)?, false)
+    write_atomic(&dir.join(MAP[3]), &render::table_png(table, sensed)?, false)
 }
 
 /// `fitness.svg` (Fig. 8), and with `png` also `fitness.png`.

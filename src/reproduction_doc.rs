@@ -109,7 +109,7 @@ impl Replays {
         let hand = Controller::from_pla(&handcoded::pla()).expect("robot-sized");
         let trained: Vec<_> = controllers
             .iter()
-            .map(|c| reproduce::states_sensed(&findings.tasks[TRAINED_ON], c))
+            .map(|c| findings.tasks[TRAINED_ON].states_sensed(c))
             .collect();
         let minimised: Vec<Pla> = runs_of(findings, TRAINED_ON)
             .iter()

@@ -68,3 +68,31 @@ fn evolved_controller_replays() {
     assert_eq!(v["steps"], file["steps"]);
     assert_eq!(v["outcome"], file["outcome"]);
 }
+
+/// `map --world W` fades in map-full exactly the states the controller never senses in W's
+/// 64 legs (and the legend's sample); without `--world` nothing is faded.
+#[test]
+fn map_with_a_world_fades_the_states_never_sensed_there() {
+    use gatebot_core::params::ModelParams;
+    use gatebot_core::task::{Controller, Task};
+    use gatebot_core::world::World;
+    let tmp = tempfile::tempdir().unwrap();
+    let veils = |args: &[&str]| {
+        let dir = tmp.path().join(args.len().to_string());
+        let out = dir.to_str().unwrap();
+        let mut all = vec!["map", "--controller", "handcoded", "--out", out];
+        all.extend(args);
+        assert_ok(&gatebot(tmp.path(), &all));
+        let svg = std::fs::read_to_string(dir.join("map-full.svg")).unwrap();
+        (svg.matches("class=\"unsensed\"").count(), svg)
+    };
+    let model = ModelParams::default();
+    let task = Task::new(World::builtin("concave", &model).unwrap().unwrap(), model).unwrap();
+    let hand = Controller::from_pla(&gatebot_core::handcoded::pla()).unwrap();
+    let sensed = task.states_sensed(&hand).count();
+    assert!(sensed > 0 && sensed < 256, "{sensed}");
+    let (n, svg) = veils(&["--world", "concave"]);
+    assert_eq!(n, 256 - sensed + 1);
+    assert!(svg.contains("never sensed in concave"));
+    assert_eq!(veils(&[]).0, 0);
+}

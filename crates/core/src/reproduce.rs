@@ -317,15 +317,6 @@ pub struct StateUse {
     pub reached_through_new: u32,
 }
 
-/// The input states `controller` senses over the 64 legs of `task`, each driven on its own.
-pub fn states_sensed(task: &Task, controller: &Controller) -> Visited {
-    let mut all = Visited::default();
-    for leg in task.leg_visits(controller) {
-        all.add(&leg.visited);
-    }
-    all
-}
-
 /// The legs of `controller` in `task` beside `trained`, the states it sensed in training.
 pub fn state_use(task: &Task, controller: &Controller, trained: &Visited) -> StateUse {
     let mut here = Visited::default();
@@ -417,7 +408,7 @@ mod tests {
         let task = |name| Task::new(World::builtin(name, &model).unwrap().unwrap(), model);
         let (convex, complex) = (task("convex").unwrap(), task("complex").unwrap());
         let hand = Controller::from_pla(&crate::handcoded::pla()).unwrap();
-        let trained = states_sensed(&convex, &hand);
+        let trained = convex.states_sensed(&hand);
         let own = state_use(&convex, &hand, &trained);
         assert_eq!((own.new_states, own.failed_through_new), (0, 0));
         assert_eq!(own.reached_through_new, 0);
@@ -429,7 +420,7 @@ mod tests {
         );
         assert!(other.failed_through_new <= other.failed);
         let mut both = trained.clone();
-        both.add(&states_sensed(&complex, &hand));
+        both.add(&complex.states_sensed(&hand));
         assert_eq!(other.new_states, both.count() - trained.count());
         // minimised beyond the states met, the controller keeps its legs in training
         let min =

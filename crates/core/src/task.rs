@@ -228,6 +228,15 @@ impl Task {
             .collect()
     }
 
+    /// The input states `controller` senses over the 64 legs, each driven on its own.
+    pub fn states_sensed(&self, controller: &Controller) -> Visited {
+        let mut all = Visited::default();
+        for leg in self.leg_visits(controller) {
+            all.add(&leg.visited);
+        }
+        all
+    }
+
     /// Drives one leg (number `leg`) from `frame` until a reach, a hit or `max_steps` steps,
     /// reporting every step to `observer`.
     fn drive_leg<O: Observer + ?Sized>(

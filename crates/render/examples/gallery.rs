@@ -66,11 +66,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     )?;
     std::fs::write(
         dir.join("table.svg"),
-        gatebot_render::table_svg(controller.table()),
+        gatebot_render::table_svg(controller.table(), None),
     )?;
     std::fs::write(
         dir.join("table.png"),
-        gatebot_render::table_png(controller.table())?,
+        gatebot_render::table_png(controller.table(), None)?,
     )?;
 
     let generations: u32 = std::env::var("GENERATIONS")

@@ -53,7 +53,7 @@ pub use report::{Report, config_pairs, report_html};
 pub use trajectory::TrajectoryFigure;
 
 use gatebot_core::evolve::GenerationStats;
-use gatebot_core::task::{Task, Trajectory};
+use gatebot_core::task::{Task, Trajectory, Visited};
 
 /// Why a picture could not be made.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -145,12 +145,28 @@ pub fn map_png(table: &[u8; 256]) -> Result<Vec<u8>, RenderError> {
     png(&MapFigure::new(table))
 }
 
-/// All 256 input states of a motion table as a 16 × 16 grid, SVG.
-pub fn table_svg(table: &[u8; 256]) -> String {
-    svg(&TableFigure::new(table))
+/// All 256 input states of a motion table as a 16 × 16 grid, SVG; with `sensed` (the states
+/// sensed in a world, and its name) the others are faded.
+pub fn table_svg(table: &[u8; 256], sensed: Option<(&Visited, &str)>) -> String {
+    svg(&table_figure(table, sensed))
 }
 
-/// All 256 input states of a motion table as a 16 × 16 grid, PNG.
-pub fn table_png(table: &[u8; 256]) -> Result<Vec<u8>, RenderError> {
-    png(&TableFigure::new(table))
+/// All 256 input states of a motion table as a 16 × 16 grid, PNG; `sensed` as for
+/// [`table_svg`].
+pub fn table_png(
+    table: &[u8; 256],
+    sensed: Option<(&Visited, &str)>,
+) -> Result<Vec<u8>, RenderError> {
+    png(&table_figure(table, sensed))
+}
+
+fn table_figure<'a>(
+    table: &'a [u8; 256],
+    sensed: Option<(&'a Visited, &'a str)>,
+) -> TableFigure<'a> {
+    let figure = TableFigure::new(table);
+    match sensed {
+        Some((v, world)) => figure.sensed(v, world),
+        None => figure,
+    }
 }

@@ -12,6 +12,8 @@
 //!
 //! [`TableFigure`] shows all 256 states as a 16 × 16 grid: the column is x0..x3 (left,
 //! front-left, front, front-right), the row is x4 x5 (right, back) and the target sector.
+//! Given the states the controller senses in a world ([`TableFigure::sensed`]), it fades the
+//! others: there its motion is whatever its rows happen to give, never tried in that world.
 //!
 //! Every cell has the motion's colour ([`MOTION_COLORS`]) and its glyph ([`glyph`]): the path of
 //! the robot's centre with the robot's front up — a straight arrow for Forward and Backward,
@@ -19,6 +21,7 @@
 //! rotations. A legend names the motions with the codes of `Motion::name()`.
 
 use gatebot_core::robot::Motion;
+use gatebot_core::task::Visited;
 
 use crate::Figure;
 use crate::canvas::{Canvas, Color, Point, Style, TextStyle};
@@ -187,6 +190,15 @@ fn cell(c: &mut dyn Canvas, at: Point, size: f64, code: u8, glyph_size: f64) {
     );
 }
 
+/// Fades the cell at `at`: its state was never sensed.
+fn veil(c: &mut dyn Canvas, at: Point, size: f64) {
+    let (x, y) = at;
+    c.polygon(
+        &[(x, y), (x + size, y), (x + size, y + size), (x, y + size)],
+        &Style::fill(UNSENSED).class("unsensed"),
+    );
+}
+
 /// The colour legend: a swatch with glyph and `code name` for each motion, in `columns`.
 fn legend(c: &mut dyn Canvas, at: Point, columns: usize, col_width: f64) {
     let text = TextStyle::new(12.5, INK).class("legend-label");
@@ -288,7 +300,13 @@ pub struct TableFigure<'a> {
     pub table: &'a [u8; 256],
     /// A name for the title (the controller), if any.
     pub name: Option<&'a str>,
+    /// The states the controller senses in a world, and the world's name: the others are
+    /// drawn faded.
+    pub sensed: Option<(&'a Visited, &'a str)>,
 }
+
+/// The veil over a cell whose state was never sensed.
+const UNSENSED: Color = Color::WHITE.alpha(0.72);
 
 const T_CELL: f64 = 30.0;
 const T_LEFT: f64 = 150.0;
@@ -297,7 +315,19 @@ const T_TOP: f64 = 150.0;
 impl<'a> TableFigure<'a> {
     /// The grid of `table`.
     pub fn new(table: &'a [u8; 256]) -> Self {
-        Self { table, name: None }
+        Self {
+            table,
+            name: None,
+            sensed: None,
+        }
+    }
+
+    /// The grid, with the states not in `sensed` (those never sensed in `world`) faded.
+    pub fn sensed(self, sensed: &'a Visited, world: &'a str) -> Self {
+        Self {
+            sensed: Some((sensed, world)),
+            ..self
+        }
     }
 
     /// The input state in column `col` (x0..x3) and row `row` (x4, x5, then the sector).
@@ -369,14 +399,36 @@ impl Figure for TableFigure<'_> {
                 );
             }
             for col in 0..16 {
-                let code = self.table[Self::state(col, row) as usize];
+                let state = Self::state(col, row);
                 let (x, y) = Self::corner(col, row);
-                cell(c, (x + 1.0, y + 1.0), T_CELL - 2.0, code, 18.0);
+                cell(
+                    c,
+                    (x + 1.0, y + 1.0),
+                    T_CELL - 2.0,
+                    self.table[state as usize],
+                    18.0,
+                );
+                if self.sensed.is_some_and(|(v, _)| !v.contains(state)) {
+                    veil(c, (x + 1.0, y + 1.0), T_CELL - 2.0);
+                }
             }
         }
         let (gx, _) = Self::corner(15, 0);
         let lx = gx + T_CELL + 40.0;
         legend(c, (lx, T_TOP), 1, 190.0);
+        if let Some((v, world)) = self.sensed {
+            let y = T_TOP + 8.0 * 32.0 + 16.0;
+            cell(c, (lx, y), 24.0, 0, 18.0);
+            veil(c, (lx, y), 24.0);
+            let text = TextStyle::new(12.5, INK);
+            c.text(
+                (lx + 32.0, y + 10.0),
+                &format!("never sensed in {world}"),
+                &text,
+            );
+            let count = format!("({} of 256 sensed)", v.count());
+            c.text((lx + 32.0, y + 26.0), &count, &TextStyle::new(11.0, MUTED));
+        }
         let (_, gy) = Self::corner(0, 15);
         c.text(
             (T_LEFT, gy + T_CELL + 28.0),
@@ -398,6 +450,37 @@ mod tests {
         bits.dedup();
         assert_eq!(bits.len(), 12);
         assert!(bits.iter().all(|b| *b < 64));
+    }
+
+    /// With the states sensed in a world, every other cell is veiled, and so is the legend's
+    /// sample; without, none is.
+    #[test]
+    fn table_veils_exactly_the_states_never_sensed() {
+        use gatebot_core::robot::Pose;
+        use gatebot_core::task::{Observer, StepRecord};
+        let table = [3u8; 256];
+        let mut sensed = Visited::default();
+        for x in [0u8, 5, 64, 255] {
+            sensed.step(&StepRecord {
+                leg: 0,
+                from: Pose::default(),
+                inputs: x,
+                motion: Motion::from_code(0),
+                to: Pose::default(),
+                hit: false,
+            });
+        }
+        let plain = record(&TableFigure::new(&table));
+        assert_eq!(plain.with_class("cell").count(), 256);
+        assert_eq!(plain.with_class("unsensed").count(), 0);
+        let veiled = record(&TableFigure::new(&table).sensed(&sensed, "convex"));
+        assert_eq!(veiled.with_class("unsensed").count(), 256 - 4 + 1);
+        assert!(
+            veiled
+                .texts()
+                .iter()
+                .any(|t| t.contains("never sensed in convex"))
+        );
     }
 
     #[test]

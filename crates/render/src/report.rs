@@ -15,7 +15,7 @@
 use std::fmt::Write;
 
 use gatebot_core::evolve::GenerationStats;
-use gatebot_core::task::{Task, Trajectory};
+use gatebot_core::task::{Task, Trajectory, Visited};
 
 use crate::svg::{SvgCanvas, escape, inline, num};
 use crate::trajectory::{TrajectoryFigure, legs};
@@ -42,6 +42,9 @@ pub struct Report<'a> {
     pub controller: &'a str,
     /// Its motion table (`Controller::table()`).
     pub table: &'a [u8; 256],
+    /// The input states it senses in the task's 64 legs (`Task::states_sensed`), if known:
+    /// the full table fades the others.
+    pub sensed: Option<&'a Visited>,
     /// The run's history, one entry per generation; empty for a replay (no Fig. 8 then).
     pub history: &'a [GenerationStats],
     /// The run's seed, if it was evolved.
@@ -63,6 +66,7 @@ impl<'a> Report<'a> {
             trajectory,
             controller,
             table,
+            sensed: None,
             history: &[],
             seed: None,
             config: Vec::new(),
@@ -219,9 +223,17 @@ pub fn report_html(report: &Report<'_>) -> String {
     );
     let _ = writeln!(
         h,
-        "<figure id=\"table\">{}<figcaption>The motion of every one of the 256 input states.\
+        "<figure id=\"table\">{}<figcaption>The motion of every one of the 256 input states{}.\
          </figcaption></figure>",
-        inline(&crate::svg(&TableFigure::new(report.table)))
+        inline(&crate::svg(&match report.sensed {
+            Some(v) => TableFigure::new(report.table).sensed(v, &world.name),
+            None => TableFigure::new(report.table),
+        })),
+        if report.sensed.is_some() {
+            "; faded, the states never sensed in the world's 64 legs"
+        } else {
+            ""
+        }
     );
 
     // the animation

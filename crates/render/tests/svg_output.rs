@@ -79,7 +79,7 @@ fn map_and_table_svgs_parse_with_all_cells_and_a_legend() {
         let name = format!("{} {}", m as u8, m.name());
         assert!(map.contains(&name), "the legend names {name}");
     }
-    let table = gatebot_render::table_svg(c.table());
+    let table = gatebot_render::table_svg(c.table(), None);
     let doc = parse(&table);
     assert_eq!(count(&doc, "polygon", "cell"), 256);
     assert_eq!(count(&doc, "polygon", "legend-swatch"), 8);
