@@ -112,7 +112,11 @@ pub struct Findings {
     pub random: Vec<(String, Vec<RandomSearch>)>,
     /// The tasks of every world, by name.
     pub tasks: BTreeMap<String, Task>,
+    /// Wall time of this invocation.
     pub seconds: f64,
+    /// Whether it resumed an earlier one, whose finished runs were reused and are not in
+    /// `seconds`.
+    pub resumed: bool,
     pub threads: usize,
 }
 
@@ -154,6 +158,7 @@ pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
         random,
         tasks,
         seconds: started.elapsed().as_secs_f64(),
+        resumed: args.resume.is_some(),
         threads: pool.current_num_threads(),
     };
     let headline = reproduction_doc::write(&findings, &out)?;

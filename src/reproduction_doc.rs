@@ -165,22 +165,25 @@ impl Replays {
         self.generalisation.iter().filter(|(w, _)| w != TRAINED_ON)
     }
 
-    /// Share of the legs in unseen worlds, over worlds and seeds, that sense an input state
-    /// never sensed in training: of the legs that fail (`reached` false) or that reach.
-    fn through_new_percent(&self, reached: bool) -> f64 {
+    /// Of the legs in unseen worlds (over worlds and seeds) that sense an input state never
+    /// sensed in training (`through_new`) or that do not, the share that fail, in percent.
+    fn fail_percent(&self, through_new: bool) -> f64 {
         let uses = self.state_use.iter().flat_map(|(_, u)| u);
-        let (through, all) = uses.fold((0, 0), |(t, a), u| {
-            let ok = RESTARTS as u32 - u.failed;
-            if reached {
-                (t + u.reached_through_new, a + ok)
+        let (failed, all) = uses.fold((0, 0), |(f, a), u| {
+            let new = u.failed_through_new + u.reached_through_new;
+            if through_new {
+                (f + u.failed_through_new, a + new)
             } else {
-                (t + u.failed_through_new, a + u.failed)
+                (
+                    f + u.failed - u.failed_through_new,
+                    a + RESTARTS as u32 - new,
+                )
             }
         });
         if all == 0 {
             0.0
         } else {
-            100.0 * f64::from(through) / f64::from(all)
+            100.0 * f64::from(failed) / f64::from(all)
         }
     }
 
@@ -359,7 +362,7 @@ fn header(doc: &mut Vec<Block>, findings: &Findings) {
         "Reproducing Keymeulen et al. (1998) with gatebot".into(),
     ));
     doc.push(Block::Para(format!(
-        "Made by `{}` with gatebot {} (model version {}) on {}, {} threads, in {}. \
+        "Made by `{}` with gatebot {} (model version {}) on {}, {} threads, in {}{}. \
          {}, at most {} generations per evolution{}.",
         command(plan),
         gatebot_core::VERSION,
@@ -367,6 +370,11 @@ fn header(doc: &mut Vec<Block>, findings: &Findings) {
         machine(),
         findings.threads,
         duration_text(findings.seconds),
+        if findings.resumed {
+            " (resumed: the runs already finished were reused, and their time is not counted)"
+        } else {
+            ""
+        },
         seeds_text(findings),
         plan.generations,
         if plan.quick {
@@ -566,16 +574,16 @@ fn input_states(doc: &mut Vec<Block>, replays: &Replays) {
     let Some(trained) = trained else { return };
     doc.push(Block::Para(format!(
         "Where they fail: in `{TRAINED_ON}` the controllers sense on average {:.0} of the \
-         256 input states (between {:.0} and {:.0}). In the unseen worlds, {:.0}% of the legs \
-         that fail sense at least one input state the controller never sensed in training, \
-         against {:.0}% of the legs that reach. In a state it never met, a controller does \
+         256 input states (between {:.0} and {:.0}). In the unseen worlds, a leg that senses \
+         an input state the controller never sensed in training fails {:.0}% of the time, a \
+         leg that does not {:.0}%. In a state it never met, a controller does \
          whatever its rows happen to give; the paper foresaw it (§7: \"it is unlikely that the \
          robot will ever experience most of them in the simulation\").",
         trained.mean,
         trained.min,
         trained.max,
-        replays.through_new_percent(false),
-        replays.through_new_percent(true),
+        replays.fail_percent(true),
+        replays.fail_percent(false),
     )));
     let rows = Spread::of(replays.minimised_rows.iter().map(|&n| n as f64));
     doc.push(Block::Para(format!(
@@ -871,6 +879,7 @@ fn summary_json(findings: &Findings, replays: &Replays) -> Value {
         "machine": machine(),
         "threads": findings.threads,
         "seconds": findings.seconds,
+        "resumed": findings.resumed,
         "experiments": experiments,
         "random_search": findings.random.iter().map(|(w, s)| json!({"world": w, "runs": s})).collect::<Vec<_>>(),
         "generalisation": {
@@ -886,8 +895,8 @@ fn summary_json(findings: &Findings, replays: &Replays) -> Value {
             "input_states": {
                 "sensed_in_training": replays.trained_states,
                 "worlds": replays.state_use.iter().map(|(w, u)| json!({"world": w, "per_seed": u})).collect::<Vec<_>>(),
-                "failed_legs_through_new_percent": replays.through_new_percent(false),
-                "reached_legs_through_new_percent": replays.through_new_percent(true),
+                "fail_percent_through_new_states": replays.fail_percent(true),
+                "fail_percent_otherwise": replays.fail_percent(false),
             },
             "minimised_beyond_training": {
                 "rows": replays.minimised_rows,

@@ -14,9 +14,9 @@ fn quick(dir: &Path, out: &str, extra: &[&str]) -> Value {
     read_json(&dir.join(out).join("reproduction.json"))
 }
 
-/// Everything but the wall time, the thread count and the machine.
+/// Everything but the wall time, whether it was resumed, the thread count and the machine.
 fn results(mut r: Value) -> Value {
-    for key in ["seconds", "threads", "machine"] {
+    for key in ["seconds", "resumed", "threads", "machine"] {
         r.as_object_mut().unwrap().remove(key);
     }
     r
@@ -177,6 +177,10 @@ fn reproduction_is_deterministic_and_resumable() {
     }
     assert_ok(&gatebot(tmp.path(), &["reproduce", "--resume", "one"]));
     let resumed = read_json(&dir.join("reproduction.json"));
+    assert_eq!(
+        (&one["resumed"], &resumed["resumed"]),
+        (&false.into(), &true.into())
+    );
     assert_eq!(results(one), results(resumed));
 }
 
