@@ -8,6 +8,8 @@
 //!
 //! [`Task::evaluate`] is a pure function of the controller. [`Task::run`] takes an
 //! [`Observer`], whose methods do nothing by default, to record what happened.
+//! [`Task::leg_visits`] drives each of the 64 legs on its own and records, with [`Visited`],
+//! which of the 256 input states it senses.
 
 use crate::error::{ControllerError, WorldError};
 use crate::params::ModelParams;
