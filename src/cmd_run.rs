@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use gatebot_core::task::{Evaluation, Task, Trajectory};
+use gatebot_core::task::{Controller, Evaluation, Task, Trajectory, Visited};
 use serde_json::json;
 
 use crate::args::RunArgs;
@@ -18,35 +18,59 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     let (_, _, controller) = load_robot_controller(&args.controller)?;
     let mut trajectory = Trajectory::default();
     let eval = task.run(&controller, &mut trajectory);
-    let summary = summary(&task, &args.controller, &eval);
+    let legs = Legs::of(&task, &controller);
+    let summary = summary(&task, &args.controller, &eval, &legs);
     if let Some(dir) = &args.out {
         create_dir(dir)?;
         write_replay(dir, &summary, &trajectory)?;
         figures::write_trajectory(dir, &task, &trajectory, &args.controller)?;
         let mut report =
             gatebot_render::Report::new(&task, &trajectory, &args.controller, controller.table());
-        let sensed = task.states_sensed(&controller);
-        report.sensed = Some(&sensed);
+        report.sensed = Some(&legs.sensed);
         figures::write_report(dir, &report)?;
     }
     if args.json {
         outln!("{}", serde_json::to_string_pretty(&summary)?)?;
     } else {
         outln!(
-            "{} in {}: {} of 64 targets reached, {} steps, {} (fitness {:.4}).",
+            "{} in {}: {} of 64 targets reached, {} steps, {} (fitness {:.4}); {}/64 legs \
+             driven on their own, {} of 256 input states sensed in them.",
             args.controller,
             task.world().name,
             eval.reaches,
             eval.steps,
             eval.outcome.as_str(),
-            eval.fitness
+            eval.fitness,
+            legs.reached,
+            legs.sensed.count()
         )?;
     }
     Ok(())
 }
 
-/// The replay summary of SPEC §4.
-fn summary(task: &Task, controller: &str, eval: &Evaluation) -> serde_json::Value {
+/// The 64 legs driven on their own (as `evolve`'s leg credit and the reproduction's
+/// generalisation count them): how many reach, and the input states sensed in them.
+struct Legs {
+    reached: usize,
+    sensed: Visited,
+}
+
+impl Legs {
+    fn of(task: &Task, controller: &Controller) -> Self {
+        let mut legs = Legs {
+            reached: 0,
+            sensed: Visited::default(),
+        };
+        for leg in task.leg_visits(controller) {
+            legs.reached += usize::from(leg.reached);
+            legs.sensed.add(&leg.visited);
+        }
+        legs
+    }
+}
+
+/// The replay summary of SPEC §4, with the legs driven on their own.
+fn summary(task: &Task, controller: &str, eval: &Evaluation, legs: &Legs) -> serde_json::Value {
     json!({
         "world": task.world().name,
         "controller": controller,
@@ -56,6 +80,8 @@ fn summary(task: &Task, controller: &str, eval: &Evaluation) -> serde_json::Valu
         "fitness": eval.fitness,
         "leg_steps": eval.leg_steps,
         "distance": eval.distance,
+        "legs": legs.reached,
+        "input_states": legs.sensed.count(),
         "gatebot_version": gatebot_core::VERSION,
     })
 }

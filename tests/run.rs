@@ -96,3 +96,35 @@ fn map_with_a_world_fades_the_states_never_sensed_there() {
     assert!(svg.contains("never sensed in concave"));
     assert_eq!(veils(&[]).0, 0);
 }
+
+/// `run --json` also counts the 64 legs driven on their own and the input states sensed in
+/// them, as the library does.
+#[test]
+fn run_counts_the_legs_driven_on_their_own() {
+    use gatebot_core::params::ModelParams;
+    use gatebot_core::task::{Controller, Task};
+    use gatebot_core::world::World;
+    let tmp = tempfile::tempdir().unwrap();
+    let o = gatebot(
+        tmp.path(),
+        &[
+            "run",
+            "--controller",
+            "handcoded",
+            "--world",
+            "concave",
+            "--json",
+        ],
+    );
+    assert_ok(&o);
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let model = ModelParams::default();
+    let task = Task::new(World::builtin("concave", &model).unwrap().unwrap(), model).unwrap();
+    let hand = Controller::from_pla(&gatebot_core::handcoded::pla()).unwrap();
+    assert_eq!(v["legs"], task.assess(&hand).legs);
+    assert_eq!(v["input_states"], task.states_sensed(&hand).count());
+    assert!(
+        v["legs"].as_u64().unwrap() > v["reaches"].as_u64().unwrap(),
+        "{v}"
+    );
+}
