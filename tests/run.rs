@@ -69,13 +69,21 @@ fn evolved_controller_replays() {
     assert_eq!(v["outcome"], file["outcome"]);
 }
 
+/// The built-in `concave` world's task and the hand-coded controller.
+fn concave_and_handcoded() -> (gatebot_core::task::Task, gatebot_core::task::Controller) {
+    use gatebot_core::params::ModelParams;
+    use gatebot_core::task::{Controller, Task};
+    use gatebot_core::world::World;
+    let model = ModelParams::default();
+    let world = World::builtin("concave", &model).unwrap().unwrap();
+    let hand = Controller::from_pla(&gatebot_core::handcoded::pla()).unwrap();
+    (Task::new(world, model).unwrap(), hand)
+}
+
 /// `map --world W` fades in map-full exactly the states the controller never senses in W's
 /// 64 legs (and the legend's sample); without `--world` nothing is faded.
 #[test]
 fn map_with_a_world_fades_the_states_never_sensed_there() {
-    use gatebot_core::params::ModelParams;
-    use gatebot_core::task::{Controller, Task};
-    use gatebot_core::world::World;
     let tmp = tempfile::tempdir().unwrap();
     let veils = |args: &[&str]| {
         let dir = tmp.path().join(args.len().to_string());
@@ -86,9 +94,7 @@ fn map_with_a_world_fades_the_states_never_sensed_there() {
         let svg = std::fs::read_to_string(dir.join("map-full.svg")).unwrap();
         (svg.matches("class=\"unsensed\"").count(), svg)
     };
-    let model = ModelParams::default();
-    let task = Task::new(World::builtin("concave", &model).unwrap().unwrap(), model).unwrap();
-    let hand = Controller::from_pla(&gatebot_core::handcoded::pla()).unwrap();
+    let (task, hand) = concave_and_handcoded();
     let sensed = task.states_sensed(&hand).count();
     assert!(sensed > 0 && sensed < 256, "{sensed}");
     let (n, svg) = veils(&["--world", "concave"]);
@@ -101,9 +107,6 @@ fn map_with_a_world_fades_the_states_never_sensed_there() {
 /// them, as the library does.
 #[test]
 fn run_counts_the_legs_driven_on_their_own() {
-    use gatebot_core::params::ModelParams;
-    use gatebot_core::task::{Controller, Task};
-    use gatebot_core::world::World;
     let tmp = tempfile::tempdir().unwrap();
     let o = gatebot(
         tmp.path(),
@@ -118,9 +121,7 @@ fn run_counts_the_legs_driven_on_their_own() {
     );
     assert_ok(&o);
     let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
-    let model = ModelParams::default();
-    let task = Task::new(World::builtin("concave", &model).unwrap().unwrap(), model).unwrap();
-    let hand = Controller::from_pla(&gatebot_core::handcoded::pla()).unwrap();
+    let (task, hand) = concave_and_handcoded();
     assert_eq!(v["legs"], task.assess(&hand).legs);
     assert_eq!(v["input_states"], task.states_sensed(&hand).count());
     assert!(
