@@ -217,6 +217,9 @@ struct EvolutionDef {
     model_version: u32,
     experiment: Experiment,
     world_text: String,
+    /// The TOML of the experiment's `also` worlds, in order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    also_texts: Vec<String>,
     seed: u64,
 }
 
@@ -328,6 +331,11 @@ fn evolve_all(
                 model_version: gatebot_core::MODEL_VERSION,
                 experiment: experiment.clone(),
                 world_text: world::builtin(&experiment.world).expect("built in").into(),
+                also_texts: experiment
+                    .also
+                    .iter()
+                    .map(|w| world::builtin(w).expect("built in").into())
+                    .collect(),
                 seed,
             };
             if let Some(job) = read_job::<EvolutionJob>(&path)?
@@ -340,7 +348,9 @@ fn evolve_all(
                 return Ok(job.run);
             }
             let mut shown = 0;
-            let run = reproduce::evolve_seed(&tasks[&experiment.world], experiment, seed, |_| {
+            let also: Vec<Task> = experiment.also.iter().map(|w| tasks[w].clone()).collect();
+            let task = &tasks[&experiment.world];
+            let run = reproduce::evolve_seed(task, &also, experiment, seed, |_| {
                 progress.bar.inc(1);
                 shown += 1;
             });

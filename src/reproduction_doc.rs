@@ -69,6 +69,14 @@ fn headline(findings: &Findings, replays: &Replays) -> String {
     )
 }
 
+fn runs_of_experiment<'a>(findings: &'a Findings, experiment: &str) -> Option<&'a Experiment> {
+    findings
+        .runs
+        .iter()
+        .map(|(e, _)| e)
+        .find(|e| e.name == experiment)
+}
+
 fn runs_of<'a>(findings: &'a Findings, experiment: &str) -> &'a [SeedRun] {
     findings
         .runs
@@ -96,6 +104,9 @@ struct Replays {
     minimised_rows: Vec<usize>,
     /// Per unseen world, per seed: the legs the minimised controller completes there.
     minimised_legs: Vec<(String, Vec<u32>)>,
+    /// Per world, whether [`reproduce::SEVERAL_WORLDS`] trained in it, and per seed the legs
+    /// its controller completes there.
+    several: Vec<(String, bool, Vec<u32>)>,
     handcoded: Vec<(String, Evaluation)>,
 }
 
@@ -123,6 +134,18 @@ impl Replays {
             .iter()
             .map(|pla| Controller::from_pla(pla).expect("robot-sized"))
             .collect();
+        let several_controllers: Vec<Controller> = runs_of(findings, reproduce::SEVERAL_WORLDS)
+            .iter()
+            .map(|r| r.best_pla().expect("checked when its job was read"))
+            .map(|pla| Controller::from_pla(&pla).expect("robot-sized"))
+            .collect();
+        let several_trained =
+            runs_of_experiment(findings, reproduce::SEVERAL_WORLDS).map_or(Vec::new(), |e| {
+                std::iter::once(e.world.clone())
+                    .chain(e.also.iter().cloned())
+                    .collect()
+            });
+        let mut several = Vec::new();
         let mut minimised_legs = Vec::new();
         let mut generalisation = Vec::new();
         let mut state_use = Vec::new();
@@ -149,6 +172,14 @@ impl Replays {
                 .collect();
             generalisation.push((name.to_string(), reaches));
             handcoded.push((name.to_string(), task.evaluate(&hand)));
+            if !several_controllers.is_empty() {
+                let legs = several_controllers
+                    .iter()
+                    .map(|c| task.assess(c).legs)
+                    .collect();
+                let trained = several_trained.iter().any(|w| w == name);
+                several.push((name.to_string(), trained, legs));
+            }
         }
         Self {
             generalisation,
@@ -156,6 +187,7 @@ impl Replays {
             state_use,
             minimised_rows: minimised.iter().map(|p| p.rows()).collect(),
             minimised_legs,
+            several,
             handcoded,
         }
     }
@@ -185,6 +217,31 @@ impl Replays {
         } else {
             100.0 * f64::from(failed) / f64::from(all)
         }
+    }
+
+    /// Mean share of the 64 targets the [`reproduce::SEVERAL_WORLDS`] controllers reach leg by
+    /// leg, over seeds and the worlds they trained in (`trained`) or never saw, in percent.
+    fn several_percent(&self, trained: bool) -> f64 {
+        let legs = self.several.iter().filter(|(_, t, _)| *t == trained);
+        let all = legs.flat_map(|(_, _, l)| l).map(|&l| f64::from(l));
+        Spread::of(all).map_or(0.0, |s| 100.0 * s.mean / RESTARTS as f64)
+    }
+
+    /// Mean share of the 64 targets the [`TRAINED_ON`] controllers reach leg by leg, over seeds
+    /// and the worlds the [`reproduce::SEVERAL_WORLDS`] controllers never saw, in percent.
+    fn one_world_percent_where_several_unseen(&self) -> f64 {
+        let unseen: Vec<&String> = self
+            .several
+            .iter()
+            .filter(|(_, t, _)| !t)
+            .map(|(w, _, _)| w)
+            .collect();
+        let legs = self
+            .generalisation
+            .iter()
+            .filter(|(w, _)| unseen.contains(&w));
+        let all = legs.flat_map(|(_, r)| r).map(|&(_, l)| f64::from(l));
+        Spread::of(all).map_or(0.0, |s| 100.0 * s.mean / RESTARTS as f64)
     }
 
     /// Mean share of the 64 targets the minimised controllers reach on unseen worlds, leg by
@@ -348,6 +405,7 @@ fn document(findings: &Findings, replays: &Replays, figures: &[Figure]) -> Vec<B
     hand_coded(&mut doc, replays, &figure);
     training_cost(&mut doc, findings);
     ablations(&mut doc, findings);
+    several_worlds(&mut doc, findings, replays);
     how_to(&mut doc, &findings.plan);
     doc
 }
@@ -447,11 +505,20 @@ fn claims(doc: &mut Vec<Block>, findings: &Findings, replays: &Replays) {
                 "reaches the targets".into(),
                 format!(
                     "reaches {} of the {RESTARTS} targets leg by leg; over all {} unseen \
-                     worlds, {:.1}% leg by leg and {:.1}% in episodes",
+                     worlds, {:.1}% leg by leg and {:.1}% in episodes{}",
                     spread_text(complex_legs),
                     replays.unseen().count(),
                     replays.unseen_percent(true),
-                    replays.unseen_percent(false)
+                    replays.unseen_percent(false),
+                    if replays.several.is_empty() {
+                        String::new()
+                    } else {
+                        format!(
+                            "; trained in four worlds at once (beyond the paper, section 7), \
+                             {:.1}% leg by leg on the worlds those never saw",
+                            replays.several_percent(false)
+                        )
+                    }
                 ),
             ],
             vec![
@@ -725,8 +792,58 @@ fn ablations(doc: &mut Vec<Block>, findings: &Findings) {
         findings
             .runs
             .iter()
-            .filter(|(e, _)| e.world == reproduce::ABLATION_WORLD)
+            .filter(|(e, _)| e.world == reproduce::ABLATION_WORLD && e.also.is_empty())
             .map(|(e, runs)| ablation_row(e, runs))
+            .collect(),
+    ));
+}
+
+/// Section 7, beyond the paper: training in several worlds at once.
+fn several_worlds(doc: &mut Vec<Block>, findings: &Findings, replays: &Replays) {
+    let Some(e) = runs_of_experiment(findings, reproduce::SEVERAL_WORLDS) else {
+        return;
+    };
+    if replays.several.is_empty() {
+        return;
+    }
+    doc.push(Block::Subheading(
+        "7. Beyond the paper: training in several worlds".into(),
+    ));
+    let also: Vec<String> = e.also.iter().map(|w| format!("`{w}`")).collect();
+    doc.push(Block::Para(format!(
+        "The paper trains in one world. `{}` evolves in `{}` and also in {}: to each \
+         individual's score it adds the legs it completes there, each of the 64 driven on its \
+         own. It runs all {} generations (it does not stop when `{}` is solved). Its \
+         controllers, replayed leg by leg, complete {:.1}% of the targets of the worlds they \
+         never saw and {:.1}% of those they trained in. In those same unseen worlds, the `{}` \
+         controllers, trained in one world, complete {:.1}%.",
+        e.name,
+        e.world,
+        also.join(", "),
+        e.ga.generations,
+        e.world,
+        replays.several_percent(false),
+        replays.several_percent(true),
+        TRAINED_ON,
+        replays.one_world_percent_where_several_unseen(),
+    )));
+    doc.push(table(
+        &["world", "trained in", "legs reached, per seed", "mean"],
+        replays
+            .several
+            .iter()
+            .map(|(w, trained, legs)| {
+                let mean = Spread::of(legs.iter().map(|&l| f64::from(l)));
+                vec![
+                    format!("`{w}`"),
+                    if *trained { "yes" } else { "no" }.into(),
+                    legs.iter()
+                        .map(|l| l.to_string())
+                        .collect::<Vec<_>>()
+                        .join(" "),
+                    format!("{:.1}", mean.map_or(0.0, |s| s.mean)),
+                ]
+            })
             .collect(),
     ));
 }
@@ -903,6 +1020,17 @@ fn summary_json(findings: &Findings, replays: &Replays) -> Value {
                 "worlds": replays.minimised_legs.iter().map(|(w, l)| json!({"world": w, "legs_reached": l})).collect::<Vec<_>>(),
                 "unseen_percent_legs": replays.minimised_percent(),
             },
+        },
+        "several_worlds": {
+            "experiment": reproduce::SEVERAL_WORLDS,
+            "worlds": replays.several.iter().map(|(w, t, l)| json!({
+                "world": w,
+                "trained_in": t,
+                "legs_reached": l,
+            })).collect::<Vec<_>>(),
+            "unseen_percent_legs": replays.several_percent(false),
+            "trained_percent_legs": replays.several_percent(true),
+            "one_world_percent_legs_there": replays.one_world_percent_where_several_unseen(),
         },
         "handcoded": replays.handcoded.iter().map(|(w, e)| json!({
             "world": w,

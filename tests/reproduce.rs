@@ -46,7 +46,8 @@ fn quick_reproduction_writes_every_table_and_figure() {
             "no-elitism",
             "uniform-mutation",
             "rows-25",
-            "rows-100"
+            "rows-100",
+            "several-worlds"
         ]
     );
     for e in experiments {
@@ -118,6 +119,27 @@ fn quick_reproduction_writes_every_table_and_figure() {
                 "{w}"
             );
         }
+    }
+    // beyond the paper: trained in four worlds, replayed in all eight
+    let several = &r["several_worlds"];
+    let trained: Vec<&str> = several["worlds"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|w| w["trained_in"] == true)
+        .map(|w| w["world"].as_str().unwrap())
+        .collect();
+    assert_eq!(trained, ["concave", "complex", "centre6", "tall"]);
+    assert_eq!(several["worlds"].as_array().unwrap().len(), 8);
+    for key in [
+        "unseen_percent_legs",
+        "trained_percent_legs",
+        "one_world_percent_legs_there",
+    ] {
+        assert!(
+            (0.0..=100.0).contains(&several[key].as_f64().unwrap()),
+            "{key}"
+        );
     }
     // the same controllers minimised beyond the states met in training: at most as many rows
     let minimised = &r["generalisation"]["minimised_beyond_training"];

@@ -2,7 +2,9 @@
 //! evaluated in the task, bred by tournament selection, row-wise crossover and mutation, the
 //! best kept by elitism, until the best reaches every target or the generation limit.
 //! Selection compares a [`Scored`] individual's score: the paper's fitness, plus by default
-//! the legs it completes on its own ([`Selection::LegCredit`]).
+//! the legs it completes on its own ([`Selection::LegCredit`]). Beyond the paper, an
+//! evolution may also train in other worlds ([`Evolution::also_in`]): the legs its controller
+//! completes there count too.
 //!
 //! Evaluation runs in parallel (rayon, on whatever pool the caller installs); every random draw
 //! comes from a stream keyed by (seed, generation, individual, purpose), so a run is
@@ -103,6 +105,8 @@ impl Selection {
 #[derive(Debug, Clone)]
 pub struct Evolution {
     task: Task,
+    /// Other worlds whose legs also count in the score (none in the paper).
+    also: Vec<Task>,
     ga: GaParams,
     seed: u64,
 }
@@ -145,7 +149,23 @@ impl Evolution {
     /// An evolution of `task` with `ga` from `seed`.
     pub fn new(task: Task, ga: GaParams, seed: u64) -> Result<Self, ParamError> {
         ga.validate()?;
-        Ok(Self { task, ga, seed })
+        Ok(Self {
+            task,
+            also: Vec::new(),
+            ga,
+            seed,
+        })
+    }
+
+    /// The same evolution, training also in `worlds`: to its score each individual adds the
+    /// legs it completes there, each of the 64 driven on its own (beyond the paper, which
+    /// trains in one world). What is reported (the episode, its fitness, its reaches) is still
+    /// that of the main task.
+    pub fn also_in(self, worlds: Vec<Task>) -> Self {
+        Self {
+            also: worlds,
+            ..self
+        }
     }
 
     /// The task.
@@ -298,7 +318,13 @@ impl Evolution {
 
     fn evaluate_one(&self, pla: &Pla) -> Scored {
         let controller = Controller::from_pla(pla).expect("individuals are robot-sized");
-        self.ga.selection.score(&self.task, &controller)
+        let mut scored = self.ga.selection.score(&self.task, &controller);
+        for task in &self.also {
+            let legs = task.assess(&controller);
+            scored.score += f64::from(legs.legs);
+            scored.steps += legs.steps;
+        }
+        scored
     }
 
     /// Evaluates in parallel, keeping order.

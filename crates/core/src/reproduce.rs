@@ -26,6 +26,9 @@ pub struct Experiment {
     pub name: String,
     /// Built-in world it evolves in.
     pub world: String,
+    /// Other built-in worlds it also trains in, beyond the paper ([`Evolution::also_in`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub also: Vec<String>,
     /// What it shows, for the tables.
     pub what: String,
     /// The GA parameters.
@@ -35,9 +38,22 @@ pub struct Experiment {
 /// The world the ablations run in: the paper's harder world (§7.2).
 pub const ABLATION_WORLD: &str = "concave";
 
+/// The experiment beyond the paper: training in several worlds at once.
+pub const SEVERAL_WORLDS: &str = "several-worlds";
+
+/// The worlds [`SEVERAL_WORLDS`] also trains in, besides [`ABLATION_WORLD`]: the other
+/// built-in world with concave obstacles, and two held-out ones of other kinds (the target in
+/// the open; a tall arena with a horseshoe). The other worlds stay unseen.
+pub const ALSO_TRAINED_IN: [&str; 3] = ["complex", "centre6", "tall"];
+
+/// Generations of [`SEVERAL_WORLDS`] at most: it runs them all (it does not stop when
+/// `concave` is solved, since the other worlds are still learning).
+pub const SEVERAL_WORLDS_GENERATIONS: u32 = 300;
+
 /// The experiments of a reproduction with at most `generations` generations each: evolution
-/// on `convex` (§7.1) and `concave` (§7.2) with the default GA, then one ablation of each of
-/// the paper's design choices on [`ABLATION_WORLD`].
+/// on `convex` (§7.1) and `concave` (§7.2) with the default GA, one ablation of each of the
+/// paper's design choices on [`ABLATION_WORLD`], and, beyond the paper, training in several
+/// worlds at once ([`SEVERAL_WORLDS`]).
 pub fn experiments(generations: u32) -> Vec<Experiment> {
     let base = GaParams {
         generations,
@@ -46,6 +62,7 @@ pub fn experiments(generations: u32) -> Vec<Experiment> {
     let experiment = |name: &str, world: &str, what: &str, ga: GaParams| Experiment {
         name: name.into(),
         world: world.into(),
+        also: Vec::new(),
         what: what.into(),
         ga,
     };
@@ -104,6 +121,19 @@ pub fn experiments(generations: u32) -> Vec<Experiment> {
             "100 AND rows instead of 50",
             GaParams { rows: 100, ..base },
         ),
+        Experiment {
+            also: ALSO_TRAINED_IN.map(String::from).to_vec(),
+            ..experiment(
+                SEVERAL_WORLDS,
+                ABLATION_WORLD,
+                "beyond the paper: training in four worlds at once",
+                GaParams {
+                    generations: generations.min(SEVERAL_WORLDS_GENERATIONS),
+                    stop_when_solved: false,
+                    ..base
+                },
+            )
+        },
     ]
 }
 
@@ -149,15 +179,18 @@ impl SeedRun {
     }
 }
 
-/// Runs `experiment` with `seed` in `task` (its world), calling `after` with each generation.
+/// Runs `experiment` with `seed` in `task` (its world), and also in `also` (its `also`
+/// worlds, in order), calling `after` with each generation.
 pub fn evolve_seed(
     task: &Task,
+    also: &[Task],
     experiment: &Experiment,
     seed: u64,
     after: impl FnMut(&State),
 ) -> SeedRun {
     let evolution = Evolution::new(task.clone(), experiment.ga, seed)
-        .expect("the experiments' parameters are valid");
+        .expect("the experiments' parameters are valid")
+        .also_in(also.to_vec());
     let state = evolution.run(after);
     let (pla, scored, _) = &state.best;
     let eval = &scored.episode;

@@ -167,3 +167,32 @@ fn elite_score_never_decreases() {
         );
     }
 }
+
+/// Training also in other worlds adds, to every individual's score, the legs it completes
+/// there; what is reported is still the main world's episode. The run stays the same on 1 or
+/// 2 threads.
+#[test]
+fn also_in_adds_the_legs_of_the_other_worlds() {
+    use gatebot_core::task::Controller;
+    let model = ModelParams::default();
+    let task = |name| Task::new(World::builtin(name, &model).unwrap().unwrap(), model).unwrap();
+    let ga = GaParams {
+        generations: 3,
+        ..short()
+    };
+    let plain = Evolution::new(task("convex"), ga, SEED).unwrap();
+    let also = plain.clone().also_in(vec![task("concave"), task("open4")]);
+    let state = run_on(1, &also);
+    assert_eq!(fingerprint(&state), fingerprint(&run_on(2, &also)));
+    for (pla, scored) in state.population.iter().zip(&state.evaluations) {
+        let c = Controller::from_pla(pla).unwrap();
+        let main = ga.selection.score(plain.task(), &c);
+        let legs = |name| task(name).assess(&c);
+        let (concave, open4) = (legs("concave"), legs("open4"));
+        // added world by world, in order, as the score is
+        let expected = main.score + f64::from(concave.legs) + f64::from(open4.legs);
+        assert_eq!(scored.score, expected);
+        assert_eq!(scored.episode, main.episode);
+        assert_eq!(scored.steps, main.steps + concave.steps + open4.steps);
+    }
+}
