@@ -514,8 +514,9 @@ fn claims(doc: &mut Vec<Block>, findings: &Findings, replays: &Replays) {
                         String::new()
                     } else {
                         format!(
-                            "; trained in four worlds at once (beyond the paper, section 7), \
+                            "; trained in {} worlds at once (beyond the paper, section 7), \
                              {:.1}% leg by leg on the worlds those never saw",
+                            replays.several.iter().filter(|(_, t, _)| *t).count(),
                             replays.several_percent(false)
                         )
                     }
