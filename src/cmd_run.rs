@@ -57,15 +57,11 @@ struct Legs {
 
 impl Legs {
     fn of(task: &Task, controller: &Controller) -> Self {
-        let mut legs = Legs {
-            reached: 0,
-            sensed: Visited::default(),
-        };
-        for leg in task.leg_visits(controller) {
-            legs.reached += usize::from(leg.reached);
-            legs.sensed.add(&leg.visited);
+        let legs = task.leg_visits(controller);
+        Legs {
+            reached: legs.iter().filter(|l| l.reached).count(),
+            sensed: Visited::of_legs(&legs),
         }
-        legs
     }
 }
 

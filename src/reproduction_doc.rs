@@ -10,7 +10,7 @@ use std::path::Path;
 use gatebot_core::handcoded;
 use gatebot_core::pla::Pla;
 use gatebot_core::reproduce::{self, Experiment, RandomSearch, SeedRun, Spread, StateUse};
-use gatebot_core::task::{Controller, Evaluation, Task, Trajectory};
+use gatebot_core::task::{Controller, Evaluation, LegVisit, Task, Trajectory, Visited};
 use gatebot_core::world::RESTARTS;
 use gatebot_render as render;
 use serde_json::{Value, json};
@@ -77,6 +77,21 @@ fn runs_of_experiment<'a>(findings: &'a Findings, experiment: &str) -> Option<&'
         .find(|e| e.name == experiment)
 }
 
+/// The best individual of each run of `experiment`, in seed order.
+fn best_plas(findings: &Findings, experiment: &str) -> Vec<Pla> {
+    runs_of(findings, experiment)
+        .iter()
+        .map(|r| r.best_pla().expect("checked when its job was read"))
+        .collect()
+}
+
+/// The controllers of robot-sized PLAs.
+fn robots(plas: &[Pla]) -> Vec<Controller> {
+    plas.iter()
+        .map(|pla| Controller::from_pla(pla).expect("robot-sized"))
+        .collect()
+}
+
 fn runs_of<'a>(findings: &'a Findings, experiment: &str) -> &'a [SeedRun] {
     findings
         .runs
@@ -112,33 +127,33 @@ struct Replays {
 
 impl Replays {
     fn of(findings: &Findings) -> Self {
-        let controllers: Vec<Controller> = runs_of(findings, TRAINED_ON)
-            .iter()
-            .map(|r| r.best_pla().expect("checked when its job was read"))
-            .map(|pla| Controller::from_pla(&pla).expect("robot-sized"))
-            .collect();
+        let plas = best_plas(findings, TRAINED_ON);
+        let controllers = robots(&plas);
         let hand = Controller::from_pla(&handcoded::pla()).expect("robot-sized");
-        let trained: Vec<_> = controllers
-            .iter()
-            .map(|c| findings.tasks[TRAINED_ON].states_sensed(c))
-            .collect();
-        let minimised: Vec<Pla> = runs_of(findings, TRAINED_ON)
-            .iter()
-            .zip(&trained)
-            .map(|(r, t)| {
-                let pla = r.best_pla().expect("checked when its job was read");
-                reproduce::minimised_beyond(&pla, t).expect("robot-sized")
+        // every controller's 64 legs in every world, each driven once
+        let visits: Vec<(&str, Vec<Vec<LegVisit>>)> = replay_worlds()
+            .into_iter()
+            .map(|name| {
+                let task = &findings.tasks[name];
+                (
+                    name,
+                    controllers.iter().map(|c| task.leg_visits(c)).collect(),
+                )
             })
             .collect();
-        let minimised_controllers: Vec<Controller> = minimised
+        let trained: Vec<Visited> = visits
             .iter()
-            .map(|pla| Controller::from_pla(pla).expect("robot-sized"))
-            .collect();
-        let several_controllers: Vec<Controller> = runs_of(findings, reproduce::SEVERAL_WORLDS)
+            .find(|(w, _)| *w == TRAINED_ON)
+            .map_or(Vec::new(), |(_, legs)| {
+                legs.iter().map(|l| Visited::of_legs(l)).collect()
+            });
+        let minimised: Vec<Pla> = plas
             .iter()
-            .map(|r| r.best_pla().expect("checked when its job was read"))
-            .map(|pla| Controller::from_pla(&pla).expect("robot-sized"))
+            .zip(&trained)
+            .map(|(pla, t)| reproduce::minimised_beyond(pla, t).expect("robot-sized"))
             .collect();
+        let minimised_controllers = robots(&minimised);
+        let several_controllers = robots(&best_plas(findings, reproduce::SEVERAL_WORLDS));
         let several_trained =
             runs_of_experiment(findings, reproduce::SEVERAL_WORLDS).map_or(Vec::new(), |e| {
                 std::iter::once(e.world.clone())
@@ -150,13 +165,13 @@ impl Replays {
         let mut generalisation = Vec::new();
         let mut state_use = Vec::new();
         let mut handcoded = Vec::new();
-        for name in replay_worlds() {
-            let task = &findings.tasks[name];
-            if name != TRAINED_ON {
-                let used = controllers
+        for (name, legs) in &visits {
+            let task = &findings.tasks[*name];
+            if *name != TRAINED_ON {
+                let used = legs
                     .iter()
                     .zip(&trained)
-                    .map(|(c, t)| reproduce::state_use(task, c, t))
+                    .map(|(l, t)| reproduce::state_use(l, t))
                     .collect();
                 state_use.push((name.to_string(), used));
                 let legs = minimised_controllers
@@ -165,10 +180,15 @@ impl Replays {
                     .collect();
                 minimised_legs.push((name.to_string(), legs));
             }
-            let reaches = controllers
+            // the episode drives the same legs in order and stops at the first failure
+            // (`Task::assess`), so its reaches are the legs that reach before any fails
+            let reaches = legs
                 .iter()
-                .map(|c| task.assess(c))
-                .map(|a| (a.episode.reaches, a.legs))
+                .map(|l| {
+                    let episode = l.iter().take_while(|x| x.reached).count() as u32;
+                    let alone = l.iter().filter(|x| x.reached).count() as u32;
+                    (episode, alone)
+                })
                 .collect();
             generalisation.push((name.to_string(), reaches));
             handcoded.push((name.to_string(), task.evaluate(&hand)));

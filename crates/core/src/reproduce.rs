@@ -16,7 +16,7 @@ use crate::ga;
 use crate::minimize::{self, Function, MinimizeError};
 use crate::params::{GaParams, MutationWeights, Selection};
 use crate::pla::Pla;
-use crate::task::{Controller, Task, Visited};
+use crate::task::{Controller, LegVisit, Task, Visited};
 use crate::world::RESTARTS;
 
 /// One evolution experiment: a world and GA parameters, run once per seed.
@@ -350,16 +350,16 @@ pub struct StateUse {
     pub reached_through_new: u32,
 }
 
-/// The legs of `controller` in `task` beside `trained`, the states it sensed in training.
-pub fn state_use(task: &Task, controller: &Controller, trained: &Visited) -> StateUse {
-    let mut here = Visited::default();
+/// The legs of a controller in one world ([`Task::leg_visits`]) beside `trained`, the states
+/// it sensed in training.
+pub fn state_use(legs: &[LegVisit], trained: &Visited) -> StateUse {
     let mut used = StateUse {
-        new_states: 0,
+        new_states: Visited::of_legs(legs).count_outside(trained),
         failed: 0,
         failed_through_new: 0,
         reached_through_new: 0,
     };
-    for leg in task.leg_visits(controller) {
+    for leg in legs {
         let through_new = u32::from(leg.visited.count_outside(trained) > 0);
         if leg.reached {
             used.reached_through_new += through_new;
@@ -367,9 +367,7 @@ pub fn state_use(task: &Task, controller: &Controller, trained: &Visited) -> Sta
             used.failed += 1;
             used.failed_through_new += through_new;
         }
-        here.add(&leg.visited);
     }
-    used.new_states = here.count_outside(trained);
     used
 }
 
@@ -442,10 +440,10 @@ mod tests {
         let (convex, complex) = (task("convex").unwrap(), task("complex").unwrap());
         let hand = Controller::from_pla(&crate::handcoded::pla()).unwrap();
         let trained = convex.states_sensed(&hand);
-        let own = state_use(&convex, &hand, &trained);
+        let own = state_use(&convex.leg_visits(&hand), &trained);
         assert_eq!((own.new_states, own.failed_through_new), (0, 0));
         assert_eq!(own.reached_through_new, 0);
-        let other = state_use(&complex, &hand, &trained);
+        let other = state_use(&complex.leg_visits(&hand), &trained);
         assert_eq!(
             RESTARTS as u32 - other.failed,
             complex.assess(&hand).legs,
@@ -461,7 +459,7 @@ mod tests {
                 .unwrap();
         assert_eq!(convex.assess(&min), convex.assess(&hand));
         // with nothing known, every leg senses a new state
-        let none = state_use(&complex, &hand, &Visited::default());
+        let none = state_use(&complex.leg_visits(&hand), &Visited::default());
         assert_eq!(none.failed_through_new, none.failed);
         assert_eq!(none.reached_through_new, RESTARTS as u32 - none.failed);
     }

@@ -232,11 +232,7 @@ impl Task {
 
     /// The input states `controller` senses over the 64 legs, each driven on its own.
     pub fn states_sensed(&self, controller: &Controller) -> Visited {
-        let mut all = Visited::default();
-        for leg in self.leg_visits(controller) {
-            all.add(&leg.visited);
-        }
-        all
+        Visited::of_legs(&self.leg_visits(controller))
     }
 
     /// Drives one leg (number `leg`) from `frame` until a reach, a hit or `max_steps` steps,
@@ -365,6 +361,15 @@ impl Visited {
     /// The states never visited, in increasing order.
     pub fn unseen(&self) -> impl Iterator<Item = u8> + '_ {
         (0..=255u8).filter(|&x| !self.seen[x as usize])
+    }
+
+    /// The states sensed in any of `legs`.
+    pub fn of_legs(legs: &[LegVisit]) -> Self {
+        let mut all = Self::default();
+        for leg in legs {
+            all.add(&leg.visited);
+        }
+        all
     }
 
     /// Adds every state `other` visited.
