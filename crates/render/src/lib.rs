@@ -160,7 +160,8 @@ pub fn table_png(
     png(&table_figure(table, sensed))
 }
 
-fn table_figure<'a>(
+/// The full table, faded where `sensed` (if any) says the states were never sensed.
+pub(crate) fn table_figure<'a>(
     table: &'a [u8; 256],
     sensed: Option<(&'a Visited, &'a str)>,
 ) -> TableFigure<'a> {

@@ -19,7 +19,7 @@ use gatebot_core::task::{Task, Trajectory, Visited};
 
 use crate::svg::{SvgCanvas, escape, inline, num};
 use crate::trajectory::{TrajectoryFigure, legs};
-use crate::{EvolutionFigure, Figure, MapFigure, TableFigure};
+use crate::{EvolutionFigure, Figure, MapFigure};
 
 /// About how long the animation of a whole episode takes, in seconds.
 pub const PLAY_SECONDS: f64 = 15.0;
@@ -225,10 +225,10 @@ pub fn report_html(report: &Report<'_>) -> String {
         h,
         "<figure id=\"table\">{}<figcaption>The motion of every one of the 256 input states{}.\
          </figcaption></figure>",
-        inline(&crate::svg(&match report.sensed {
-            Some(v) => TableFigure::new(report.table).sensed(v, &world.name),
-            None => TableFigure::new(report.table),
-        })),
+        inline(&crate::svg(&crate::table_figure(
+            report.table,
+            report.sensed.map(|v| (v, world.name.as_str()))
+        ))),
         if report.sensed.is_some() {
             "; faded, the states never sensed in the world's 64 legs"
         } else {
