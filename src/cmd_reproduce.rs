@@ -350,7 +350,7 @@ fn evolve_all(
             let mut shown = 0;
             let also: Vec<Task> = experiment.also.iter().map(|w| tasks[w].clone()).collect();
             let task = &tasks[&experiment.world];
-            let run = reproduce::evolve_seed(task, &also, experiment, seed, |_| {
+            let run = reproduce::evolve_seed(task, also, experiment, seed, |_| {
                 progress.bar.inc(1);
                 shown += 1;
             });

@@ -77,6 +77,11 @@ fn runs_of_experiment<'a>(findings: &'a Findings, experiment: &str) -> Option<&'
         .find(|e| e.name == experiment)
 }
 
+/// The mean of counts of targets reached, as a share of the 64, in percent (0 for none).
+fn percent_of_targets(reached: impl IntoIterator<Item = f64>) -> f64 {
+    Spread::of(reached).map_or(0.0, |s| 100.0 * s.mean / RESTARTS as f64)
+}
+
 /// The best individual of each run of `experiment`, in seed order.
 fn best_plas(findings: &Findings, experiment: &str) -> Vec<Pla> {
     runs_of(findings, experiment)
@@ -244,7 +249,7 @@ impl Replays {
     fn several_percent(&self, trained: bool) -> f64 {
         let legs = self.several.iter().filter(|(_, t, _)| *t == trained);
         let all = legs.flat_map(|(_, _, l)| l).map(|&l| f64::from(l));
-        Spread::of(all).map_or(0.0, |s| 100.0 * s.mean / RESTARTS as f64)
+        percent_of_targets(all)
     }
 
     /// Mean share of the 64 targets the [`TRAINED_ON`] controllers reach leg by leg, over seeds
@@ -261,14 +266,14 @@ impl Replays {
             .iter()
             .filter(|(w, _)| unseen.contains(&w));
         let all = legs.flat_map(|(_, r)| r).map(|&(_, l)| f64::from(l));
-        Spread::of(all).map_or(0.0, |s| 100.0 * s.mean / RESTARTS as f64)
+        percent_of_targets(all)
     }
 
     /// Mean share of the 64 targets the minimised controllers reach on unseen worlds, leg by
     /// leg, over worlds and seeds, in percent.
     fn minimised_percent(&self) -> f64 {
         let all = self.minimised_legs.iter().flat_map(|(_, l)| l);
-        Spread::of(all.map(|&l| f64::from(l))).map_or(0.0, |s| 100.0 * s.mean / RESTARTS as f64)
+        percent_of_targets(all.map(|&l| f64::from(l)))
     }
 
     /// Mean share of the 64 targets reached on unseen worlds, over worlds and seeds, in
@@ -278,7 +283,7 @@ impl Replays {
             .unseen()
             .flat_map(|(_, r)| r.iter().map(|&(e, l)| f64::from(if legs { l } else { e })))
             .collect();
-        Spread::of(all).map_or(0.0, |s| 100.0 * s.mean / RESTARTS as f64)
+        percent_of_targets(all)
     }
 }
 
@@ -677,7 +682,8 @@ fn input_states(doc: &mut Vec<Block>, replays: &Replays) {
     doc.push(Block::Para(format!(
         "Those states are free for any circuit that drives the same training legs. Left free \
          and minimised exactly (fewest rows, then fewest AND fuses, as `gatebot minimize \
-         --dont-care unseen` does), the same controllers keep every leg in `{TRAINED_ON}` and \
+         --dont-care unseen` does with the states one episode never senses), the same \
+         controllers keep every leg in `{TRAINED_ON}` and \
          need a median of {:.0} rows; on the unseen worlds they reach {:.1}% of the targets leg \
          by leg, against {:.1}% as evolved. {}",
         rows.map_or(0.0, |r| r.median),

@@ -183,14 +183,14 @@ impl SeedRun {
 /// worlds, in order), calling `after` with each generation.
 pub fn evolve_seed(
     task: &Task,
-    also: &[Task],
+    also: Vec<Task>,
     experiment: &Experiment,
     seed: u64,
     after: impl FnMut(&State),
 ) -> SeedRun {
     let evolution = Evolution::new(task.clone(), experiment.ga, seed)
         .expect("the experiments' parameters are valid")
-        .also_in(also.to_vec());
+        .also_in(also);
     let state = evolution.run(after);
     let (pla, scored, _) = &state.best;
     let eval = &scored.episode;
