@@ -142,3 +142,23 @@ impl CheckpointError {
         }
     }
 }
+
+/// A world recipe (the generator's TOML) that does not parse, is out of range, or from which
+/// no world can be made.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("{field}: {reason}")]
+pub struct RecipeError {
+    /// The recipe's field: `arena_width`, `obstacles`, `shapes`; `line L` for bad syntax.
+    pub field: String,
+    /// What is wrong with it.
+    pub reason: String,
+}
+
+impl RecipeError {
+    pub(crate) fn new(field: impl Into<String>, reason: impl Into<String>) -> Self {
+        Self {
+            field: field.into(),
+            reason: reason.into(),
+        }
+    }
+}

@@ -4,22 +4,27 @@
 //! Selection compares a [`Scored`] individual's score: the paper's fitness, plus by default
 //! the legs it completes on its own ([`Selection::LegCredit`]). Beyond the paper, an
 //! evolution may also train in other worlds ([`Evolution::also_in`]): the legs its controller
-//! completes there count too.
+//! completes there count too. And it may train in several worlds at once, each scored as the one
+//! world is and summed ([`Evolution::in_worlds`]), or in worlds drawn by the generator and
+//! drawn afresh every so many generations ([`Evolution::in_drawn_worlds`]).
 //!
 //! Evaluation runs in parallel (rayon, on whatever pool the caller installs); every random draw
 //! comes from a stream keyed by (seed, generation, individual, purpose), so a run is
 //! bit-identical on any number of threads. A [`State`] is everything a run needs to continue:
 //! [`State::checkpoint`] and [`Evolution::resume`] carry it through a file.
 
+use std::sync::Arc;
+
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{CheckpointError, ParamError};
 use crate::ga::{self, Purpose};
-use crate::params::{GaParams, Selection};
+use crate::params::{GaParams, ModelParams, Selection};
 use crate::pla::Pla;
-use crate::task::{Controller, Evaluation, Task};
+use crate::task::{Controller, Evaluation, Outcome, Task};
 use crate::world::RESTARTS;
+use crate::worldgen::{self, Recipe};
 
 /// One line of `generations.csv`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -101,12 +106,64 @@ impl Selection {
     }
 }
 
+impl Scored {
+    /// Several worlds' scores as one: the episodes' reaches, steps, last-leg steps and
+    /// fitness summed, their distances averaged, the outcome `done` only when every world's
+    /// is (else the first other one); legs, steps and score summed.
+    fn summed(worlds: &[Scored]) -> Scored {
+        let n = worlds.len() as f64;
+        let episode = Evaluation {
+            reaches: worlds.iter().map(|w| w.episode.reaches).sum(),
+            steps: worlds.iter().map(|w| w.episode.steps).sum(),
+            leg_steps: worlds.iter().map(|w| w.episode.leg_steps).sum(),
+            distance: worlds.iter().map(|w| w.episode.distance).sum::<f64>() / n,
+            outcome: worlds
+                .iter()
+                .map(|w| w.episode.outcome)
+                .find(|o| *o != Outcome::Done)
+                .unwrap_or(Outcome::Done),
+            fitness: worlds.iter().map(|w| w.episode.fitness).sum(),
+        };
+        Scored {
+            episode,
+            legs: worlds.iter().map(|w| w.legs).sum(),
+            steps: worlds.iter().map(|w| w.steps).sum(),
+            score: worlds.iter().map(|w| w.score).sum(),
+        }
+    }
+}
+
+/// Worlds drawn by the generator to train in (beyond the paper): `count` of them at a time,
+/// drawn afresh every `every` generations (never, for 0), each generation scored in the
+/// worlds of its draw.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Draws {
+    /// How the worlds are drawn.
+    pub recipe: Recipe,
+    /// Worlds per draw.
+    pub count: u32,
+    /// Generations between two draws; 0 keeps the first draw for the whole run.
+    pub every: u32,
+}
+
+/// Where an evolution trains.
+#[derive(Debug, Clone)]
+enum Training {
+    /// The paper: one world, the evolution's task (and the legs of `also`).
+    One,
+    /// Several worlds, each scored as one world is, summed.
+    Several(Arc<[Task]>),
+    /// Worlds drawn by the generator.
+    Drawn(Draws),
+}
+
 /// An evolution: the task, the GA parameters and the seed.
 #[derive(Debug, Clone)]
 pub struct Evolution {
     task: Task,
     /// Other worlds whose legs also count in the score (none in the paper).
     also: Vec<Task>,
+    training: Training,
     ga: GaParams,
     seed: u64,
 }
@@ -122,8 +179,11 @@ pub struct State {
     pub evaluations: Vec<Scored>,
     /// One entry per generation so far.
     pub history: Vec<GenerationStats>,
-    /// The best individual found so far (by score), its score and generation.
+    /// The best individual found so far (by score), its score and generation; in drawn
+    /// worlds, since the last draw (scores in other worlds do not compare).
     pub best: (Pla, Scored, u32),
+    /// The worlds this generation was scored in: the task alone in the paper's evolution.
+    pub sample: Arc<[Task]>,
 }
 
 /// A [`State`] as plain data, for a checkpoint file. Evaluations are not stored: they are
@@ -152,8 +212,53 @@ impl Evolution {
         Ok(Self {
             task,
             also: Vec::new(),
+            training: Training::One,
             ga,
             seed,
+        })
+    }
+
+    /// An evolution in several worlds at once (beyond the paper): each individual is scored
+    /// in every world as [`Evolution::new`] scores it in one, and the scores are summed; what
+    /// is reported is summed too (reaches of `64 × worlds`). The first world is the task.
+    pub fn in_worlds(tasks: Vec<Task>, ga: GaParams, seed: u64) -> Result<Self, ParamError> {
+        let Some(first) = tasks.first().cloned() else {
+            return Err(ParamError::new("worlds", "at least one world is needed"));
+        };
+        Ok(Self {
+            training: Training::Several(tasks.into()),
+            ..Self::new(first, ga, seed)?
+        })
+    }
+
+    /// An evolution in worlds drawn by the generator (beyond the paper), scored as
+    /// [`Evolution::in_worlds`] scores its worlds. World `j` of draw `d` comes from the
+    /// generator's seed [`worldgen::training_seed`]`(seed, d · 4 · count + j)`, taking the
+    /// first `count` of `j = 0, 1, …` that the recipe can make. The task is the first world
+    /// of the first draw.
+    pub fn in_drawn_worlds(
+        draws: Draws,
+        model: ModelParams,
+        ga: GaParams,
+        seed: u64,
+    ) -> Result<Self, ParamError> {
+        if !(1..=10_000).contains(&draws.count) {
+            return Err(ParamError::new("train.worlds", "must be in 1..=10000"));
+        }
+        draws
+            .recipe
+            .validate()
+            .map_err(|e| ParamError::new("recipe", e.to_string()))?;
+        let first = draw(&draws, &model, seed, 0);
+        let Some(task) = first.first().cloned() else {
+            return Err(ParamError::new(
+                "recipe",
+                "the generator cannot make a single world of it",
+            ));
+        };
+        Ok(Self {
+            training: Training::Drawn(draws),
+            ..Self::new(task, ga, seed)?
         })
     }
 
@@ -183,6 +288,33 @@ impl Evolution {
         self.seed
     }
 
+    /// The draw that generation `generation` is scored in (always 0 but in drawn worlds).
+    pub fn draw_of(&self, generation: u32) -> u32 {
+        match &self.training {
+            Training::Drawn(d) if d.every > 0 => generation / d.every,
+            _ => 0,
+        }
+    }
+
+    /// The worlds of draw `d`: the task alone, the several worlds, or the generator's.
+    fn sample(&self, d: u32) -> Arc<[Task]> {
+        match &self.training {
+            Training::One => Arc::from(vec![self.task.clone()]),
+            Training::Several(tasks) => tasks.clone(),
+            Training::Drawn(draws) => draw(draws, self.task.model(), self.seed, d).into(),
+        }
+    }
+
+    /// The worlds of the generation after `state`: `state`'s own unless a new draw is due.
+    fn sample_after(&self, state: &State) -> Arc<[Task]> {
+        let d = self.draw_of(state.generation + 1);
+        if d == self.draw_of(state.generation) {
+            state.sample.clone()
+        } else {
+            self.sample(d)
+        }
+    }
+
     /// Generation 0: random individuals, evaluated.
     pub fn initial(&self) -> State {
         let population: Vec<Pla> = (0..self.ga.population)
@@ -191,22 +323,25 @@ impl Evolution {
                 ga::random_individual(&mut rng, &self.ga, Pla::ROBOT_INPUTS, Pla::ROBOT_OUTPUTS)
             })
             .collect();
-        let evaluations = self.evaluate_all(&population);
+        let sample = self.sample(0);
+        let evaluations = self.evaluate_all(&population, &sample);
         let fresh = vec![true; population.len()];
-        State::first(population, evaluations, &fresh)
+        State::first(population, evaluations, &fresh, sample)
     }
 
     /// Whether the run stops after `state`: the last generation is done, or the best reached
     /// every target (unless `stop_when_solved` is off).
     pub fn is_finished(&self, state: &State) -> bool {
-        let solved = state.best.1.episode.reaches as usize >= RESTARTS;
+        let solved = state.best.1.episode.reaches as usize >= RESTARTS * state.sample.len();
         (solved && self.ga.stop_when_solved) || state.generation + 1 >= self.ga.generations
     }
 
-    /// The next generation: the elite carried over unchanged (and not simulated again), the
-    /// rest bred from `state` and evaluated.
+    /// The next generation: the elite carried over unchanged (and not simulated again, unless
+    /// new worlds were drawn), the rest bred from `state` and evaluated.
     pub fn next(&self, state: &State) -> State {
         let generation = state.generation + 1;
+        let sample = self.sample_after(state);
+        let redrawn = !Arc::ptr_eq(&sample, &state.sample);
         let scores = scores_of(&state.evaluations);
         let elite = self.ga.elitism.then(|| best_index(&scores));
         let bred: Vec<Pla> = (elite.is_some() as usize..self.ga.population)
@@ -215,19 +350,24 @@ impl Evolution {
                 ga::offspring(&state.population, &scores, &mut rng, &self.ga)
             })
             .collect();
-        let bred_evaluations = self.evaluate_all(&bred);
+        let bred_evaluations = self.evaluate_all(&bred, &sample);
         let mut population = Vec::with_capacity(self.ga.population);
         let mut evaluations = Vec::with_capacity(self.ga.population);
         let mut fresh = Vec::with_capacity(self.ga.population);
         if let Some(e) = elite {
-            population.push(state.population[e].clone());
-            evaluations.push(state.evaluations[e]);
-            fresh.push(false);
+            let elite = state.population[e].clone();
+            evaluations.push(if redrawn {
+                self.evaluate_one(&elite, &sample)
+            } else {
+                state.evaluations[e]
+            });
+            population.push(elite);
+            fresh.push(redrawn);
         }
         population.extend(bred);
         evaluations.extend(bred_evaluations);
         fresh.resize(population.len(), true);
-        state.successor(generation, population, evaluations, &fresh)
+        state.successor(generation, population, evaluations, &fresh, sample, redrawn)
     }
 
     /// Runs from `state` until [`Evolution::is_finished`], calling `after` with each new state.
@@ -304,40 +444,77 @@ impl Evolution {
             .enumerate()
             .map(|(i, b)| decode(&format!("population[{i}]"), b))
             .collect::<Result<Vec<_>, _>>()?;
-        let evaluations = self.evaluate_all(&population);
+        let sample = self.sample(self.draw_of(checkpoint.generation));
+        let evaluations = self.evaluate_all(&population, &sample);
         let best = decode("best", &checkpoint.best)?;
-        let best_eval = self.evaluate_one(&best);
+        let best_eval = self.evaluate_one(&best, &sample);
         Ok(State {
             generation: checkpoint.generation,
             population,
             evaluations,
             history: checkpoint.history.clone(),
             best: (best, best_eval, checkpoint.best_generation),
+            sample,
         })
     }
 
-    fn evaluate_one(&self, pla: &Pla) -> Scored {
+    /// The score of `pla` in the worlds of `sample`.
+    fn evaluate_one(&self, pla: &Pla, sample: &[Task]) -> Scored {
         let controller = Controller::from_pla(pla).expect("individuals are robot-sized");
-        let mut scored = self.ga.selection.score(&self.task, &controller);
-        for task in &self.also {
-            let legs = task.assess(&controller);
-            scored.score += f64::from(legs.legs);
-            scored.steps += legs.steps;
+        if let Training::One = self.training {
+            let mut scored = self.ga.selection.score(&self.task, &controller);
+            for task in &self.also {
+                let legs = task.assess(&controller);
+                scored.score += f64::from(legs.legs);
+                scored.steps += legs.steps;
+            }
+            return scored;
         }
-        scored
+        let worlds: Vec<Scored> = sample
+            .iter()
+            .map(|task| self.ga.selection.score(task, &controller))
+            .collect();
+        Scored::summed(&worlds)
     }
 
     /// Evaluates in parallel, keeping order.
-    fn evaluate_all(&self, population: &[Pla]) -> Vec<Scored> {
+    fn evaluate_all(&self, population: &[Pla], sample: &[Task]) -> Vec<Scored> {
         population
             .par_iter()
-            .map(|p| self.evaluate_one(p))
+            .map(|p| self.evaluate_one(p, sample))
             .collect()
     }
 }
 
+/// The worlds of draw `d` of `draws` for a run of `seed` (see [`Evolution::in_drawn_worlds`]),
+/// made in parallel, in order.
+fn draw(draws: &Draws, model: &ModelParams, seed: u64, d: u32) -> Vec<Task> {
+    let count = draws.count as u64;
+    let base = u64::from(d) * 4 * count;
+    let make = |j: u64| {
+        let world = worldgen::generate(&draws.recipe, worldgen::training_seed(seed, base + j), model)
+            .ok()?;
+        Task::new(world, *model).ok()
+    };
+    let mut tasks: Vec<Task> = (0..count)
+        .into_par_iter()
+        .filter_map(make)
+        .collect();
+    let mut j = count;
+    while tasks.len() < count as usize && j < 4 * count {
+        tasks.extend(make(j));
+        j += 1;
+    }
+    tasks
+}
+
 impl State {
-    fn first(population: Vec<Pla>, evaluations: Vec<Scored>, fresh: &[bool]) -> Self {
+    fn first(
+        population: Vec<Pla>,
+        evaluations: Vec<Scored>,
+        fresh: &[bool],
+        sample: Arc<[Task]>,
+    ) -> Self {
         let b = best_index(&scores_of(&evaluations));
         let best = (population[b].clone(), evaluations[b], 0);
         let mut state = Self {
@@ -346,6 +523,7 @@ impl State {
             evaluations,
             history: Vec::new(),
             best,
+            sample,
         };
         state.record(fresh);
         state
@@ -357,9 +535,11 @@ impl State {
         population: Vec<Pla>,
         evaluations: Vec<Scored>,
         fresh: &[bool],
+        sample: Arc<[Task]>,
+        redrawn: bool,
     ) -> Self {
         let b = best_index(&scores_of(&evaluations));
-        let best = if evaluations[b].score > self.best.1.score {
+        let best = if redrawn || evaluations[b].score > self.best.1.score {
             (population[b].clone(), evaluations[b], generation)
         } else {
             self.best.clone()
@@ -370,6 +550,7 @@ impl State {
             evaluations,
             history: self.history.clone(),
             best,
+            sample,
         };
         state.record(fresh);
         state

@@ -37,8 +37,10 @@ pub mod params;
 pub mod pla;
 pub mod reproduce;
 pub mod robot;
+pub mod rules;
 pub mod task;
 pub mod world;
+pub mod worldgen;
 
 /// The version of gatebot, written into every output.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

@@ -177,6 +177,52 @@ impl World {
         builtin(name).map(|text| Self::from_toml(text, name, model))
     }
 
+    /// The world as a world file (SPEC §3), after a header of `#` comment lines. Headings are
+    /// written in degrees to 1e-9, so a world read from a file, or made by the generator
+    /// from such a file's text, reads back equal.
+    pub fn to_toml(&self, header: &str) -> String {
+        let degrees = |radians: f64| (radians.to_degrees() * 1e9).round() / 1e9 + 0.0;
+        let mut s = String::new();
+        for line in header.lines() {
+            s.push_str(&format!("# {line}\n"));
+        }
+        s.push_str(&format!("name = \"{}\"\n", self.name));
+        s.push_str(&format!(
+            "arena = {{ width = {:?}, height = {:?} }}\n",
+            self.width, self.height
+        ));
+        s.push_str(&format!(
+            "start = {{ x = {:?}, y = {:?}, heading_deg = {:?} }}\n",
+            self.start.x,
+            self.start.y,
+            degrees(self.start.heading)
+        ));
+        s.push_str(&format!(
+            "target = {{ x = {:?}, y = {:?} }}\n",
+            self.target.x, self.target.y
+        ));
+        if let Some(restarts) = &self.restarts {
+            s.push_str("restarts = [\n");
+            for p in restarts {
+                s.push_str(&format!(
+                    "  [{:?}, {:?}, {:?}],\n",
+                    p.x,
+                    p.y,
+                    degrees(p.heading)
+                ));
+            }
+            s.push_str("]\n");
+        }
+        for poly in &self.obstacles {
+            let points: Vec<String> = poly
+                .iter()
+                .map(|p| format!("[{:?}, {:?}]", p.x, p.y))
+                .collect();
+            s.push_str(&format!("\n[[obstacle]]\npoints = [{}]\n", points.join(", ")));
+        }
+        s
+    }
+
     /// EnvDim of the fitness: the arena diagonal.
     pub fn env_dim(&self) -> f64 {
         self.width.hypot(self.height)
@@ -577,7 +623,7 @@ fn finite(field: &str, v: f64) -> Result<(), WorldError> {
 /// A TOML error as a one-line [`WorldError`]: the field is the key the message names (with
 /// the table it sits in, when the error points at an inline table), else the key at the error's
 /// place; the reason carries the line and column.
-fn toml_error(text: &str, e: &toml::de::Error) -> WorldError {
+pub(crate) fn toml_error(text: &str, e: &toml::de::Error) -> WorldError {
     let message = e.message().trim().replace('\n', " ");
     let Some(span) = e.span() else {
         return WorldError::new("file", message);
