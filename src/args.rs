@@ -19,7 +19,9 @@ pub enum Command {
     Evolve(EvolveArgs),
     /// Replay one controller in a world and print what happened.
     Run(RunArgs),
-    /// List the built-in worlds, or check a world file.
+    /// Measure how a controller generalises: the legs it completes in each of many worlds.
+    Assess(AssessArgs),
+    /// List the built-in worlds, check a world file against the rules, or generate worlds.
     Worlds(WorldsArgs),
     /// Draw a controller's sensor→motion map (paper Fig. 7): map.svg/png and map-full.svg/png.
     Map(MapArgs),
@@ -43,6 +45,14 @@ pub struct EvolveArgs {
     /// World: a built-in name (convex, concave, complex) or a TOML file.
     #[arg(long, default_value = "convex", conflicts_with = "resume")]
     pub world: String,
+    /// Train in many worlds at once instead: `generated` (worlds drawn by the generator,
+    /// `[train]` in --config says how many and how often), or a comma-separated list of
+    /// built-in names and TOML files, or a directory of them.
+    #[arg(long, value_name = "generated|LIST|DIR", conflicts_with_all = ["world", "resume"])]
+    pub worlds: Option<String>,
+    /// The generator's recipe (TOML) for --worlds generated (default: the built-in recipe).
+    #[arg(long, value_name = "FILE", requires = "worlds", conflicts_with = "resume")]
+    pub recipe: Option<PathBuf>,
     /// Seed of every random draw of the run.
     #[arg(long, default_value_t = 1, conflicts_with = "resume")]
     pub seed: u64,
@@ -52,7 +62,8 @@ pub struct EvolveArgs {
     /// Worker threads for evaluation (default: all cores). Results do not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Output directory (default: runs/WORLD-seedSEED/).
+    /// Output directory (default: runs/WORLD-seedSEED/, runs/generated-seedSEED/ for
+    /// --worlds generated).
     #[arg(long, conflicts_with = "resume")]
     pub out: Option<PathBuf>,
     /// A TOML file with `[model]` and `[ga]` tables overriding the defaults.
@@ -90,10 +101,47 @@ pub struct RunArgs {
 }
 
 #[derive(Debug, Args)]
+pub struct AssessArgs {
+    /// Controller file (JSON), or `handcoded` for the built-in hand-coded controller.
+    #[arg(long)]
+    pub controller: String,
+    /// The worlds: a comma-separated list of built-in names and TOML files, or a directory
+    /// of TOML files.
+    #[arg(long, value_name = "LIST|DIR")]
+    pub worlds: String,
+    /// A TOML file whose `[model]` table overrides the robot model.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Print one JSON object: every world, and the means.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Args)]
 pub struct WorldsArgs {
-    /// Validate this world file instead of listing the built-in worlds.
-    #[arg(long, value_name = "FILE")]
+    /// Validate this world file and check it against the worlds' rules (a warning per rule
+    /// it breaks) instead of listing the built-in worlds.
+    #[arg(long, value_name = "FILE", conflicts_with = "generate")]
     pub check: Option<PathBuf>,
+    /// With --check: a broken rule is an error (exit 2), not a warning.
+    #[arg(long, requires = "check")]
+    pub strict: bool,
+    /// Generate N worlds into --out: generator seeds SEED, SEED+1, ….
+    #[arg(long, value_name = "N", requires = "out", value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub generate: Option<u32>,
+    /// The first generator seed (default 2^40 = 1099511627776, the held-out range that
+    /// training never draws from).
+    #[arg(long, requires = "generate")]
+    pub seed: Option<u64>,
+    /// The generator's recipe (TOML; default: the built-in recipe).
+    #[arg(long, value_name = "FILE", requires = "generate")]
+    pub recipe: Option<PathBuf>,
+    /// Directory to write the generated worlds into (gen-SEED.toml).
+    #[arg(long, value_name = "DIR", requires = "generate")]
+    pub out: Option<PathBuf>,
+    /// Replace world files that already exist in --out.
+    #[arg(long, requires = "generate")]
+    pub force: bool,
     /// Print as JSON.
     #[arg(long)]
     pub json: bool,

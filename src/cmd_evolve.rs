@@ -5,10 +5,12 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use gatebot_core::evolve::{Checkpoint, Evolution, State};
+use gatebot_core::evolve::{Checkpoint, Draws, Evolution, State};
 use gatebot_core::params::RunConfig;
+use gatebot_core::worldgen::{self, Recipe};
 use gatebot_core::pla::ControllerFile;
-use gatebot_core::task::{Controller, Task, Trajectory};
+use anyhow::Context as _;
+use gatebot_core::task::{Controller, Trajectory};
 use gatebot_core::world::RESTARTS;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
@@ -17,18 +19,70 @@ use serde_json::json;
 use crate::args::EvolveArgs;
 use crate::figures;
 use crate::files::{create_dir, write_atomic};
-use crate::input::{WorldSource, bad, load_config, read_json, validate_config};
+use crate::input::{
+    WorldSource, bad, load_config, load_recipe, load_world_list, read_json, validate_config,
+};
 
 /// The checkpoint file in a run directory.
 const CHECKPOINT: &str = "checkpoint.json";
+/// The folder of a run directory that holds the generated worlds it trains in.
+const GENERATED_DIR: &str = "worlds";
 
 /// Everything that defines a run; stored in the checkpoint so that `--resume` needs nothing else.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RunSpec {
-    world: WorldSource,
+    /// The one world of the paper's evolution; none when `training` says where.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    world: Option<WorldSource>,
+    /// Training in many worlds (beyond the paper), instead of `world`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    training: Option<Training>,
     seed: u64,
     config: RunConfig,
+}
+
+/// Where a run trains beyond one world.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum Training {
+    /// The given worlds, all at once (`--worlds A,B,C`).
+    Worlds(Vec<WorldSource>),
+    /// Worlds drawn by the generator with this recipe (`--worlds generated`).
+    Generated(Recipe),
+}
+
+impl RunSpec {
+    /// The run's name in its default directory: the world's, `generated`, or the listed
+    /// worlds' names joined by `+` (`worlds` when that is long).
+    fn name(&self, evolution: &Evolution) -> String {
+        match &self.training {
+            None => evolution.task().world().name.clone(),
+            Some(Training::Generated(_)) => "generated".into(),
+            Some(Training::Worlds(_)) => {
+                let names: Vec<String> = evolution
+                    .worlds_of_draw(0)
+                    .iter()
+                    .map(|t| t.world().name.clone())
+                    .collect();
+                let joined = names.join("+");
+                if joined.len() <= 48 {
+                    joined
+                } else {
+                    format!("worlds{}", names.len())
+                }
+            }
+        }
+    }
+
+    /// Where the error of a world goes: the checkpoint when resuming, else the world's spec.
+    fn source(&self) -> String {
+        match (&self.world, &self.training) {
+            (Some(w), _) => w.spec.clone(),
+            (None, Some(Training::Generated(_))) => "--worlds generated".into(),
+            (None, _) => "--worlds".into(),
+        }
+    }
 }
 
 #[derive(Debug, Serialize, Deserialize)]
@@ -66,32 +120,41 @@ pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
                 .as_ref()
                 .map_or("--generations".into(), |p| p.display().to_string());
             validate_config(&config, &source)?;
-            let world = WorldSource::load(&args.world)?;
+            let (world, training) = match args.worlds.as_deref() {
+                None => (Some(WorldSource::load(&args.world)?), None),
+                Some("generated") => (
+                    None,
+                    Some(Training::Generated(load_recipe(args.recipe.as_ref())?)),
+                ),
+                Some(_) if args.recipe.is_some() => {
+                    return bad("--recipe", "goes with --worlds generated only");
+                }
+                Some(list) => (None, Some(Training::Worlds(load_world_list(list)?))),
+            };
             let spec = RunSpec {
                 world,
+                training,
                 seed: args.seed,
                 config,
             };
             (spec, None)
         }
     };
-    let world = match (&args.resume, spec.world.world(&spec.config.model)) {
+    let evolution = match (&args.resume, build_evolution(&spec)) {
         (Some(dir), Err(e)) => {
-            return bad(dir.join(CHECKPOINT).display(), format!("run.world: {e}"));
+            return bad(dir.join(CHECKPOINT).display(), format!("run: {e}"));
         }
-        (_, world) => world?,
+        (_, evolution) => evolution?,
     };
     let out = match (&args.resume, &args.out) {
         (Some(dir), _) | (None, Some(dir)) => dir.clone(),
-        (None, None) => PathBuf::from(format!("runs/{}-seed{}", world.name, spec.seed)),
+        (None, None) => PathBuf::from(format!("runs/{}-seed{}", spec.name(&evolution), spec.seed)),
     };
-    let task = match Task::new(world, spec.config.model) {
-        Ok(t) => t,
-        Err(e) => return bad(&spec.world.spec, e),
-    };
-    let evolution = match Evolution::new(task, spec.config.ga, spec.seed) {
-        Ok(e) => e,
-        Err(e) => return bad("config", e),
+    let run = Run {
+        evolution: &evolution,
+        spec: &spec,
+        name: spec.name(&evolution),
+        out: &out,
     };
     let start = match &resumed {
         Some(checkpoint) => match evolution.resume(checkpoint) {
@@ -105,21 +168,121 @@ pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
     }
     let pool = crate::worker_pool(args.threads)?;
     let started = Instant::now();
-    let final_state = pool.install(|| run_with_progress(&evolution, &spec, &out, start))?;
+    let final_state = pool.install(|| run_with_progress(&run, start))?;
     let elapsed = started.elapsed().as_secs_f64();
-    let summary = write_outputs(&evolution, &spec, &final_state, &out)?;
+    let summary = write_outputs(&run, &final_state)?;
     if args.json {
         outln!("{}", serde_json::to_string_pretty(&summary)?)?;
     } else {
-        print_summary(
-            &evolution,
-            &final_state,
-            &out,
-            elapsed,
-            pool.current_num_threads(),
-        )?;
+        print_summary(&run, &final_state, elapsed, pool.current_num_threads())?;
     }
     Ok(())
+}
+
+/// A run in progress: the evolution, what defines it, its name and directory.
+struct Run<'a> {
+    evolution: &'a Evolution,
+    spec: &'a RunSpec,
+    name: String,
+    out: &'a Path,
+}
+
+impl Run<'_> {
+    /// The directory of the generated worlds a run trains in.
+    fn worlds_dir(&self) -> PathBuf {
+        self.out.join(GENERATED_DIR)
+    }
+
+    /// Whether the run trains in generated worlds.
+    fn is_generated(&self) -> bool {
+        matches!(self.spec.training, Some(Training::Generated(_)))
+    }
+
+    /// Writes the generated worlds of `state`'s draw as world files, when they are new.
+    fn write_worlds(&self, state: &State, written: &mut Option<u32>) -> anyhow::Result<()> {
+        let draw = self.evolution.draw_of(state.generation);
+        if !self.is_generated() || *written == Some(draw) {
+            return Ok(());
+        }
+        let dir = self.worlds_dir();
+        create_dir(&dir)?;
+        for task in state.sample.iter() {
+            let world = task.world();
+            let seed = world.name.trim_start_matches("gen-").parse().unwrap_or(0);
+            let text = world.to_toml(&worldgen::header(seed));
+            write_atomic(&dir.join(format!("{}.toml", world.name)), text.as_bytes(), false)?;
+        }
+        *written = Some(draw);
+        Ok(())
+    }
+
+    /// The generated world files of the run, in the order they were drawn (by seed).
+    fn generated_files(&self) -> anyhow::Result<Vec<String>> {
+        let dir = self.worlds_dir();
+        let entries =
+            std::fs::read_dir(&dir).with_context(|| format!("cannot read {}", dir.display()))?;
+        let mut seeds: Vec<u64> = entries
+            .filter_map(|e| e.ok())
+            .filter_map(|e| {
+                let name = e.file_name().to_string_lossy().into_owned();
+                name.strip_prefix("gen-")?.strip_suffix(".toml")?.parse().ok()
+            })
+            .collect();
+        seeds.sort_unstable();
+        Ok(seeds
+            .iter()
+            .map(|s| format!("{GENERATED_DIR}/gen-{s}.toml"))
+            .collect())
+    }
+
+    /// What run.json says of the training worlds, beyond one world.
+    fn training(&self, state: &State) -> anyhow::Result<serde_json::Value> {
+        Ok(match &self.spec.training {
+            None => serde_json::Value::Null,
+            Some(Training::Worlds(list)) => json!({
+                "kind": "worlds",
+                "worlds": list.iter().map(|w| &w.spec).collect::<Vec<_>>(),
+            }),
+            Some(Training::Generated(recipe)) => json!({
+                "kind": "generated",
+                "recipe": recipe,
+                "worlds_per_draw": self.spec.config.train.worlds,
+                "redraw_every": self.spec.config.train.redraw_every,
+                "draws": self.evolution.draw_of(state.generation) + 1,
+                "held_out_seeds_from": worldgen::HELD_OUT,
+                "worlds": self.generated_files()?,
+            }),
+        })
+    }
+}
+
+/// The evolution `spec` defines: in one world (the paper), in the listed worlds, or in
+/// generated ones.
+fn build_evolution(spec: &RunSpec) -> anyhow::Result<Evolution> {
+    let (model, ga) = (spec.config.model, spec.config.ga);
+    let evolution = match (&spec.world, &spec.training) {
+        (Some(world), None) => Evolution::new(world.task(model)?, ga, spec.seed),
+        (_, Some(Training::Worlds(list))) => {
+            let tasks = list
+                .iter()
+                .map(|w| w.task(model))
+                .collect::<anyhow::Result<Vec<_>>>()?;
+            Evolution::in_worlds(tasks, ga, spec.seed)
+        }
+        (_, Some(Training::Generated(recipe))) => {
+            let draws = Draws {
+                recipe: recipe.clone(),
+                count: spec.config.train.worlds,
+                every: spec.config.train.redraw_every,
+            };
+            Evolution::in_drawn_worlds(draws, model, ga, spec.seed)
+        }
+        (None, None) => return bad("run", "names no world"),
+    };
+    match evolution {
+        Ok(e) => Ok(e),
+        Err(e) => bad(spec.source(), e),
+    }
 }
 
 /// Refuses to overwrite an earlier run unless `force`.
@@ -132,6 +295,12 @@ fn prepare_out_dir(out: &Path, force: bool) -> anyhow::Result<()> {
             out.display(),
             "holds a run already; use --resume to continue it or --force to replace it",
         );
+    }
+    // the generated worlds of a replaced run are not this run's
+    let worlds = out.join(GENERATED_DIR);
+    if worlds.is_dir() {
+        std::fs::remove_dir_all(&worlds)
+            .with_context(|| format!("cannot remove {}", worlds.display()))?;
     }
     create_dir(out)
 }
@@ -173,12 +342,8 @@ fn read_checkpoint(dir: &Path) -> anyhow::Result<CheckpointFile> {
 
 /// Runs to the end from generation 0, or from `start` when resuming, writing a checkpoint
 /// after every generation.
-fn run_with_progress(
-    evolution: &Evolution,
-    spec: &RunSpec,
-    out: &Path,
-    start: Option<State>,
-) -> anyhow::Result<State> {
+fn run_with_progress(run: &Run, start: Option<State>) -> anyhow::Result<State> {
+    let evolution = run.evolution;
     let generations = evolution.params().generations as u64;
     let bar = ProgressBar::new(generations);
     bar.set_style(
@@ -188,16 +353,20 @@ fn run_with_progress(
         .expect("a valid template")
         .progress_chars("=> "),
     );
-    bar.set_prefix(format!("evolve {}", evolution.task().world().name));
+    bar.set_prefix(format!("evolve {}", run.name));
     let mut failure: Option<anyhow::Error> = None;
     let mut last_sync = Instant::now();
+    let mut written = None;
     let mut after = |state: &State| {
-        let best = &state.best.1.episode;
+        let (best, targets) = (&state.best.1, RESTARTS * state.sample.len());
         bar.set_position(state.generation as u64 + 1);
-        bar.set_message(format!(
-            "best {}/{RESTARTS} reaches, fitness {:.3}",
-            best.reaches, best.fitness
-        ));
+        bar.set_message(match best.legs {
+            Some(legs) => format!("best {legs}/{targets} legs, {} reaches", best.episode.reaches),
+            None => format!(
+                "best {}/{targets} reaches, fitness {:.3}",
+                best.episode.reaches, best.episode.fitness
+            ),
+        });
         // a rename is atomic against a kill; syncing to disk (against power loss) costs
         // milliseconds, so it is done at most once a second
         let durable = last_sync.elapsed().as_secs_f64() >= 1.0;
@@ -205,7 +374,9 @@ fn run_with_progress(
             last_sync = Instant::now();
         }
         if failure.is_none()
-            && let Err(e) = write_checkpoint(evolution, spec, state, out, durable)
+            && let Err(e) = run
+                .write_worlds(state, &mut written)
+                .and_then(|()| write_checkpoint(run, state, durable))
         {
             failure = Some(e);
         }
@@ -225,19 +396,14 @@ fn run_with_progress(
 }
 
 /// The checkpoint, then `generations.csv` and `best.json` as they stand.
-fn write_checkpoint(
-    evolution: &Evolution,
-    spec: &RunSpec,
-    state: &State,
-    out: &Path,
-    durable: bool,
-) -> anyhow::Result<()> {
+fn write_checkpoint(run: &Run, state: &State, durable: bool) -> anyhow::Result<()> {
+    let (evolution, out) = (run.evolution, run.out);
     let file = CheckpointFile {
         format: CheckpointFile::FORMAT.into(),
         version: CheckpointFile::VERSION,
         gatebot_version: gatebot_core::VERSION.into(),
         model_version: Some(gatebot_core::MODEL_VERSION),
-        run: spec.clone(),
+        run: run.spec.clone(),
         state: state.checkpoint(evolution.seed()),
     };
     let mut text = serde_json::to_string(&file)?;
@@ -250,18 +416,19 @@ fn write_checkpoint(
     )?;
     write_atomic(
         &out.join("best.json"),
-        best_file(evolution, state).to_json().as_bytes(),
+        best_file(run, state).to_json().as_bytes(),
         false,
     )?;
     figures::write_curve(out, &state.history, false)
 }
 
-fn best_file(evolution: &Evolution, state: &State) -> ControllerFile {
+fn best_file(run: &Run, state: &State) -> ControllerFile {
     let (pla, scored, generation) = &state.best;
     let eval = &scored.episode;
     let extra = json!({
-        "world": evolution.task().world().name,
-        "seed": evolution.seed(),
+        "world": run.name,
+        "worlds": state.sample.len(),
+        "seed": run.evolution.seed(),
         "generation": generation,
         "fitness": eval.fitness,
         "reaches": eval.reaches,
@@ -276,25 +443,22 @@ fn best_file(evolution: &Evolution, state: &State) -> ControllerFile {
     ControllerFile::new(pla, extra)
 }
 
-fn write_outputs(
-    evolution: &Evolution,
-    spec: &RunSpec,
-    state: &State,
-    out: &Path,
-) -> anyhow::Result<serde_json::Value> {
-    write_checkpoint(evolution, spec, state, out, true)?;
+fn write_outputs(run: &Run, state: &State) -> anyhow::Result<serde_json::Value> {
+    write_checkpoint(run, state, true)?;
+    let (spec, out) = (run.spec, run.out);
     let (_, scored, best_generation) = &state.best;
     let eval = &scored.episode;
     let last = state.history.last().expect("at least one generation");
-    let summary = json!({
+    let targets = RESTARTS * state.sample.len();
+    let mut summary = json!({
         "format": "gatebot-run",
         "gatebot_version": gatebot_core::VERSION,
-        "world": evolution.task().world().name,
-        "world_source": spec.world.spec,
+        "world": run.name,
+        "world_source": spec.world.as_ref().map(|w| &w.spec),
         "seed": spec.seed,
         "config": spec.config,
         "summary": {
-            "solved": eval.reaches as usize == RESTARTS,
+            "solved": eval.reaches as usize == targets,
             "generations": state.generation + 1,
             "best_generation": best_generation,
             "reaches": eval.reaches,
@@ -308,7 +472,15 @@ fn write_outputs(
         },
         "files": output_files(),
     });
-    write_figures(evolution, state, &summary, out)?;
+    if spec.training.is_some() {
+        // many worlds: reaches, legs, fitness and score are summed over the last draw's
+        summary["training"] = run.training(state)?;
+        summary["summary"]["worlds"] = json!(state.sample.len());
+        summary["summary"]["targets"] = json!(targets);
+        summary["summary"]["last_worlds"] =
+            json!(state.sample.iter().map(|t| &t.world().name).collect::<Vec<_>>());
+    }
+    write_figures(run, state, &summary)?;
     let mut text = serde_json::to_string_pretty(&summary)?;
     text.push('\n');
     write_atomic(&out.join("run.json"), text.as_bytes(), true)?;
@@ -326,13 +498,11 @@ fn output_files() -> Vec<&'static str> {
 }
 
 /// The best individual's episode replayed and drawn, the curve, the map and the report.
-fn write_figures(
-    evolution: &Evolution,
-    state: &State,
-    summary: &serde_json::Value,
-    out: &Path,
-) -> anyhow::Result<()> {
-    let task = evolution.task();
+/// The best individual's episode replayed and drawn, the curve, the map and the report; in
+/// many worlds, the episode in the first world of the last draw.
+fn write_figures(run: &Run, state: &State, summary: &serde_json::Value) -> anyhow::Result<()> {
+    let out = run.out;
+    let task = &state.sample[0];
     let controller = Controller::from_pla(&state.best.0).expect("individuals are robot-sized");
     let mut trajectory = Trajectory::default();
     task.run(&controller, &mut trajectory);
@@ -345,22 +515,25 @@ fn write_figures(
     let mut report = gatebot_render::Report::new(task, &trajectory, &name, controller.table());
     report.sensed = Some(&sensed);
     report.history = &state.history;
-    report.seed = Some(evolution.seed());
+    report.seed = Some(run.evolution.seed());
     report.config = gatebot_render::config_pairs(&summary["config"]);
     figures::write_report(out, &report)
 }
 
-fn print_summary(
-    evolution: &Evolution,
-    state: &State,
-    out: &Path,
-    seconds: f64,
-    threads: usize,
-) -> anyhow::Result<()> {
+fn print_summary(run: &Run, state: &State, seconds: f64, threads: usize) -> anyhow::Result<()> {
     let (_, scored, generation) = &state.best;
     let eval = &scored.episode;
     let last = state.history.last().expect("at least one generation");
-    let result = if eval.reaches as usize == RESTARTS {
+    let worlds = state.sample.len();
+    let targets = RESTARTS * worlds;
+    let result = if worlds > 1 {
+        format!(
+            "(generation {generation}) completes {} of the {targets} legs of the last {worlds} \
+             worlds driven on their own, and reaches {} of the targets in their episodes",
+            scored.legs.map_or("?".into(), |l| l.to_string()),
+            eval.reaches,
+        )
+    } else if eval.reaches as usize == RESTARTS {
         format!(
             "reached all {RESTARTS} targets at generation {generation}, in {} steps",
             eval.steps
@@ -379,20 +552,33 @@ fn print_summary(
             eval.steps
         )
     };
+    let legs = match scored.legs {
+        Some(l) if worlds == 1 => format!("; {l}/{RESTARTS} legs driven on their own"),
+        _ => String::new(),
+    };
+    let place = match &run.spec.training {
+        None => format!("on {}", run.name),
+        Some(Training::Worlds(list)) => format!("in {} worlds at once", list.len()),
+        Some(Training::Generated(_)) => format!(
+            "in generated worlds, {worlds} at a time, drawn afresh every {} generations",
+            run.spec.config.train.redraw_every
+        ),
+    };
+    let worlds_dir = if run.is_generated() {
+        format!(", the training worlds ({GENERATED_DIR}/)")
+    } else {
+        String::new()
+    };
     outln!(
-        "Evolved on {} (seed {}): the best controller {result} (fitness {:.4}{legs}). \
+        "Evolved {place} (seed {}): the best controller {result} (fitness {:.4}{legs}). \
          {} episodes, {} robot steps, {seconds:.1} s on {threads} thread{}. \
          Wrote {dir}/: run.json, best.json, generations.csv, {CHECKPOINT}, the pictures \
-         (trajectory, fitness, map) and report.html.",
-        evolution.task().world().name,
-        evolution.seed(),
+         (trajectory, fitness, map){worlds_dir} and report.html.",
+        run.evolution.seed(),
         eval.fitness,
         last.evaluations,
         last.robot_steps,
         if threads == 1 { "" } else { "s" },
-        legs = scored.legs.map_or(String::new(), |l| format!(
-            "; {l}/{RESTARTS} legs driven on their own"
-        )),
-        dir = out.display(),
+        dir = run.out.display(),
     )
 }

@@ -1,19 +1,30 @@
-//! `gatebot worlds`: lists the built-in worlds, or validates a world file (`--check`),
-//! including the generation of its 64 new positions.
+//! `gatebot worlds`: lists the built-in worlds (`worlds/test/` included), checks a world file
+//! (`--check`: it must load and make its 64 new positions, and each of the worlds' rules it
+//! breaks is a warning, or an error with `--strict`), or writes generated worlds
+//! (`--generate N --out DIR`).
+
+use std::path::Path;
 
 use gatebot_core::params::ModelParams;
+use gatebot_core::rules;
 use gatebot_core::world::{self, World};
+use gatebot_core::worldgen;
 use serde_json::json;
 
 use crate::args::WorldsArgs;
-use crate::input::{WorldSource, bad};
+use crate::files::{create_dir, write_atomic};
+use crate::input::{WorldSource, bad, load_recipe};
 
 pub fn worlds(args: &WorldsArgs) -> anyhow::Result<()> {
+    if let Some(n) = args.generate {
+        return generate(args, n);
+    }
     let model = ModelParams::default();
     let sources = match &args.check {
         Some(path) => vec![WorldSource::load(&path.display().to_string())?],
         None => world::BUILTIN
             .iter()
+            .chain(&world::TEST)
             .map(|(name, _)| WorldSource::load(name))
             .collect::<anyhow::Result<_>>()?,
     };
@@ -25,17 +36,28 @@ pub fn worlds(args: &WorldsArgs) -> anyhow::Result<()> {
         }
         worlds.push(w);
     }
+    let broken: Vec<Vec<rules::Broken>> = worlds.iter().map(|w| rules::check(w, &model)).collect();
+    if let (true, Some(path), Some(first)) = (args.strict, &args.check, broken[0].first()) {
+        let more = broken[0].len() - 1;
+        let also = if more > 0 {
+            format!(" (and {more} more broken rules)")
+        } else {
+            String::new()
+        };
+        return bad(path.display(), format!("{first}{also}"));
+    }
     if args.json {
         let rows: Vec<_> = worlds
             .iter()
             .zip(&sources)
-            .map(|(w, s)| describe(w, s))
+            .zip(&broken)
+            .map(|((w, s), b)| describe(w, s, b))
             .collect();
         outln!("{}", serde_json::to_string_pretty(&rows)?)?;
         return Ok(());
     }
     let prefix = if args.check.is_some() { "ok: " } else { "" };
-    for w in &worlds {
+    for ((w, source), broken) in worlds.iter().zip(&sources).zip(&broken) {
         outln!(
             "{prefix}{:<8} {} × {} m, {} obstacles, start ({}, {}), target ({}, {}), {} new positions",
             w.name,
@@ -52,11 +74,15 @@ pub fn worlds(args: &WorldsArgs) -> anyhow::Result<()> {
                 "64 generated"
             },
         )?;
+        for b in broken {
+            eprintln!("gatebot: warning: {}: {b}", source.spec);
+        }
     }
     Ok(())
 }
 
-fn describe(w: &World, source: &WorldSource) -> serde_json::Value {
+fn describe(w: &World, source: &WorldSource, broken: &[rules::Broken]) -> serde_json::Value {
+    let broken: Vec<String> = broken.iter().map(ToString::to_string).collect();
     json!({
         "name": w.name,
         "source": source.spec,
@@ -65,5 +91,63 @@ fn describe(w: &World, source: &WorldSource) -> serde_json::Value {
         "start": { "x": w.start.x, "y": w.start.y, "heading_deg": w.start.heading.to_degrees() },
         "target": { "x": w.target.x, "y": w.target.y },
         "restarts": if w.restarts.is_some() { "listed" } else { "generated" },
+        "broken_rules": broken,
     })
+}
+
+/// `--generate N`: worlds of generator seeds SEED.. written as `gen-SEED.toml` into `--out`.
+fn generate(args: &WorldsArgs, n: u32) -> anyhow::Result<()> {
+    let model = ModelParams::default();
+    let recipe = load_recipe(args.recipe.as_ref())?;
+    let out = args.out.as_deref().expect("clap requires --out");
+    let first = args.seed.unwrap_or(worldgen::HELD_OUT);
+    let Some(last) = first.checked_add(u64::from(n)) else {
+        return bad("--seed", "SEED + N is beyond the largest seed");
+    };
+    let seeds: Vec<u64> = (first..last).collect();
+    let path = |seed: u64| out.join(format!("gen-{seed}.toml"));
+    if !args.force
+        && let Some(taken) = seeds.iter().map(|&s| path(s)).find(|p| p.exists())
+    {
+        return bad(taken.display(), "exists already; use --force to replace it");
+    }
+    let mut written = Vec::new();
+    for &seed in &seeds {
+        let world = match worldgen::generate(&recipe, seed, &model) {
+            Ok(w) => w,
+            Err(e) => return bad(recipe_name(args.recipe.as_deref()), e),
+        };
+        written.push((seed, world));
+    }
+    create_dir(out)?;
+    for (seed, world) in &written {
+        let text = world.to_toml(&worldgen::header(*seed));
+        write_atomic(&path(*seed), text.as_bytes(), false)?;
+    }
+    if args.json {
+        let rows: Vec<_> = written
+            .iter()
+            .map(|(seed, w)| {
+                json!({
+                    "seed": seed,
+                    "file": path(*seed).display().to_string(),
+                    "name": w.name,
+                    "arena": { "width": w.width, "height": w.height },
+                    "obstacles": w.obstacles.len(),
+                })
+            })
+            .collect();
+        outln!("{}", serde_json::to_string_pretty(&rows)?)?;
+        return Ok(());
+    }
+    outln!(
+        "wrote {n} worlds into {}/: gen-{first}.toml … gen-{}.toml (generator seeds {first}..{})",
+        out.display(),
+        last - 1,
+        last - 1
+    )
+}
+
+fn recipe_name(recipe: Option<&Path>) -> String {
+    recipe.map_or("the built-in recipe".into(), |p| p.display().to_string())
 }

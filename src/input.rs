@@ -9,6 +9,7 @@ use gatebot_core::params::{ModelParams, RunConfig};
 use gatebot_core::pla::{ControllerFile, Pla};
 use gatebot_core::task::{Controller, Task};
 use gatebot_core::world::{self, World};
+use gatebot_core::worldgen::Recipe;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
@@ -86,7 +87,11 @@ impl WorldSource {
         }
         let path = Path::new(spec);
         if !path.exists() && !spec.contains(['/', '.']) {
-            let names: Vec<&str> = world::BUILTIN.iter().map(|(n, _)| *n).collect();
+            let names: Vec<&str> = world::BUILTIN
+                .iter()
+                .chain(&world::TEST)
+                .map(|(n, _)| *n)
+                .collect();
             return bad(
                 format!("--world {spec}"),
                 format!(
@@ -108,6 +113,14 @@ impl WorldSource {
     pub fn world(&self, model: &ModelParams) -> anyhow::Result<World> {
         match World::from_toml(&self.text, &self.default_name, model) {
             Ok(w) => Ok(w),
+            Err(e) => bad(&self.spec, e),
+        }
+    }
+
+    /// The task in the validated world (its 64 new positions made).
+    pub fn task(&self, model: ModelParams) -> anyhow::Result<Task> {
+        match Task::new(self.world(&model)?, model) {
+            Ok(t) => Ok(t),
             Err(e) => bad(&self.spec, e),
         }
     }
@@ -137,12 +150,7 @@ pub fn load_robot_controller(spec: &str) -> anyhow::Result<(ControllerFile, Pla,
 
 /// The task in the world `spec` (a built-in name or a file) for a robot of `model`.
 pub fn load_task(spec: &str, model: ModelParams) -> anyhow::Result<Task> {
-    let source = WorldSource::load(spec)?;
-    let world = source.world(&model)?;
-    match Task::new(world, model) {
-        Ok(t) => Ok(t),
-        Err(e) => bad(&source.spec, e),
-    }
+    WorldSource::load(spec)?.task(model)
 }
 
 /// The run configuration: the defaults, or the file's values over them; validated.
@@ -162,5 +170,48 @@ pub fn validate_config(config: &RunConfig, source: &str) -> anyhow::Result<()> {
     match config.validate() {
         Ok(()) => Ok(()),
         Err(e) => bad(source, e),
+    }
+}
+
+/// The worlds of a `--worlds` list: a directory (every `*.toml` in it, by name), or
+/// comma-separated built-in names and TOML files.
+pub fn load_world_list(list: &str) -> anyhow::Result<Vec<WorldSource>> {
+    let dir = Path::new(list);
+    if dir.is_dir() {
+        let entries = match std::fs::read_dir(dir) {
+            Ok(e) => e,
+            Err(e) => return bad(dir.display(), e),
+        };
+        let mut files: Vec<PathBuf> = entries
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+            .collect();
+        files.sort();
+        if files.is_empty() {
+            return bad(dir.display(), "--worlds: the directory holds no .toml world file");
+        }
+        return files
+            .iter()
+            .map(|f| WorldSource::load(&f.display().to_string()))
+            .collect();
+    }
+    let items: Vec<&str> = list.split(',').map(str::trim).collect();
+    if items.iter().any(|i| i.is_empty()) {
+        return bad(
+            format!("--worlds {list}"),
+            "an empty name in the list (write A,B,C)",
+        );
+    }
+    items.iter().map(|i| WorldSource::load(i)).collect()
+}
+
+/// The world generator's recipe: the defaults, or the file's values over them; validated.
+pub fn load_recipe(path: Option<&PathBuf>) -> anyhow::Result<Recipe> {
+    let Some(path) = path else {
+        return Ok(Recipe::default());
+    };
+    match Recipe::from_toml(&read_text(path)?) {
+        Ok(recipe) => Ok(recipe),
+        Err(e) => bad(path.display(), e),
     }
 }

@@ -12,6 +12,7 @@ macro_rules! outln {
 }
 
 mod args;
+mod cmd_assess;
 mod cmd_bench;
 mod cmd_evolve;
 mod cmd_export;
@@ -67,6 +68,7 @@ fn run() -> anyhow::Result<ExitCode> {
     match cli.command {
         Command::Evolve(a) => cmd_evolve::evolve(&a),
         Command::Run(a) => cmd_run::run(&a),
+        Command::Assess(a) => cmd_assess::assess(&a),
         Command::Worlds(a) => cmd_worlds::worlds(&a),
         Command::Bench(a) => cmd_bench::bench(&a),
         Command::Map(a) => cmd_map::map(&a),

@@ -296,8 +296,9 @@ impl Evolution {
         }
     }
 
-    /// The worlds of draw `d`: the task alone, the several worlds, or the generator's.
-    fn sample(&self, d: u32) -> Arc<[Task]> {
+    /// The worlds of draw `d` (see [`Evolution::draw_of`]): the task alone, the several
+    /// worlds, or the generator's.
+    pub fn worlds_of_draw(&self, d: u32) -> Arc<[Task]> {
         match &self.training {
             Training::One => Arc::from(vec![self.task.clone()]),
             Training::Several(tasks) => tasks.clone(),
@@ -311,7 +312,7 @@ impl Evolution {
         if d == self.draw_of(state.generation) {
             state.sample.clone()
         } else {
-            self.sample(d)
+            self.worlds_of_draw(d)
         }
     }
 
@@ -323,7 +324,7 @@ impl Evolution {
                 ga::random_individual(&mut rng, &self.ga, Pla::ROBOT_INPUTS, Pla::ROBOT_OUTPUTS)
             })
             .collect();
-        let sample = self.sample(0);
+        let sample = self.worlds_of_draw(0);
         let evaluations = self.evaluate_all(&population, &sample);
         let fresh = vec![true; population.len()];
         State::first(population, evaluations, &fresh, sample)
@@ -444,7 +445,7 @@ impl Evolution {
             .enumerate()
             .map(|(i, b)| decode(&format!("population[{i}]"), b))
             .collect::<Result<Vec<_>, _>>()?;
-        let sample = self.sample(self.draw_of(checkpoint.generation));
+        let sample = self.worlds_of_draw(self.draw_of(checkpoint.generation));
         let evaluations = self.evaluate_all(&population, &sample);
         let best = decode("best", &checkpoint.best)?;
         let best_eval = self.evaluate_one(&best, &sample);

@@ -252,8 +252,9 @@ impl GaParams {
     }
 }
 
-/// A run configuration file: optional `[model]` and `[ga]` tables over the defaults of
-/// [`ModelParams`] and [`GaParams`]; unknown tables and keys are errors.
+/// A run configuration file: optional `[model]`, `[ga]` and `[train]` tables over the
+/// defaults of [`ModelParams`], [`GaParams`] and [`TrainParams`]; unknown tables and keys are
+/// errors.
 ///
 /// ```
 /// use gatebot_core::params::{MutationReading, RunConfig};
@@ -272,6 +273,43 @@ pub struct RunConfig {
     pub model: ModelParams,
     /// The genetic algorithm.
     pub ga: GaParams,
+    /// Training in generated worlds (`gatebot evolve --worlds generated`).
+    pub train: TrainParams,
+}
+
+/// Training in worlds drawn by the generator (beyond the paper; `[train]`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TrainParams {
+    /// Generated worlds each individual is scored in (default 8).
+    pub worlds: u32,
+    /// Generations between two draws of fresh worlds; 0 keeps the first draw (default 10).
+    pub redraw_every: u32,
+}
+
+impl Default for TrainParams {
+    fn default() -> Self {
+        Self {
+            worlds: 8,
+            redraw_every: 10,
+        }
+    }
+}
+
+impl TrainParams {
+    /// Checks every field's range.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        if !(1..=10_000).contains(&self.worlds) {
+            return Err(ParamError::new("train.worlds", "must be in 1..=10000"));
+        }
+        if self.redraw_every > 1_000_000 {
+            return Err(ParamError::new(
+                "train.redraw_every",
+                "must be in 0..=1000000",
+            ));
+        }
+        Ok(())
+    }
 }
 
 impl RunConfig {
@@ -286,7 +324,8 @@ impl RunConfig {
     /// Checks both tables, the model first.
     pub fn validate(&self) -> Result<(), ParamError> {
         self.model.validate()?;
-        self.ga.validate()
+        self.ga.validate()?;
+        self.train.validate()
     }
 }
 
