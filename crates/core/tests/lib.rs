@@ -4,6 +4,7 @@ mod builtin_worlds;
 mod episode;
 mod evolution;
 mod export;
+mod generated_worlds;
 mod golden;
 mod minimize;
 mod pla_equivalence;
