@@ -51,7 +51,12 @@ pub struct EvolveArgs {
     #[arg(long, value_name = "generated|LIST|DIR", conflicts_with_all = ["world", "resume"])]
     pub worlds: Option<String>,
     /// The generator's recipe (TOML) for --worlds generated (default: the built-in recipe).
-    #[arg(long, value_name = "FILE", requires = "worlds", conflicts_with = "resume")]
+    #[arg(
+        long,
+        value_name = "FILE",
+        requires = "worlds",
+        conflicts_with = "resume"
+    )]
     pub recipe: Option<PathBuf>,
     /// Seed of every random draw of the run.
     #[arg(long, default_value_t = 1, conflicts_with = "resume")]

@@ -5,13 +5,13 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use anyhow::Context as _;
 use gatebot_core::evolve::{Checkpoint, Draws, Evolution, State};
 use gatebot_core::params::RunConfig;
-use gatebot_core::worldgen::{self, Recipe};
 use gatebot_core::pla::ControllerFile;
-use anyhow::Context as _;
 use gatebot_core::task::{Controller, Trajectory};
 use gatebot_core::world::RESTARTS;
+use gatebot_core::worldgen::{self, Recipe};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
@@ -210,7 +210,11 @@ impl Run<'_> {
             let world = task.world();
             let seed = world.name.trim_start_matches("gen-").parse().unwrap_or(0);
             let text = world.to_toml(&worldgen::header(seed));
-            write_atomic(&dir.join(format!("{}.toml", world.name)), text.as_bytes(), false)?;
+            write_atomic(
+                &dir.join(format!("{}.toml", world.name)),
+                text.as_bytes(),
+                false,
+            )?;
         }
         *written = Some(draw);
         Ok(())
@@ -225,7 +229,10 @@ impl Run<'_> {
             .filter_map(|e| e.ok())
             .filter_map(|e| {
                 let name = e.file_name().to_string_lossy().into_owned();
-                name.strip_prefix("gen-")?.strip_suffix(".toml")?.parse().ok()
+                name.strip_prefix("gen-")?
+                    .strip_suffix(".toml")?
+                    .parse()
+                    .ok()
             })
             .collect();
         seeds.sort_unstable();
@@ -361,7 +368,10 @@ fn run_with_progress(run: &Run, start: Option<State>) -> anyhow::Result<State> {
         let (best, targets) = (&state.best.1, RESTARTS * state.sample.len());
         bar.set_position(state.generation as u64 + 1);
         bar.set_message(match best.legs {
-            Some(legs) => format!("best {legs}/{targets} legs, {} reaches", best.episode.reaches),
+            Some(legs) => format!(
+                "best {legs}/{targets} legs, {} reaches",
+                best.episode.reaches
+            ),
             None => format!(
                 "best {}/{targets} reaches, fitness {:.3}",
                 best.episode.reaches, best.episode.fitness
@@ -477,8 +487,13 @@ fn write_outputs(run: &Run, state: &State) -> anyhow::Result<serde_json::Value> 
         summary["training"] = run.training(state)?;
         summary["summary"]["worlds"] = json!(state.sample.len());
         summary["summary"]["targets"] = json!(targets);
-        summary["summary"]["last_worlds"] =
-            json!(state.sample.iter().map(|t| &t.world().name).collect::<Vec<_>>());
+        summary["summary"]["last_worlds"] = json!(
+            state
+                .sample
+                .iter()
+                .map(|t| &t.world().name)
+                .collect::<Vec<_>>()
+        );
     }
     write_figures(run, state, &summary)?;
     let mut text = serde_json::to_string_pretty(&summary)?;

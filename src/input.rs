@@ -173,11 +173,22 @@ pub fn validate_config(config: &RunConfig, source: &str) -> anyhow::Result<()> {
     }
 }
 
-/// The worlds of a `--worlds` list: a directory (every `*.toml` in it, by name), or
-/// comma-separated built-in names and TOML files.
+/// The worlds of a `--worlds` list: comma-separated built-in names, TOML files and
+/// directories (every `*.toml` in one, by name).
 pub fn load_world_list(list: &str) -> anyhow::Result<Vec<WorldSource>> {
-    let dir = Path::new(list);
-    if dir.is_dir() {
+    let mut worlds = Vec::new();
+    for item in list.split(',').map(str::trim) {
+        if item.is_empty() {
+            return bad(
+                format!("--worlds {list}"),
+                "an empty name in the list (write A,B,C)",
+            );
+        }
+        let dir = Path::new(item);
+        if !dir.is_dir() {
+            worlds.push(WorldSource::load(item)?);
+            continue;
+        }
         let entries = match std::fs::read_dir(dir) {
             Ok(e) => e,
             Err(e) => return bad(dir.display(), e),
@@ -186,23 +197,15 @@ pub fn load_world_list(list: &str) -> anyhow::Result<Vec<WorldSource>> {
             .filter_map(|e| e.ok().map(|e| e.path()))
             .filter(|p| p.extension().is_some_and(|x| x == "toml"))
             .collect();
-        files.sort();
         if files.is_empty() {
-            return bad(dir.display(), "--worlds: the directory holds no .toml world file");
+            return bad(dir.display(), "holds no .toml world file");
         }
-        return files
-            .iter()
-            .map(|f| WorldSource::load(&f.display().to_string()))
-            .collect();
+        files.sort();
+        for f in files {
+            worlds.push(WorldSource::load(&f.display().to_string())?);
+        }
     }
-    let items: Vec<&str> = list.split(',').map(str::trim).collect();
-    if items.iter().any(|i| i.is_empty()) {
-        return bad(
-            format!("--worlds {list}"),
-            "an empty name in the list (write A,B,C)",
-        );
-    }
-    items.iter().map(|i| WorldSource::load(i)).collect()
+    Ok(worlds)
 }
 
 /// The world generator's recipe: the defaults, or the file's values over them; validated.

@@ -1,5 +1,6 @@
 //! Integration tests of the gatebot CLI.
 
+mod assess;
 mod bad_input;
 mod bad_input_corpus;
 mod common;

@@ -493,14 +493,15 @@ fn draw(draws: &Draws, model: &ModelParams, seed: u64, d: u32) -> Vec<Task> {
     let count = draws.count as u64;
     let base = u64::from(d) * 4 * count;
     let make = |j: u64| {
-        let world = worldgen::generate(&draws.recipe, worldgen::training_seed(seed, base + j), model)
-            .ok()?;
+        let world = worldgen::generate(
+            &draws.recipe,
+            worldgen::training_seed(seed, base + j),
+            model,
+        )
+        .ok()?;
         Task::new(world, *model).ok()
     };
-    let mut tasks: Vec<Task> = (0..count)
-        .into_par_iter()
-        .filter_map(make)
-        .collect();
+    let mut tasks: Vec<Task> = (0..count).into_par_iter().filter_map(make).collect();
     let mut j = count;
     while tasks.len() < count as usize && j < 4 * count {
         tasks.extend(make(j));

@@ -63,7 +63,7 @@ impl std::fmt::Display for Broken {
                 degrees,
             } => write!(
                 f,
-                "obstacle[{obstacle}].points[{corner}]: a {degrees:.0}° corner, sharper than \
+                "obstacle[{obstacle}].points[{corner}]: a {degrees:.1}° corner, sharper than \
                  {MIN_CORNER_DEG}°: it can touch the robot between two IR rays"
             ),
             Broken::ThinObstacle { obstacle, width } => write!(
@@ -234,15 +234,23 @@ mod tests {
         let broken = check(&world(tip, (3.0, 3.0)), &m);
         // a 90° apex and two 45° base corners
         assert_eq!(broken.len(), 2, "{broken:?}");
-        assert!(broken.iter().all(|b| matches!(b, Broken::SharpCorner { degrees, .. }
-            if (degrees - 45.0).abs() < 1e-6)));
+        assert!(
+            broken
+                .iter()
+                .all(|b| matches!(b, Broken::SharpCorner { degrees, .. }
+            if (degrees - 45.0).abs() < 1e-6))
+        );
         let bar = "[[obstacle]]\npoints = [[1.0, 1.0], [2.0, 1.0], [2.0, 1.1], [1.0, 1.1]]\n";
         let broken = check(&world(bar, (3.0, 3.0)), &m);
         assert!(
             matches!(broken[..], [Broken::ThinObstacle { obstacle: 0, width }] if (width - 0.1).abs() < 1e-9),
             "{broken:?}"
         );
-        assert!(broken[0].to_string().starts_with("obstacle[0]: 0.100 m wide"));
+        assert!(
+            broken[0]
+                .to_string()
+                .starts_with("obstacle[0]: 0.100 m wide")
+        );
     }
 
     #[test]

@@ -218,7 +218,10 @@ impl World {
                 .iter()
                 .map(|p| format!("[{:?}, {:?}]", p.x, p.y))
                 .collect();
-            s.push_str(&format!("\n[[obstacle]]\npoints = [{}]\n", points.join(", ")));
+            s.push_str(&format!(
+                "\n[[obstacle]]\npoints = [{}]\n",
+                points.join(", ")
+            ));
         }
         s
     }

@@ -309,8 +309,16 @@ impl<'a> Draw<'a> {
         let p = match place {
             TargetPlace::Corner => {
                 let (dx, dy) = (near(self.rng), near(self.rng));
-                let x = if self.rng.random::<bool>() { dx } else { w - dx };
-                let y = if self.rng.random::<bool>() { dy } else { h - dy };
+                let x = if self.rng.random::<bool>() {
+                    dx
+                } else {
+                    w - dx
+                };
+                let y = if self.rng.random::<bool>() {
+                    dy
+                } else {
+                    h - dy
+                };
                 Vec2::new(x, y)
             }
             TargetPlace::Wall => {
@@ -422,14 +430,7 @@ impl<'a> Draw<'a> {
             Shape::Wall => rectangle(uniform(self.rng, r.wall_length), t),
             Shape::L => {
                 let b = uniform(self.rng, [r.size[0], size]);
-                vec![
-                    (0.0, 0.0),
-                    (size, 0.0),
-                    (size, t),
-                    (t, t),
-                    (t, b),
-                    (0.0, b),
-                ]
+                vec![(0.0, 0.0), (size, 0.0), (size, t), (t, t), (t, b), (0.0, b)]
             }
             Shape::T => {
                 let stem = uniform(self.rng, [0.5 * size, size]);
@@ -467,11 +468,19 @@ impl<'a> Draw<'a> {
     /// 0.6, sheared a little with probability 0.3.
     fn polygon(&mut self, a: f64) -> Vec<(f64, f64)> {
         let b = uniform(self.rng, [(0.5 * a).max(rules::MIN_WIDTH + 0.02), a]);
-        let corners = [(0.0, 0.0, 1.0, 1.0), (a, 0.0, -1.0, 1.0), (a, b, -1.0, -1.0), (0.0, b, 1.0, -1.0)];
+        let corners = [
+            (0.0, 0.0, 1.0, 1.0),
+            (a, 0.0, -1.0, 1.0),
+            (a, b, -1.0, -1.0),
+            (0.0, b, 1.0, -1.0),
+        ];
         let mut points = Vec::new();
         for (k, &(x, y, sx, sy)) in corners.iter().enumerate() {
             if self.rng.random::<f64>() < 0.6 {
-                let (cx, cy) = (uniform(self.rng, [0.1, 0.4]) * a, uniform(self.rng, [0.1, 0.4]) * b);
+                let (cx, cy) = (
+                    uniform(self.rng, [0.1, 0.4]) * a,
+                    uniform(self.rng, [0.1, 0.4]) * b,
+                );
                 // counter-clockwise: corners 0 and 2 come along x first, 1 and 3 along y
                 let (along_y, along_x) = ((x, y + sy * cy), (x + sx * cx, y));
                 if k % 2 == 0 {
@@ -513,7 +522,10 @@ impl<'a> Draw<'a> {
     /// A random unit vector, uniform in angle.
     fn unit(&mut self) -> Vec2 {
         loop {
-            let v = Vec2::new(uniform(self.rng, [-1.0, 1.0]), uniform(self.rng, [-1.0, 1.0]));
+            let v = Vec2::new(
+                uniform(self.rng, [-1.0, 1.0]),
+                uniform(self.rng, [-1.0, 1.0]),
+            );
             let n2 = v.dot(v);
             if (0.01..=1.0).contains(&n2) {
                 return v * (1.0 / n2.sqrt());
@@ -633,7 +645,10 @@ mod tests {
         let err = |text: &str| Recipe::from_toml(text).unwrap_err().field;
         assert_eq!(err("arena_width = [6.0, 4.0]"), "arena_width");
         assert_eq!(err("colour = 1"), "colour");
-        assert_eq!(err("obstacles = [50, 60]\narena_width = [3.0, 3.0]\narena_height = [3.0, 3.0]"), "obstacles");
+        assert_eq!(
+            err("obstacles = [50, 60]\narena_width = [3.0, 3.0]\narena_height = [3.0, 3.0]"),
+            "obstacles"
+        );
         assert_eq!(err("shapes = []"), "shapes");
         assert_eq!(err("thickness = [0.1, 0.2]"), "thickness");
     }

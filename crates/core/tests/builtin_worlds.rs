@@ -2,8 +2,8 @@
 //! every shipped world (built-in and held-out) is fair to a reactive robot with ray sensors.
 
 use gatebot_core::geom::{Segment, Vec2, polygon_area2};
-use gatebot_core::rules::{self, is_convex};
 use gatebot_core::params::ModelParams;
+use gatebot_core::rules::{self, is_convex};
 use gatebot_core::world::{BUILTIN, TEST, World, polygon_edges};
 
 fn builtin(name: &str) -> World {
@@ -29,7 +29,10 @@ fn shipped() -> Vec<World> {
         .map(|e| e.unwrap().path())
         .collect();
     files.sort();
-    assert!(files.len() >= 8, "worlds/holdout holds the hand-made worlds");
+    assert!(
+        files.len() >= 8,
+        "worlds/holdout holds the hand-made worlds"
+    );
     let holdout = files.iter().map(|f| {
         let text = std::fs::read_to_string(f).unwrap();
         World::from_toml(&text, "holdout", &ModelParams::default()).unwrap()

@@ -36,12 +36,18 @@ fn two_thousand_generated_worlds_keep_every_rule() {
             );
             for p in o {
                 let wall = p.x.min(p.y).min(w.width - p.x).min(w.height - p.y);
-                assert!(wall >= recipe.min_gap, "seed {seed}: obstacle[{i}] near a wall");
+                assert!(
+                    wall >= recipe.min_gap,
+                    "seed {seed}: obstacle[{i}] near a wall"
+                );
             }
         }
         shapes_seen += w.obstacles.iter().filter(|o| !rules::is_convex(o)).count();
     }
-    assert!(shapes_seen > 1000, "concave shapes are drawn: {shapes_seen}");
+    assert!(
+        shapes_seen > 1000,
+        "concave shapes are drawn: {shapes_seen}"
+    );
 }
 
 /// A seed is one world, whatever else was generated before it; other seeds give others.
@@ -51,7 +57,9 @@ fn a_world_is_a_function_of_its_seed() {
     let late = worldgen::generate(&r, 41, &m).unwrap();
     let _ = worldgen::generate(&r, 40, &m).unwrap();
     assert_eq!(worldgen::generate(&r, 41, &m).unwrap(), late);
-    let others: Vec<World> = (42..52).map(|s| worldgen::generate(&r, s, &m).unwrap()).collect();
+    let others: Vec<World> = (42..52)
+        .map(|s| worldgen::generate(&r, s, &m).unwrap())
+        .collect();
     assert!(others.iter().all(|w| w.obstacles != late.obstacles));
 }
 
@@ -62,9 +70,9 @@ fn generated_world_digest_is_unchanged() {
     let w = worldgen::generate(&Recipe::default(), 1, &model()).unwrap();
     let text = w.to_toml("");
     // FNV-1a, 64 bits
-    let digest = text
-        .bytes()
-        .fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ u64::from(b)).wrapping_mul(0x100_0000_01b3));
+    let digest = text.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x100_0000_01b3)
+    });
     assert_eq!(format!("{digest:016x}"), "a490c5fdad71964f", "{text}");
 }
 
@@ -95,9 +103,16 @@ fn a_recipe_is_followed() {
     for seed in 0..50 {
         let w = worldgen::generate(&recipe, seed, &model()).unwrap();
         assert_eq!((w.width, w.height, w.obstacles.len()), (4.0, 5.0, 3));
-        assert!(w.obstacles.iter().all(|o| o.len() == 8 && !rules::is_convex(o)));
+        assert!(
+            w.obstacles
+                .iter()
+                .all(|o| o.len() == 8 && !rules::is_convex(o))
+        );
         let t = w.target;
-        assert!(t.x >= 1.0 && t.x <= 3.0 && t.y >= 1.0 && t.y <= 4.0, "seed {seed}: {t:?}");
+        assert!(
+            t.x >= 1.0 && t.x <= 3.0 && t.y >= 1.0 && t.y <= 4.0,
+            "seed {seed}: {t:?}"
+        );
     }
 }
 
@@ -111,10 +126,15 @@ fn impossible_recipes_name_their_field() {
         field("arena_width = [3.0, 3.0]\narena_height = [3.0, 3.0]\nobstacles = [40, 40]"),
         "obstacles"
     );
-    assert_eq!(field("arena_width = [3.0, 3.0]\nmin_gap = 1.5"), "obstacles");
+    assert_eq!(
+        field("arena_width = [3.0, 3.0]\nmin_gap = 1.5"),
+        "obstacles"
+    );
     assert_eq!(field("obstacle = [1, 2]"), "obstacle");
     assert_eq!(field("shapes = []"), "shapes");
-    let star = Recipe::from_toml("shapes = [\"star\"]").unwrap_err().to_string();
+    let star = Recipe::from_toml("shapes = [\"star\"]")
+        .unwrap_err()
+        .to_string();
     assert!(star.contains("unknown variant `star`"), "{star}");
     assert_eq!(field("min_gap = 0.1"), "min_gap");
 }
@@ -169,7 +189,10 @@ fn evolution_in_generated_worlds_is_deterministic_and_redraws() {
     let resumed = ev.resume(&checkpoint.unwrap()).unwrap();
     let end = ev.run_from(resumed, |_| {});
     assert_eq!(end.generations_csv(), one.generations_csv());
-    assert_eq!((end.best.0.clone(), end.best.2), (one.best.0.clone(), one.best.2));
+    assert_eq!(
+        (end.best.0.clone(), end.best.2),
+        (one.best.0.clone(), one.best.2)
+    );
     // the best is scored in its own draw's worlds: 64 legs a world at most
     assert!(one.best.1.legs.unwrap() as usize <= 3 * RESTARTS);
 }
