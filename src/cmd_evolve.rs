@@ -169,6 +169,7 @@ pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
     let pool = crate::worker_pool(args.threads)?;
     let started = Instant::now();
     let final_state = pool.install(|| run_with_progress(&run, start))?;
+    let final_state = pool.install(|| kept(&evolution, final_state));
     let elapsed = started.elapsed().as_secs_f64();
     let summary = write_outputs(&run, &final_state)?;
     if args.json {
@@ -177,6 +178,17 @@ pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
         print_summary(&run, &final_state, elapsed, pool.current_num_threads())?;
     }
     Ok(())
+}
+
+/// The state whose best a run keeps: in generated worlds the champion ([`Evolution::champion`],
+/// chosen by the validation worlds among the best of every draw), scored in those worlds.
+fn kept(evolution: &Evolution, mut state: State) -> State {
+    if let Some(champion) = evolution.champion(&state) {
+        state.champion = Some(champion.clone());
+        state.best = champion;
+        state.sample = evolution.validation();
+    }
+    state
 }
 
 /// A run in progress: the evolution, what defines it, its name and directory.
@@ -257,6 +269,10 @@ impl Run<'_> {
                 "redraw_every": self.spec.config.train.redraw_every,
                 "draws": self.evolution.draw_of(state.generation) + 1,
                 "held_out_seeds_from": worldgen::HELD_OUT,
+                "chosen_by": format!(
+                    "the {} validation worlds, among the best of every draw",
+                    gatebot_core::evolve::VALIDATION_WORLDS
+                ),
                 "worlds": self.generated_files()?,
             }),
         })
@@ -483,11 +499,12 @@ fn write_outputs(run: &Run, state: &State) -> anyhow::Result<serde_json::Value> 
         "files": output_files(),
     });
     if spec.training.is_some() {
-        // many worlds: reaches, legs, fitness and score are summed over the last draw's
+        // many worlds: reaches, legs, fitness and score are summed over the worlds the best
+        // is scored in (the listed ones; for generated worlds, the validation worlds)
         summary["training"] = run.training(state)?;
         summary["summary"]["worlds"] = json!(state.sample.len());
         summary["summary"]["targets"] = json!(targets);
-        summary["summary"]["last_worlds"] = json!(
+        summary["summary"]["scored_in"] = json!(
             state
                 .sample
                 .iter()
@@ -542,9 +559,14 @@ fn print_summary(run: &Run, state: &State, seconds: f64, threads: usize) -> anyh
     let worlds = state.sample.len();
     let targets = RESTARTS * worlds;
     let result = if worlds > 1 {
+        let scored_in = if run.is_generated() {
+            "validation worlds (never trained in), which chose it among the best of every draw"
+        } else {
+            "training worlds"
+        };
         format!(
-            "(generation {generation}) completes {} of the {targets} legs of the last {worlds} \
-             worlds driven on their own, and reaches {} of the targets in their episodes",
+            "(generation {generation}) completes {} of the {targets} legs of the {worlds} \
+             {scored_in}, driven on their own, and reaches {} of their targets in episodes",
             scored.legs.map_or("?".into(), |l| l.to_string()),
             eval.reaches,
         )
@@ -575,8 +597,8 @@ fn print_summary(run: &Run, state: &State, seconds: f64, threads: usize) -> anyh
         None => format!("on {}", run.name),
         Some(Training::Worlds(list)) => format!("in {} worlds at once", list.len()),
         Some(Training::Generated(_)) => format!(
-            "in generated worlds, {worlds} at a time, drawn afresh every {} generations",
-            run.spec.config.train.redraw_every
+            "in generated worlds, {} at a time, drawn afresh every {} generations",
+            run.spec.config.train.worlds, run.spec.config.train.redraw_every
         ),
     };
     let worlds_dir = if run.is_generated() {

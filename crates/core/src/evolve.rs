@@ -164,6 +164,8 @@ pub struct Evolution {
     /// Other worlds whose legs also count in the score (none in the paper).
     also: Vec<Task>,
     training: Training,
+    /// In drawn worlds, the worlds that choose between the best of each draw.
+    validation: Arc<[Task]>,
     ga: GaParams,
     seed: u64,
 }
@@ -184,6 +186,9 @@ pub struct State {
     pub best: (Pla, Scored, u32),
     /// The worlds this generation was scored in: the task alone in the paper's evolution.
     pub sample: Arc<[Task]>,
+    /// In drawn worlds, the best of the draws that ended so far as the validation worlds
+    /// score them ([`Evolution::champion`]): its bits, score there and generation.
+    pub champion: Option<(Pla, Scored, u32)>,
 }
 
 /// A [`State`] as plain data, for a checkpoint file. Evaluations are not stored: they are
@@ -203,6 +208,9 @@ pub struct Checkpoint {
     pub best: String,
     /// Generation in which it was found.
     pub best_generation: u32,
+    /// In drawn worlds, the architecture bits and generation of the champion so far.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub champion: Option<(String, u32)>,
 }
 
 impl Evolution {
@@ -213,6 +221,7 @@ impl Evolution {
             task,
             also: Vec::new(),
             training: Training::One,
+            validation: Arc::from(Vec::new()),
             ga,
             seed,
         })
@@ -256,8 +265,10 @@ impl Evolution {
                 "the generator cannot make a single world of it",
             ));
         };
+        let validation = validation_worlds(&draws, &model, seed).into();
         Ok(Self {
             training: Training::Drawn(draws),
+            validation,
             ..Self::new(task, ga, seed)?
         })
     }
@@ -296,6 +307,33 @@ impl Evolution {
         }
     }
 
+    /// In drawn worlds, the controller to keep after `state`: of the best of every draw so far
+    /// (the draw of `state` included), the one that scores highest in the validation worlds,
+    /// a fixed set drawn once (the first of equals). The best of one draw is chosen by the
+    /// worlds of that draw alone; the validation worlds make the last choice fair between
+    /// draws. `None` in other evolutions: there `state.best` is the one to keep.
+    pub fn champion(&self, state: &State) -> Option<(Pla, Scored, u32)> {
+        let Training::Drawn(_) = self.training else {
+            return None;
+        };
+        let (pla, _, generation) = &state.best;
+        let candidate = (pla.clone(), self.validate(pla), *generation);
+        match &state.champion {
+            Some(c) if c.1.score >= candidate.1.score => Some(c.clone()),
+            _ => Some(candidate),
+        }
+    }
+
+    /// The score of `pla` in the validation worlds (drawn worlds only; empty otherwise).
+    fn validate(&self, pla: &Pla) -> Scored {
+        self.evaluate_one(pla, &self.validation)
+    }
+
+    /// In drawn worlds, the validation worlds that choose the champion; else none.
+    pub fn validation(&self) -> Arc<[Task]> {
+        self.validation.clone()
+    }
+
     /// The worlds of draw `d` (see [`Evolution::draw_of`]): the task alone, the several
     /// worlds, or the generator's.
     pub fn worlds_of_draw(&self, d: u32) -> Arc<[Task]> {
@@ -331,9 +369,12 @@ impl Evolution {
     }
 
     /// Whether the run stops after `state`: the last generation is done, or the best reached
-    /// every target (unless `stop_when_solved` is off).
+    /// every target (unless `stop_when_solved` is off; never in drawn worlds).
     pub fn is_finished(&self, state: &State) -> bool {
-        let solved = state.best.1.episode.reaches as usize >= RESTARTS * state.sample.len();
+        // in drawn worlds one draw solved is not the end: fresh worlds come
+        let drawn = matches!(self.training, Training::Drawn(_));
+        let solved =
+            !drawn && state.best.1.episode.reaches as usize >= RESTARTS * state.sample.len();
         (solved && self.ga.stop_when_solved) || state.generation + 1 >= self.ga.generations
     }
 
@@ -368,7 +409,20 @@ impl Evolution {
         population.extend(bred);
         evaluations.extend(bred_evaluations);
         fresh.resize(population.len(), true);
-        state.successor(generation, population, evaluations, &fresh, sample, redrawn)
+        let champion = if redrawn {
+            self.champion(state)
+        } else {
+            state.champion.clone()
+        };
+        state.successor(
+            generation,
+            population,
+            evaluations,
+            &fresh,
+            sample,
+            redrawn,
+            champion,
+        )
     }
 
     /// Runs from `state` until [`Evolution::is_finished`], calling `after` with each new state.
@@ -449,6 +503,14 @@ impl Evolution {
         let evaluations = self.evaluate_all(&population, &sample);
         let best = decode("best", &checkpoint.best)?;
         let best_eval = self.evaluate_one(&best, &sample);
+        let champion = match &checkpoint.champion {
+            Some((bits, generation)) => {
+                let pla = decode("champion", bits)?;
+                let scored = self.validate(&pla);
+                Some((pla, scored, *generation))
+            }
+            None => None,
+        };
         Ok(State {
             generation: checkpoint.generation,
             population,
@@ -456,6 +518,7 @@ impl Evolution {
             history: checkpoint.history.clone(),
             best: (best, best_eval, checkpoint.best_generation),
             sample,
+            champion,
         })
     }
 
@@ -487,18 +550,36 @@ impl Evolution {
     }
 }
 
-/// The worlds of draw `d` of `draws` for a run of `seed` (see [`Evolution::in_drawn_worlds`]),
-/// made in parallel, in order.
+/// Validation worlds of a run in drawn worlds.
+pub const VALIDATION_WORLDS: u32 = 32;
+
+/// The validation worlds of a run of `seed`: the first [`VALIDATION_WORLDS`] the recipe can
+/// make from the last indices of the run's training seeds ([`worldgen::training_seed`]`(seed,
+/// 2^20 − 128 + j)`), which no draw reaches before its 2^20 / (4 · count)-th.
+fn validation_worlds(draws: &Draws, model: &ModelParams, seed: u64) -> Vec<Task> {
+    let base = (1 << 20) - 4 * u64::from(VALIDATION_WORLDS);
+    worlds_from(&draws.recipe, model, seed, base, VALIDATION_WORLDS)
+}
+
+/// The worlds of draw `d` of `draws` for a run of `seed` (see [`Evolution::in_drawn_worlds`]).
 fn draw(draws: &Draws, model: &ModelParams, seed: u64, d: u32) -> Vec<Task> {
-    let count = draws.count as u64;
-    let base = u64::from(d) * 4 * count;
+    let base = u64::from(d) * 4 * u64::from(draws.count);
+    worlds_from(&draws.recipe, model, seed, base, draws.count)
+}
+
+/// The first `count` worlds the recipe makes from training indices `base + j`, `j` below
+/// `4 · count`; made in parallel, in order.
+fn worlds_from(
+    recipe: &Recipe,
+    model: &ModelParams,
+    seed: u64,
+    base: u64,
+    count: u32,
+) -> Vec<Task> {
+    let count = u64::from(count);
     let make = |j: u64| {
-        let world = worldgen::generate(
-            &draws.recipe,
-            worldgen::training_seed(seed, base + j),
-            model,
-        )
-        .ok()?;
+        let world =
+            worldgen::generate(recipe, worldgen::training_seed(seed, base + j), model).ok()?;
         Task::new(world, *model).ok()
     };
     let mut tasks: Vec<Task> = (0..count).into_par_iter().filter_map(make).collect();
@@ -526,6 +607,7 @@ impl State {
             history: Vec::new(),
             best,
             sample,
+            champion: None,
         };
         state.record(fresh);
         state
@@ -539,6 +621,7 @@ impl State {
         fresh: &[bool],
         sample: Arc<[Task]>,
         redrawn: bool,
+        champion: Option<(Pla, Scored, u32)>,
     ) -> Self {
         let b = best_index(&scores_of(&evaluations));
         let best = if redrawn || evaluations[b].score > self.best.1.score {
@@ -553,6 +636,7 @@ impl State {
             history: self.history.clone(),
             best,
             sample,
+            champion,
         };
         state.record(fresh);
         state
@@ -589,6 +673,10 @@ impl State {
             history: self.history.clone(),
             best: self.best.0.to_bit_string(),
             best_generation: self.best.2,
+            champion: self
+                .champion
+                .as_ref()
+                .map(|(pla, _, generation)| (pla.to_bit_string(), *generation)),
         }
     }
 
