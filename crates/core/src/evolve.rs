@@ -420,7 +420,6 @@ impl Evolution {
             evaluations,
             &fresh,
             sample,
-            redrawn,
             champion,
         )
     }
@@ -620,9 +619,9 @@ impl State {
         evaluations: Vec<Scored>,
         fresh: &[bool],
         sample: Arc<[Task]>,
-        redrawn: bool,
         champion: Option<(Pla, Scored, u32)>,
     ) -> Self {
+        let redrawn = !Arc::ptr_eq(&sample, &self.sample);
         let b = best_index(&scores_of(&evaluations));
         let best = if redrawn || evaluations[b].score > self.best.1.score {
             (population[b].clone(), evaluations[b], generation)

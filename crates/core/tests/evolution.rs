@@ -117,6 +117,7 @@ fn checkpoint_json_keeps_fitness_exactly() {
         history: vec![stats],
         best: String::new(),
         best_generation: 0,
+        champion: None,
     };
     let text = serde_json::to_string(&checkpoint).unwrap();
     let back: Checkpoint = serde_json::from_str(&text).unwrap();
