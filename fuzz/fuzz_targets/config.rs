@@ -31,7 +31,9 @@ fuzz_target!(|data: &[u8]| {
                     }
                 }
                 (ConfigError::Param(p), Ok(c)) => {
-                    assert!(p.field.starts_with("model.") || p.field.starts_with("ga."));
+                    assert!(["model.", "ga.", "train."]
+                        .iter()
+                        .any(|t| p.field.starts_with(t)));
                     assert_eq!(c.validate().as_ref(), Err(p));
                 }
                 (e, other) => panic!("{e:?}, but serde alone gives {other:?}"),
