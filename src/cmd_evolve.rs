@@ -142,7 +142,7 @@ pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
     };
     let evolution = match (&args.resume, build_evolution(&spec)) {
         (Some(dir), Err(e)) => {
-            return bad(dir.join(CHECKPOINT).display(), format!("run: {e}"));
+            return bad(dir.join(CHECKPOINT).display(), format!("run.world: {e}"));
         }
         (_, evolution) => evolution?,
     };

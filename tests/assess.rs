@@ -115,8 +115,9 @@ fn evolve_in_generated_worlds() {
     let dir = tmp.path().join("runs/generated-seed4");
     let v = read_json(&dir.join("run.json"));
     assert_eq!(v["training"]["kind"], "generated");
-    assert_eq!(v["summary"]["worlds"], 2);
-    assert_eq!(v["summary"]["targets"], 128);
+    // the kept controller is scored in the 32 validation worlds, which chose it
+    assert_eq!(v["summary"]["worlds"], 32);
+    assert_eq!(v["summary"]["targets"], 2048);
     // generations 0-1, 2-3 and 4 have draws of their own: 6 worlds
     let listed: Vec<&str> = v["training"]["worlds"]
         .as_array()
