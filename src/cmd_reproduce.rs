@@ -80,8 +80,30 @@ impl Plan {
         }
     }
 
+    /// Seeds of the generalisation curve: its runs cost 1–16 times a paper run's.
+    pub const CURVE_SEEDS: usize = 3;
+
+    /// The paper's experiments, then the generalisation curve (in the quick smoke test, only
+    /// its one generated world and the drawn ones).
     pub fn experiments(&self) -> Vec<Experiment> {
-        reproduce::experiments(self.generations)
+        let fixed: &[u32] = if self.quick {
+            &reproduce::CURVE_FIXED[..1]
+        } else {
+            &reproduce::CURVE_FIXED
+        };
+        let mut all = reproduce::experiments(self.generations);
+        all.extend(reproduce::curve_experiments(self.generations, fixed));
+        all
+    }
+
+    /// The seeds `experiment` runs with: every seed, but the first [`Plan::CURVE_SEEDS`] (one
+    /// in the quick smoke test) for the generalisation curve.
+    pub fn seeds_of(&self, experiment: &Experiment) -> &[u64] {
+        if experiment.generated.is_none() {
+            return &self.seeds;
+        }
+        let n = if self.quick { 1 } else { Self::CURVE_SEEDS };
+        &self.seeds[..n.min(self.seeds.len())]
     }
 
     /// Bad input from `source` unless the seeds are 1 to [`MAX_SEEDS`] different ones and the
@@ -129,6 +151,14 @@ pub fn replay_worlds() -> Vec<&'static str> {
         .collect()
 }
 
+/// The worlds of the generalisation curve, none of them trained in: the replay worlds, then
+/// the hand-made held-out worlds.
+pub fn curve_worlds() -> Vec<&'static str> {
+    let mut worlds = replay_worlds();
+    worlds.extend(world::HOLDOUT.iter().map(|(name, _)| *name));
+    worlds
+}
+
 pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
     let (plan, out) = match &args.resume {
         Some(dir) => (read_plan(dir)?, dir.clone()),
@@ -147,7 +177,7 @@ pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
     let started = Instant::now();
     let model = ModelParams::default();
     let mut tasks = BTreeMap::new();
-    for name in replay_worlds() {
+    for name in curve_worlds() {
         let world = World::builtin(name, &model).expect("listed")?;
         tasks.insert(name.to_string(), Task::new(world, model)?);
     }
@@ -262,8 +292,9 @@ const TRAINING: [&str; 2] = ["convex", "concave"];
 /// budget the GA spent on the same seed; finished runs found in `jobs/` are kept.
 fn run_plan(plan: &Plan, tasks: &BTreeMap<String, Task>, out: &Path) -> anyhow::Result<Runs> {
     let experiments = plan.experiments();
+    let evolutions: usize = experiments.iter().map(|e| plan.seeds_of(e).len()).sum();
     let progress = Progress::new(
-        (experiments.len() + TRAINING.len()) * plan.seeds.len(),
+        evolutions + TRAINING.len() * plan.seeds.len(),
         plan.generations,
     );
     let runs = evolve_all(plan, experiments, tasks, out, &progress)?;
@@ -318,7 +349,7 @@ fn evolve_all(
     progress: &Progress,
 ) -> anyhow::Result<Vec<(Experiment, Vec<SeedRun>)>> {
     let jobs: Vec<(usize, u64)> = (0..experiments.len())
-        .flat_map(|e| plan.seeds.iter().map(move |&s| (e, s)))
+        .flat_map(|e| plan.seeds_of(&experiments[e]).iter().map(move |&s| (e, s)))
         .collect();
     let finished: Vec<SeedRun> = jobs
         .par_iter()
@@ -330,7 +361,7 @@ fn evolve_all(
             let definition = EvolutionDef {
                 model_version: gatebot_core::MODEL_VERSION,
                 experiment: experiment.clone(),
-                world_text: world::builtin(&experiment.world).expect("built in").into(),
+                world_text: world_text(experiment)?,
                 also_texts: experiment
                     .also
                     .iter()
@@ -348,12 +379,17 @@ fn evolve_all(
                 return Ok(job.run);
             }
             let mut shown = 0;
-            let also: Vec<Task> = experiment.also.iter().map(|w| tasks[w].clone()).collect();
-            let task = &tasks[&experiment.world];
-            let run = reproduce::evolve_seed(task, also, experiment, seed, |_| {
+            let after = |_: &_| {
                 progress.bar.inc(1);
                 shown += 1;
-            });
+            };
+            let run = if experiment.generated.is_some() {
+                reproduce::evolve_generated(&ModelParams::default(), experiment, seed, after)
+            } else {
+                let also: Vec<Task> = experiment.also.iter().map(|w| tasks[w].clone()).collect();
+                let task = &tasks[&experiment.world];
+                reproduce::evolve_seed(task, also, experiment, seed, after)
+            };
             let job = EvolutionJob { definition, run };
             write_atomic(&path, serde_json::to_string(&job)?.as_bytes(), true)?;
             progress.finished(shown);
@@ -363,8 +399,23 @@ fn evolve_all(
     let mut finished = finished.into_iter();
     Ok(experiments
         .into_iter()
-        .map(|e| (e, finished.by_ref().take(plan.seeds.len()).collect()))
+        .map(|e| {
+            let n = plan.seeds_of(&e).len();
+            (e, finished.by_ref().take(n).collect())
+        })
         .collect())
+}
+
+/// What an experiment evolves in, as text for its job's definition: its world's TOML, or for
+/// generated worlds the recipe (JSON).
+fn world_text(experiment: &Experiment) -> anyhow::Result<String> {
+    Ok(match world::builtin(&experiment.world) {
+        Some(text) => text.into(),
+        None => format!(
+            "recipe {}",
+            serde_json::to_string(&gatebot_core::worldgen::Recipe::default())?
+        ),
+    })
 }
 
 /// Random search in each training world for every seed, in parallel, on the budget of robot

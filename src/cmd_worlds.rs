@@ -25,6 +25,7 @@ pub fn worlds(args: &WorldsArgs) -> anyhow::Result<()> {
         None => world::BUILTIN
             .iter()
             .chain(&world::TEST)
+            .chain(&world::HOLDOUT)
             .map(|(name, _)| WorldSource::load(name))
             .collect::<anyhow::Result<_>>()?,
     };
@@ -59,7 +60,7 @@ pub fn worlds(args: &WorldsArgs) -> anyhow::Result<()> {
     let prefix = if args.check.is_some() { "ok: " } else { "" };
     for ((w, source), broken) in worlds.iter().zip(&sources).zip(&broken) {
         outln!(
-            "{prefix}{:<8} {} × {} m, {} obstacles, start ({}, {}), target ({}, {}), {} new positions",
+            "{prefix}{:<11} {} × {} m, {} obstacles, start ({}, {}), target ({}, {}), {} new positions",
             w.name,
             w.width,
             w.height,

@@ -90,6 +90,7 @@ impl WorldSource {
             let names: Vec<&str> = world::BUILTIN
                 .iter()
                 .chain(&world::TEST)
+                .chain(&world::HOLDOUT)
                 .map(|(n, _)| *n)
                 .collect();
             return bad(

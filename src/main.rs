@@ -25,6 +25,7 @@ mod cmd_worlds;
 mod figures;
 mod files;
 mod input;
+mod reproduction_curve;
 mod reproduction_doc;
 
 use std::io::Write as _;

@@ -17,20 +17,27 @@ use serde_json::{Value, json};
 
 use crate::cmd_reproduce::{Findings, Plan, replay_worlds};
 use crate::files::{create_dir, write_atomic};
+use crate::reproduction_curve::{self, Curve};
 
 /// The world the generalisation controllers were trained in.
-const TRAINED_ON: &str = "concave";
+pub const TRAINED_ON: &str = "concave";
 
 /// Writes the JSON, Markdown, HTML and figures into `out`; returns a one-line summary.
 pub fn write(findings: &Findings, out: &Path) -> anyhow::Result<String> {
     let replays = Replays::of(findings);
-    let figures = figures(findings)?;
+    let curve = Curve::of(findings);
+    let mut figures = figures(findings)?;
+    figures.extend(curve.as_ref().map(Curve::figure));
     create_dir(&out.join("figures"))?;
     for f in &figures {
         write_atomic(&out.join("figures").join(&f.file), f.svg.as_bytes(), false)?;
     }
-    let blocks = document(findings, &replays, &figures);
-    let mut json_text = serde_json::to_string_pretty(&summary_json(findings, &replays))?;
+    let blocks = document(findings, &replays, curve.as_ref(), &figures);
+    let mut summary = summary_json(findings, &replays);
+    if let Some(curve) = &curve {
+        summary["generalisation_curve"] = curve.json();
+    }
+    let mut json_text = serde_json::to_string_pretty(&summary)?;
     json_text.push('\n');
     write_atomic(&out.join("reproduction.json"), json_text.as_bytes(), true)?;
     write_atomic(
@@ -288,10 +295,10 @@ impl Replays {
 }
 
 /// A figure of the write-up: its file under `figures/`, caption and SVG text.
-struct Figure {
-    file: String,
-    caption: String,
-    svg: String,
+pub struct Figure {
+    pub file: String,
+    pub caption: String,
+    pub svg: String,
 }
 
 /// The paper's figures remade from the median seeds (see [`reproduce::median_run`]).
@@ -373,7 +380,7 @@ fn figures(findings: &Findings) -> anyhow::Result<Vec<Figure>> {
 }
 
 /// One block of the document.
-enum Block {
+pub enum Block {
     Heading(String),
     Subheading(String),
     Para(String),
@@ -415,7 +422,12 @@ fn solved_text(runs: &[SeedRun]) -> String {
     format!("{solved}/{} seeds reach all {RESTARTS}", runs.len())
 }
 
-fn document(findings: &Findings, replays: &Replays, figures: &[Figure]) -> Vec<Block> {
+fn document(
+    findings: &Findings,
+    replays: &Replays,
+    curve: Option<&Curve>,
+    figures: &[Figure],
+) -> Vec<Block> {
     let figure = |file: &str| {
         figures
             .iter()
@@ -431,6 +443,9 @@ fn document(findings: &Findings, replays: &Replays, figures: &[Figure]) -> Vec<B
     training_cost(&mut doc, findings);
     ablations(&mut doc, findings);
     several_worlds(&mut doc, findings, replays);
+    if let Some(curve) = curve {
+        curve.section(&mut doc, figure(reproduction_curve::FIGURE));
+    }
     how_to(&mut doc, &findings.plan);
     doc
 }
@@ -1162,7 +1177,7 @@ fn inline(text: &str) -> String {
 }
 
 /// A table with the column names `head`.
-fn table(head: &[&str], rows: Vec<Vec<String>>) -> Block {
+pub fn table(head: &[&str], rows: Vec<Vec<String>>) -> Block {
     Block::Table {
         head: head.iter().map(|h| h.to_string()).collect(),
         rows,

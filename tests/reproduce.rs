@@ -47,16 +47,26 @@ fn quick_reproduction_writes_every_table_and_figure() {
             "uniform-mutation",
             "rows-25",
             "rows-100",
-            "several-worlds"
+            "several-worlds",
+            "generated-1",
+            "generated-redrawn"
         ]
     );
     for e in experiments {
         let runs = e["runs"].as_array().unwrap();
-        assert_eq!(runs.len(), 2, "{}", e["name"]);
+        // the generalisation curve runs on the first seed only in the smoke test
+        let seeds = if e["world"] == "generated" { 1 } else { 2 };
+        assert_eq!(runs.len(), seeds, "{}", e["name"]);
         for run in runs {
             let generations = run["generations"].as_u64().unwrap();
             assert!((1..=60).contains(&generations), "{run}");
-            assert!(run["reaches"].as_u64().unwrap() <= 64);
+            // a generated run's numbers are its champion's, summed over 32 validation worlds
+            let targets = if e["world"] == "generated" {
+                64 * 32
+            } else {
+                64
+            };
+            assert!(run["reaches"].as_u64().unwrap() <= targets);
             let bits = run["best"].as_str().unwrap().len() as u64;
             assert_eq!(bits, e["ga"]["rows"].as_u64().unwrap() * 19);
         }
@@ -150,7 +160,44 @@ fn quick_reproduction_writes_every_table_and_figure() {
     let percent = minimised["unseen_percent_legs"].as_f64().unwrap();
     assert!((0.0..=100.0).contains(&percent));
 
+    // beyond the paper: the generalisation curve, in the 16 worlds none of it trained in
+    let curve = &r["generalisation_curve"];
+    assert_eq!(curve["worlds"].as_array().unwrap().len(), 16);
+    let points = curve["points"].as_array().unwrap();
+    let trained: Vec<&str> = points
+        .iter()
+        .map(|p| p["trained_in"].as_str().unwrap())
+        .collect();
+    assert_eq!(trained, ["1 world", "8 drawn every 10"]);
+    for p in points {
+        let legs = p["legs"].as_array().unwrap();
+        assert_eq!(legs.len(), 1, "one seed");
+        let per_world: Vec<u64> = legs[0]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|l| l.as_u64().unwrap())
+            .collect();
+        assert_eq!(per_world.len(), 16);
+        let percent = per_world.iter().sum::<u64>() as f64 / 16.0 / 64.0 * 100.0;
+        assert!(
+            (p["legs_percent"][0].as_f64().unwrap() - percent).abs() < 1e-9,
+            "{p}"
+        );
+        assert!(p["episodes_percent"][0].as_f64().unwrap() <= percent + 1e-9);
+    }
+    for key in ["handcoded_legs_percent", "one_world_legs_percent"] {
+        assert!(
+            (0.0..=100.0).contains(&curve[key].as_f64().unwrap()),
+            "{key}"
+        );
+    }
+
     let md = std::fs::read_to_string(out.join("reproduction.md")).unwrap();
+    assert!(
+        md.contains("8. Beyond the paper: training in generated worlds"),
+        "{md}"
+    );
     assert!(md.contains("The paper's claims beside ours"), "{md}");
     assert!(
         md.contains("| no-crossover") || md.contains("| `no-crossover`"),
@@ -164,6 +211,7 @@ fn quick_reproduction_writes_every_table_and_figure() {
         "fig9-concave",
         "fig10-complex",
         "fig11-handcoded",
+        "fig-generalisation-curve",
     ] {
         let file = out.join("figures").join(format!("{fig}.svg"));
         let svg = std::fs::read_to_string(&file).unwrap();
@@ -174,7 +222,7 @@ fn quick_reproduction_writes_every_table_and_figure() {
         );
     }
     let html = std::fs::read_to_string(out.join("reproduction.html")).unwrap();
-    assert_eq!(html.matches("<svg").count(), 6, "every figure inline");
+    assert_eq!(html.matches("<svg").count(), 7, "every figure inline");
     for outside in ["http://", "https://", "src=", "<link"] {
         assert!(!html.contains(outside), "self-contained: {outside}");
     }

@@ -2,7 +2,9 @@
 //! concave, and the ablations of the paper's design choices), one seed's evolution reduced to
 //! the numbers a table needs, the random-search baseline on the same budget of robot steps,
 //! the spread (quartiles) of a sample, and how a controller's legs in a world it never saw
-//! relate to the input states it met in training.
+//! relate to the input states it met in training; and, beyond the paper, the generalisation
+//! curve: evolution in 1, 4 and 16 generated worlds and in worlds drawn afresh
+//! ([`curve_experiments`]).
 //!
 //! Everything here is deterministic: a seed's result depends only on the experiment, the
 //! world and the seed, never on the thread count or on which seeds ran before.
@@ -11,13 +13,14 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::ControllerError;
-use crate::evolve::{Evolution, GenerationStats, State};
+use crate::evolve::{Draws, Evolution, GenerationStats, State};
 use crate::ga;
 use crate::minimize::{self, Function, MinimizeError};
-use crate::params::{GaParams, MutationWeights, Selection};
+use crate::params::{GaParams, ModelParams, MutationWeights, Selection, TrainParams};
 use crate::pla::Pla;
 use crate::task::{Controller, LegVisit, Task, Visited};
 use crate::world::RESTARTS;
+use crate::worldgen::Recipe;
 
 /// One evolution experiment: a world and GA parameters, run once per seed.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -33,6 +36,60 @@ pub struct Experiment {
     pub what: String,
     /// The GA parameters.
     pub ga: GaParams,
+    /// Beyond the paper: it trains in generated worlds (the default recipe) instead of
+    /// `world`, so many at a time, drawn afresh so often ([`Evolution::in_drawn_worlds`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub generated: Option<TrainParams>,
+}
+
+/// The `world` of an experiment in generated worlds.
+pub const GENERATED: &str = "generated";
+
+/// The fixed numbers of generated worlds of the generalisation curve (besides worlds drawn
+/// afresh, the default of `gatebot evolve --worlds generated`). 64 fixed worlds would cost
+/// 8 times the default run, about 13 minutes a seed on 2 cores.
+pub const CURVE_FIXED: [u32; 3] = [1, 4, 16];
+
+/// The generalisation curve with at most `generations` generations: evolution in each of
+/// `fixed` generated worlds, never drawn again, then in 8 drawn afresh every 10 generations
+/// (the default [`TrainParams`]). Every run keeps its champion (the best of its draws in the
+/// validation worlds).
+pub fn curve_experiments(generations: u32, fixed: &[u32]) -> Vec<Experiment> {
+    let ga = GaParams {
+        generations,
+        ..GaParams::default()
+    };
+    let point = |name: String, what: String, train: TrainParams| Experiment {
+        name,
+        world: GENERATED.into(),
+        also: Vec::new(),
+        what,
+        ga,
+        generated: Some(train),
+    };
+    let mut curve: Vec<Experiment> = fixed
+        .iter()
+        .map(|&n| {
+            point(
+                format!("generated-{n}"),
+                format!("{n} generated worlds, the same all run"),
+                TrainParams {
+                    worlds: n,
+                    redraw_every: 0,
+                },
+            )
+        })
+        .collect();
+    let drawn = TrainParams::default();
+    curve.push(point(
+        "generated-redrawn".into(),
+        format!(
+            "{} generated worlds drawn afresh every {} generations (the default)",
+            drawn.worlds, drawn.redraw_every
+        ),
+        drawn,
+    ));
+    curve
 }
 
 /// The world the ablations run in: the paper's harder world (§7.2).
@@ -65,6 +122,7 @@ pub fn experiments(generations: u32) -> Vec<Experiment> {
         also: Vec::new(),
         what: what.into(),
         ga,
+        generated: None,
     };
     let uniform = MutationWeights {
         and_remove: 1.0,
@@ -149,7 +207,8 @@ pub struct SeedRun {
     pub solved_at: Option<u32>,
     /// Generations run (including generation 0).
     pub generations: u32,
-    /// Reaches of the best individual at the end.
+    /// Reaches of the best individual at the end (in generated worlds, of its champion,
+    /// summed over the validation worlds; so too steps and fitness).
     pub reaches: u32,
     /// Its total steps over all legs.
     pub steps: u64,
@@ -191,7 +250,40 @@ pub fn evolve_seed(
     let evolution = Evolution::new(task.clone(), experiment.ga, seed)
         .expect("the experiments' parameters are valid")
         .also_in(also);
-    let state = evolution.run(after);
+    seed_run(experiment, seed, evolution.run(after))
+}
+
+/// Runs `experiment` (one of [`curve_experiments`]) with `seed` in generated worlds for a
+/// robot of `model`, calling `after` with each generation; the run's controller is its
+/// champion, and its reaches, steps, outcome and fitness are the champion's in the
+/// validation worlds (summed).
+pub fn evolve_generated(
+    model: &ModelParams,
+    experiment: &Experiment,
+    seed: u64,
+    after: impl FnMut(&State),
+) -> SeedRun {
+    let train = experiment.generated.unwrap_or_default();
+    let draws = Draws {
+        recipe: Recipe::default(),
+        count: train.worlds,
+        every: train.redraw_every,
+    };
+    let evolution = Evolution::in_drawn_worlds(draws, *model, experiment.ga, seed)
+        .expect("the curve's parameters are valid");
+    let mut state = evolution.run(after);
+    if let Some(champion) = evolution.champion(&state) {
+        state.best = champion;
+    }
+    SeedRun {
+        solved_at: None,
+        training_steps: state.history.last().map_or(0, |h| h.robot_steps),
+        ..seed_run(experiment, seed, state)
+    }
+}
+
+/// A finished run's numbers.
+fn seed_run(experiment: &Experiment, seed: u64, state: State) -> SeedRun {
     let (pla, scored, _) = &state.best;
     let eval = &scored.episode;
     let solved_at = state

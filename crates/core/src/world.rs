@@ -42,6 +42,41 @@ pub const TEST: [(&str, &str); 5] = [
     ("cross5", include_str!("../../../worlds/test/cross5.toml")),
 ];
 
+/// The hand-made held-out worlds (`worlds/holdout/`), made by hands that never saw the world
+/// generator: 3 × 3 m to 8 × 6 m, never trained in by any experiment. Name and TOML text;
+/// each is also a built-in world by its name.
+pub const HOLDOUT: [(&str, &str); 8] = [
+    (
+        "small3",
+        include_str!("../../../worlds/holdout/small3.toml"),
+    ),
+    (
+        "open4x5",
+        include_str!("../../../worlds/holdout/open4x5.toml"),
+    ),
+    ("wall5", include_str!("../../../worlds/holdout/wall5.toml")),
+    (
+        "tees6x4",
+        include_str!("../../../worlds/holdout/tees6x4.toml"),
+    ),
+    (
+        "clutter6x5",
+        include_str!("../../../worlds/holdout/clutter6x5.toml"),
+    ),
+    (
+        "zigzag3.5x6",
+        include_str!("../../../worlds/holdout/zigzag3.5x6.toml"),
+    ),
+    (
+        "pockets7x5",
+        include_str!("../../../worlds/holdout/pockets7x5.toml"),
+    ),
+    (
+        "wide8x6",
+        include_str!("../../../worlds/holdout/wide8x6.toml"),
+    ),
+];
+
 /// Whether `name` is safe as part of a file name: it can never lead out of a directory.
 fn is_plain_name(name: &str) -> bool {
     (1..=64).contains(&name.len())
@@ -51,11 +86,12 @@ fn is_plain_name(name: &str) -> bool {
             .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
 }
 
-/// The TOML text of a built-in world or test world.
+/// The TOML text of a built-in world, test world or hand-made held-out world.
 pub fn builtin(name: &str) -> Option<&'static str> {
     BUILTIN
         .iter()
         .chain(&TEST)
+        .chain(&HOLDOUT)
         .find(|(n, _)| *n == name)
         .map(|(_, t)| *t)
 }

@@ -4,7 +4,7 @@
 use gatebot_core::geom::{Segment, Vec2, polygon_area2};
 use gatebot_core::params::ModelParams;
 use gatebot_core::rules::{self, is_convex};
-use gatebot_core::world::{BUILTIN, TEST, World, polygon_edges};
+use gatebot_core::world::{BUILTIN, HOLDOUT, TEST, World, polygon_edges};
 
 fn builtin(name: &str) -> World {
     World::builtin(name, &ModelParams::default())
@@ -23,26 +23,36 @@ fn gap(p: &[Vec2], q: &[Vec2]) -> f64 {
 /// Every world gatebot ships: the built-in worlds, the test worlds and the hand-made held-out
 /// worlds of `worlds/holdout/`.
 fn shipped() -> Vec<World> {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../worlds/holdout");
-    let mut files: Vec<_> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .collect();
-    files.sort();
-    assert!(
-        files.len() >= 8,
-        "worlds/holdout holds the hand-made worlds"
-    );
-    let holdout = files.iter().map(|f| {
-        let text = std::fs::read_to_string(f).unwrap();
-        World::from_toml(&text, "holdout", &ModelParams::default()).unwrap()
-    });
     BUILTIN
         .iter()
         .chain(&TEST)
+        .chain(&HOLDOUT)
         .map(|(n, _)| builtin(n))
-        .chain(holdout)
         .collect()
+}
+
+/// `world::HOLDOUT` is every file of `worlds/holdout/`, by its name.
+#[test]
+fn the_holdout_worlds_are_the_files() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../worlds/holdout");
+    let mut files: Vec<(String, String)> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| {
+            let path = e.unwrap().path();
+            let name = path.file_stem().unwrap().to_string_lossy().into_owned();
+            (name, std::fs::read_to_string(&path).unwrap())
+        })
+        .collect();
+    files.sort();
+    let mut listed: Vec<(String, String)> = HOLDOUT
+        .iter()
+        .map(|(n, t)| (n.to_string(), t.to_string()))
+        .collect();
+    listed.sort();
+    assert_eq!(listed, files);
+    for (name, _) in HOLDOUT {
+        assert_eq!(builtin(name).name, name);
+    }
 }
 
 /// Every shipped world keeps the worlds' rules ([`rules::check`]): no corner sharper than 80°

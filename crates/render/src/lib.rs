@@ -37,6 +37,7 @@
 #![forbid(unsafe_code)]
 
 pub mod canvas;
+pub mod curve;
 pub mod evolution;
 pub mod map;
 pub mod raster;
@@ -46,6 +47,7 @@ pub mod svg;
 pub mod trajectory;
 
 pub use canvas::{Anchor, Canvas, Color, Point, Style, TextStyle};
+pub use curve::{CurveFigure, CurvePoint};
 pub use evolution::{CsvError, EvolutionFigure, parse_generations_csv};
 pub use map::{MapFigure, TableFigure};
 pub use recording::Recording;
