@@ -169,6 +169,8 @@ pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
     let pool = crate::worker_pool(args.threads)?;
     let started = Instant::now();
     let final_state = pool.install(|| run_with_progress(&run, start))?;
+    // the checkpoint keeps the state as it is, so that a resumed run goes on exactly
+    write_checkpoint(&run, &final_state, true)?;
     let final_state = pool.install(|| kept(&evolution, final_state));
     let elapsed = started.elapsed().as_secs_f64();
     let summary = write_outputs(&run, &final_state)?;
@@ -469,8 +471,13 @@ fn best_file(run: &Run, state: &State) -> ControllerFile {
     ControllerFile::new(pla, extra)
 }
 
+/// `best.json` (the kept controller), the figures, the report and `run.json`.
 fn write_outputs(run: &Run, state: &State) -> anyhow::Result<serde_json::Value> {
-    write_checkpoint(run, state, true)?;
+    write_atomic(
+        &run.out.join("best.json"),
+        best_file(run, state).to_json().as_bytes(),
+        true,
+    )?;
     let (spec, out) = (run.spec, run.out);
     let (_, scored, best_generation) = &state.best;
     let eval = &scored.episode;

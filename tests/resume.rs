@@ -322,3 +322,43 @@ fn twenty_random_kills_in_a_row_end_with_the_uninterrupted_files() {
     ));
     assert_same_files(&a, &b);
 }
+
+/// A run in generated worlds resumes exactly too: the checkpoint of generation 3 of a
+/// 4-generation run (worlds drawn every 2 generations, so its champion is of the first draw),
+/// its spec extended to 7 generations, resumes to the files of an uninterrupted 7-generation
+/// run, the drawn worlds included.
+#[test]
+fn resumed_generated_run_is_exact() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    let config = write(
+        tmp.path(),
+        "c.toml",
+        "[train]\nworlds = 2\nredraw_every = 2\n",
+    );
+    let run = |generations: &str, out: &Path| {
+        let args = [
+            "evolve",
+            "--worlds",
+            "generated",
+            "--generations",
+            generations,
+            "--config",
+            &config,
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        assert_ok(&gatebot(tmp.path(), &args));
+    };
+    run("7", &a);
+    run("4", &b);
+    assert_eq!(checkpoint_generation(&b), Some(3));
+    let path = b.join("checkpoint.json");
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("\"champion\":[\""), "the champion is kept");
+    assert_eq!(text.matches("\"generations\":4").count(), 1);
+    std::fs::write(&path, text.replace("\"generations\":4", "\"generations\":7")).unwrap();
+    assert_ok(&gatebot(tmp.path(), &["evolve", "--resume", b.to_str().unwrap()]));
+    assert_same_files(&a, &b);
+    assert_same_files(&a.join("worlds"), &b.join("worlds"));
+}
