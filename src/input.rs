@@ -76,8 +76,13 @@ pub struct WorldSource {
 }
 
 impl WorldSource {
-    /// A built-in name, or a path to a TOML file.
+    /// A built-in name, or a path to a TOML file (given with `--world`).
     pub fn load(spec: &str) -> anyhow::Result<Self> {
+        Self::load_from_flag(spec, "--world")
+    }
+
+    /// A built-in name, or a path to a TOML file, given with `flag` (named when neither).
+    pub fn load_from_flag(spec: &str, flag: &str) -> anyhow::Result<Self> {
         if let Some(text) = world::builtin(spec) {
             return Ok(Self {
                 spec: spec.to_string(),
@@ -94,7 +99,7 @@ impl WorldSource {
                 .map(|(n, _)| *n)
                 .collect();
             return bad(
-                format!("--world {spec}"),
+                format!("{flag} {spec}"),
                 format!(
                     "no such file or built-in world (built-in: {})",
                     names.join(", ")
@@ -187,7 +192,7 @@ pub fn load_world_list(list: &str) -> anyhow::Result<Vec<WorldSource>> {
         }
         let dir = Path::new(item);
         if !dir.is_dir() {
-            worlds.push(WorldSource::load(item)?);
+            worlds.push(WorldSource::load_from_flag(item, "--worlds")?);
             continue;
         }
         let entries = match std::fs::read_dir(dir) {

@@ -81,6 +81,20 @@ fn a_missing_world_in_the_list_is_refused() {
         &["nowhere/missing.toml"],
     );
     assert!(!tmp.path().join("runs").exists());
+    assert_one_line_error(
+        &gatebot(
+            tmp.path(),
+            &[
+                "assess",
+                "--controller",
+                "handcoded",
+                "--worlds",
+                "convex,nope",
+            ],
+        ),
+        2,
+        &["--worlds nope", "no such file or built-in world"],
+    );
 }
 
 /// `evolve --worlds generated` writes its run under runs/generated-seedN/ with the worlds it

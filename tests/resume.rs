@@ -357,8 +357,15 @@ fn resumed_generated_run_is_exact() {
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(text.contains("\"champion\":[\""), "the champion is kept");
     assert_eq!(text.matches("\"generations\":4").count(), 1);
-    std::fs::write(&path, text.replace("\"generations\":4", "\"generations\":7")).unwrap();
-    assert_ok(&gatebot(tmp.path(), &["evolve", "--resume", b.to_str().unwrap()]));
+    std::fs::write(
+        &path,
+        text.replace("\"generations\":4", "\"generations\":7"),
+    )
+    .unwrap();
+    assert_ok(&gatebot(
+        tmp.path(),
+        &["evolve", "--resume", b.to_str().unwrap()],
+    ));
     assert_same_files(&a, &b);
     assert_same_files(&a.join("worlds"), &b.join("worlds"));
 }
