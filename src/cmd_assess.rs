@@ -2,19 +2,20 @@
 //! 64 legs driven on their own (the generalisation measure), the paper's episode (reaches and
 //! outcome) and the input states sensed; then the means over the worlds.
 
-use gatebot_core::task::{Controller, Task, Visited};
+use gatebot_core::task::{Controller, Task};
 use gatebot_core::world::RESTARTS;
 use rayon::prelude::*;
 use serde_json::json;
 
 use crate::args::AssessArgs;
+use crate::cmd_run::Legs;
 use crate::input::{WorldSource, load_config, load_robot_controller, load_world_list};
 
 /// One world's assessment.
 struct WorldAssessment {
     name: String,
     source: String,
-    legs: usize,
+    legs: u32,
     reaches: u32,
     outcome: &'static str,
     steps: u64,
@@ -101,15 +102,15 @@ pub fn assess(args: &AssessArgs) -> anyhow::Result<()> {
 }
 
 fn assess_world(task: &Task, source: &WorldSource, controller: &Controller) -> WorldAssessment {
-    let legs = task.leg_visits(controller);
+    let legs = Legs::of(task, controller);
     let episode = task.evaluate(controller);
     WorldAssessment {
         name: task.world().name.clone(),
         source: source.spec.clone(),
-        legs: legs.iter().filter(|l| l.reached).count(),
+        legs: legs.reached,
         reaches: episode.reaches,
         outcome: episode.outcome.as_str(),
         steps: episode.steps,
-        input_states: Visited::of_legs(&legs).count(),
+        input_states: legs.sensed.count(),
     }
 }

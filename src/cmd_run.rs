@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use gatebot_core::task::{Controller, Evaluation, Task, Trajectory, Visited};
+use gatebot_core::task::{Controller, Evaluation, LegVisit, Task, Trajectory, Visited};
 use serde_json::json;
 
 use crate::args::RunArgs;
@@ -50,16 +50,16 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
 
 /// The 64 legs driven on their own (as `evolve`'s leg credit and the reproduction's
 /// generalisation count them): how many reach, and the input states sensed in them.
-struct Legs {
-    reached: usize,
-    sensed: Visited,
+pub struct Legs {
+    pub reached: u32,
+    pub sensed: Visited,
 }
 
 impl Legs {
-    fn of(task: &Task, controller: &Controller) -> Self {
+    pub fn of(task: &Task, controller: &Controller) -> Self {
         let legs = task.leg_visits(controller);
         Legs {
-            reached: legs.iter().filter(|l| l.reached).count(),
+            reached: LegVisit::reached_count(&legs),
             sensed: Visited::of_legs(&legs),
         }
     }

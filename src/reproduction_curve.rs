@@ -7,12 +7,12 @@
 use gatebot_core::handcoded;
 use gatebot_core::reproduce::{self, Spread};
 use gatebot_core::task::{Controller, LegVisit};
-use gatebot_core::world::{self, RESTARTS};
+use gatebot_core::world;
 use gatebot_render::{self as render, CurveFigure, CurvePoint};
 use serde_json::{Value, json};
 
 use crate::cmd_reproduce::{Findings, curve_worlds};
-use crate::reproduction_doc::{Block, Figure, TRAINED_ON, table};
+use crate::reproduction_doc::{Block, Figure, TRAINED_ON, percent_of_targets, table};
 
 /// The figure's file under `figures/`.
 pub const FIGURE: &str = "fig-generalisation-curve.svg";
@@ -27,9 +27,8 @@ struct Replay {
 impl Replay {
     fn of(legs: &[LegVisit]) -> Self {
         Replay {
-            legs: legs.iter().filter(|l| l.reached).count() as u32,
-            // the episode drives the same legs in order and stops at the first failure
-            reaches: legs.iter().take_while(|l| l.reached).count() as u32,
+            legs: LegVisit::reached_count(legs),
+            reaches: LegVisit::episode_reaches(legs),
         }
     }
 }
@@ -64,7 +63,7 @@ fn seeds_text(seeds: &[u64]) -> String {
 
 /// The mean share of the 64, in percent, of `values` (0 for none).
 fn percent(values: impl IntoIterator<Item = u32>) -> f64 {
-    Spread::of(values.into_iter().map(f64::from)).map_or(0.0, |s| 100.0 * s.mean / RESTARTS as f64)
+    percent_of_targets(values.into_iter().map(f64::from))
 }
 
 impl Curve {

@@ -85,7 +85,7 @@ fn runs_of_experiment<'a>(findings: &'a Findings, experiment: &str) -> Option<&'
 }
 
 /// The mean of counts of targets reached, as a share of the 64, in percent (0 for none).
-fn percent_of_targets(reached: impl IntoIterator<Item = f64>) -> f64 {
+pub fn percent_of_targets(reached: impl IntoIterator<Item = f64>) -> f64 {
     Spread::of(reached).map_or(0.0, |s| 100.0 * s.mean / RESTARTS as f64)
 }
 
@@ -192,15 +192,9 @@ impl Replays {
                     .collect();
                 minimised_legs.push((name.to_string(), legs));
             }
-            // the episode drives the same legs in order and stops at the first failure
-            // (`Task::assess`), so its reaches are the legs that reach before any fails
             let reaches = legs
                 .iter()
-                .map(|l| {
-                    let episode = l.iter().take_while(|x| x.reached).count() as u32;
-                    let alone = l.iter().filter(|x| x.reached).count() as u32;
-                    (episode, alone)
-                })
+                .map(|l| (LegVisit::episode_reaches(l), LegVisit::reached_count(l)))
                 .collect();
             generalisation.push((name.to_string(), reaches));
             handcoded.push((name.to_string(), task.evaluate(&hand)));

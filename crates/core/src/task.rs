@@ -402,6 +402,19 @@ pub struct LegVisit {
     pub visited: Visited,
 }
 
+impl LegVisit {
+    /// Of `legs` ([`Task::leg_visits`]), the number that reach: the legs completed on their own.
+    pub fn reached_count(legs: &[LegVisit]) -> u32 {
+        legs.iter().filter(|l| l.reached).count() as u32
+    }
+
+    /// The reaches of the paper's episode over `legs`: it drives the same legs in the same
+    /// order and stops at the first that fails ([`Task::assess`]).
+    pub fn episode_reaches(legs: &[LegVisit]) -> u32 {
+        legs.iter().take_while(|l| l.reached).count() as u32
+    }
+}
+
 /// An [`Observer`] that keeps the whole episode: every step and every reach.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Trajectory {
@@ -494,6 +507,17 @@ target = { x = 3.0, y = 2.0 }
         assert!((e.fitness - expected).abs() < 1e-12);
         // 1.01 − 0.125 = 0.885 m of room at 5 cm a step: the 18th step hits
         assert_eq!(e.steps, 18);
+    }
+
+    #[test]
+    fn leg_visits_count_the_legs_and_the_episode() {
+        let t = task();
+        for c in [constant(0), constant(1), constant(3)] {
+            let legs = t.leg_visits(&c);
+            let a = t.assess(&c);
+            assert_eq!(LegVisit::reached_count(&legs), a.legs);
+            assert_eq!(LegVisit::episode_reaches(&legs), a.episode.reaches);
+        }
     }
 
     #[test]

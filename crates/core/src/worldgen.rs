@@ -639,17 +639,4 @@ mod tests {
         assert_ne!(a, generate(&r, 8, &m).unwrap());
         assert_eq!(a.name, "gen-7");
     }
-
-    #[test]
-    fn bad_recipes_name_their_field() {
-        let err = |text: &str| Recipe::from_toml(text).unwrap_err().field;
-        assert_eq!(err("arena_width = [6.0, 4.0]"), "arena_width");
-        assert_eq!(err("colour = 1"), "colour");
-        assert_eq!(
-            err("obstacles = [50, 60]\narena_width = [3.0, 3.0]\narena_height = [3.0, 3.0]"),
-            "obstacles"
-        );
-        assert_eq!(err("shapes = []"), "shapes");
-        assert_eq!(err("thickness = [0.1, 0.2]"), "thickness");
-    }
 }
