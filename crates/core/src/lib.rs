@@ -4,16 +4,29 @@
 //! *Robot Learning using Gate-Level Evolvable Hardware* (EWLR-6, 1998): a mobile robot whose
 //! reactive controller is a programmable logic array evolved by a genetic algorithm.
 //!
-//! The path of data: a world file becomes a [`world::World`]; with a [`params::ModelParams`]
-//! it becomes a [`task::Task`]; a [`pla::Pla`] (the EHW's architecture bits) becomes a
-//! [`task::Controller`] (its truth table) that the task scores by running an episode; the
-//! [`evolve::Evolution`] breeds PLAs with the operators of [`ga`] until one reaches every target.
+//! It is grouped by the paper's concepts, each folder using only those before it:
+//!
+//! | module | the paper's | holds |
+//! |---|---|---|
+//! | [`ehw`] | evolvable hardware (§5) | the PLA and its architecture bits, hardware export, exact minimisation, the hand-coded controller, sets of input states |
+//! | [`sim`] | the robot and its world (§2, §7) | geometry, the robot's sensors and motions, worlds and their rules, the world generator, the task and its episode, the model parameters |
+//! | [`learn`] | learning (§4, §6) | the genetic operators, the evolution loop and its checkpoints, the GA's parameters and the run configuration |
+//! | [`experiments`] | the experiments (§7) | a reproduction's experiments, seeds' runs, random search, replays in unseen worlds, statistics |
+//!
+//! [`error`] (the one error of a field) and [`rng`] (the one random generator) sit beside them
+//! and use none of them.
+//!
+//! The path of data: a world file becomes a [`sim::world::World`]; with a
+//! [`sim::params::ModelParams`] it becomes a [`sim::task::Task`]; a [`ehw::pla::Pla`] (the
+//! EHW's architecture bits) becomes a [`sim::task::Controller`] (its truth table) that the task
+//! scores by running an episode; the [`learn::evolve::Evolution`] breeds PLAs with the operators
+//! of [`learn::ga`] until one reaches every target.
 //!
 //! The core does no file I/O, draws nothing and prints nothing; randomness is always passed in.
 //!
 //! ```
-//! use gatebot_core::{params::ModelParams, task::{Controller, Task}, world::World};
-//! use gatebot_core::handcoded;
+//! use gatebot_core::ehw::handcoded;
+//! use gatebot_core::sim::{params::ModelParams, task::{Controller, Task}, world::World};
 //!
 //! let model = ModelParams::default();
 //! let world = World::builtin("convex", &model).unwrap().unwrap();
@@ -26,21 +39,12 @@
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
+pub mod ehw;
 pub mod error;
-pub mod evolve;
-pub mod export;
-pub mod ga;
-pub mod geom;
-pub mod handcoded;
-pub mod minimize;
-pub mod params;
-pub mod pla;
-pub mod reproduce;
-pub mod robot;
-pub mod rules;
-pub mod task;
-pub mod world;
-pub mod worldgen;
+pub mod experiments;
+pub mod learn;
+pub mod rng;
+pub mod sim;
 
 /// The version of gatebot, written into every output.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

@@ -1,10 +1,10 @@
 //! The built-in worlds follow the paper's worlds (a), (b), (c) as SPEC §1 and §2 fix them, and
 //! every shipped world (built-in and held-out) is fair to a reactive robot with ray sensors.
 
-use gatebot_core::geom::{Segment, Vec2, polygon_area2};
-use gatebot_core::params::ModelParams;
-use gatebot_core::rules::{self, is_convex};
-use gatebot_core::world::{BUILTIN, HOLDOUT, TEST, World, polygon_edges};
+use gatebot_core::sim::geom::{Segment, Vec2, polygon_area2};
+use gatebot_core::sim::params::ModelParams;
+use gatebot_core::sim::rules::{self, is_convex};
+use gatebot_core::sim::world::{BUILTIN, HOLDOUT, TEST, World, polygon_edges};
 
 fn builtin(name: &str) -> World {
     World::builtin(name, &ModelParams::default())

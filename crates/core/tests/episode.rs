@@ -1,13 +1,14 @@
 //! Episodes on the built-in `convex` world: determinism, what an observer sees, and the fitness
 //! formula of SPEC §2.
 
-use gatebot_core::handcoded;
-use gatebot_core::params::ModelParams;
-use gatebot_core::pla::{Pla, Row};
-use gatebot_core::task::{
-    Controller, Evaluation, Observer, Outcome, StepRecord, Task, Trajectory, Visited,
+use gatebot_core::ehw::handcoded;
+use gatebot_core::ehw::pla::{Pla, Row};
+use gatebot_core::ehw::states::StateSet;
+use gatebot_core::sim::params::ModelParams;
+use gatebot_core::sim::task::{
+    Controller, Evaluation, Observer, Outcome, StepRecord, Task, Trajectory,
 };
-use gatebot_core::world::{RESTARTS, World};
+use gatebot_core::sim::world::{RESTARTS, World};
 
 fn convex() -> Task {
     let model = ModelParams::default();
@@ -243,12 +244,12 @@ fn leg_visits_are_the_legs_assess_counts() {
             assert_eq!(legs.len(), RESTARTS);
             let reached = legs.iter().filter(|l| l.reached).count() as u32;
             assert_eq!(reached, task.assess(&c).legs, "{name}");
-            let mut union = Visited::default();
+            let mut union = StateSet::default();
             for l in &legs {
                 assert!(l.visited.count() > 0, "every leg senses at least once");
                 union.add(&l.visited);
             }
-            let mut episode = Visited::default();
+            let mut episode = StateSet::default();
             if task.run(&c, &mut episode).outcome == Outcome::Done {
                 assert_eq!(union, episode, "{name}");
             }

@@ -1,10 +1,11 @@
 //! Evolution runs are bit-identical on any thread count and through a checkpoint, and the elite
 //! never gets worse (SPEC §2).
 
-use gatebot_core::evolve::{Checkpoint, Evolution, GenerationStats, State};
-use gatebot_core::params::{GaParams, ModelParams, Selection};
-use gatebot_core::task::Task;
-use gatebot_core::world::World;
+use gatebot_core::learn::evolve::{Checkpoint, Evolution, GenerationStats, State};
+use gatebot_core::learn::params::{GaParams, Selection};
+use gatebot_core::sim::params::ModelParams;
+use gatebot_core::sim::task::Task;
+use gatebot_core::sim::world::World;
 
 const SEED: u64 = 3;
 
@@ -174,7 +175,7 @@ fn elite_score_never_decreases() {
 /// 2 threads.
 #[test]
 fn also_in_adds_the_legs_of_the_other_worlds() {
-    use gatebot_core::task::Controller;
+    use gatebot_core::sim::task::Controller;
     let model = ModelParams::default();
     let task = |name| Task::new(World::builtin(name, &model).unwrap().unwrap(), model).unwrap();
     let ga = GaParams {

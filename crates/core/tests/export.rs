@@ -2,9 +2,9 @@
 //! truth table, the bitstream is the architecture bits in shift order, and PLA files read back.
 //! (The EDA tools check the same files in the CLI's tests; these need no tool.)
 
-use gatebot_core::export::{self, PlaType, Provenance};
-use gatebot_core::handcoded;
-use gatebot_core::pla::{ControllerFile, Pla, Row};
+use gatebot_core::ehw::export::{self, PlaType, Provenance};
+use gatebot_core::ehw::handcoded;
+use gatebot_core::ehw::pla::{ControllerFile, Pla, Row};
 use proptest::prelude::*;
 
 const EVOLVED: &str = include_str!("../../../tests/data/evolved-convex.json");

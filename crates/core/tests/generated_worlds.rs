@@ -5,11 +5,12 @@
 
 use std::sync::Arc;
 
-use gatebot_core::evolve::{Draws, Evolution, State};
-use gatebot_core::params::{GaParams, ModelParams};
-use gatebot_core::rules;
-use gatebot_core::world::{RESTARTS, World};
-use gatebot_core::worldgen::{self, Recipe, Shape, TargetPlace};
+use gatebot_core::learn::evolve::{Draws, Evolution, State};
+use gatebot_core::learn::params::GaParams;
+use gatebot_core::sim::params::ModelParams;
+use gatebot_core::sim::rules;
+use gatebot_core::sim::world::{RESTARTS, World};
+use gatebot_core::sim::worldgen::{self, Recipe, Shape, TargetPlace};
 
 fn model() -> ModelParams {
     ModelParams::default()
@@ -31,7 +32,7 @@ fn two_thousand_generated_worlds_keep_every_rule() {
         assert!((1..=12).contains(&w.obstacles.len()), "seed {seed}");
         for (i, o) in w.obstacles.iter().enumerate() {
             assert!(
-                gatebot_core::geom::polygon_area2(o) > 0.0,
+                gatebot_core::sim::geom::polygon_area2(o) > 0.0,
                 "seed {seed}: obstacle[{i}] is counter-clockwise"
             );
             for p in o {
@@ -166,7 +167,7 @@ fn run_on(threads: usize, ev: &Evolution, mut after: impl FnMut(&State) + Send) 
 #[test]
 fn evolution_in_generated_worlds_is_deterministic_and_redraws() {
     let ev = drawn(3);
-    let mut samples: Vec<Arc<[gatebot_core::task::Task]>> = Vec::new();
+    let mut samples: Vec<Arc<[gatebot_core::sim::task::Task]>> = Vec::new();
     let mut checkpoint = None;
     let one = run_on(1, &ev, |s| {
         samples.push(s.sample.clone());
@@ -174,7 +175,7 @@ fn evolution_in_generated_worlds_is_deterministic_and_redraws() {
             checkpoint = Some(s.checkpoint(5));
         }
     });
-    let names = |s: &Arc<[gatebot_core::task::Task]>| -> Vec<String> {
+    let names = |s: &Arc<[gatebot_core::sim::task::Task]>| -> Vec<String> {
         s.iter().map(|t| t.world().name.clone()).collect()
     };
     assert_eq!(samples.len(), 7);
@@ -205,7 +206,7 @@ fn every_zero_keeps_the_first_draw() {
     let end = run_on(2, &ev, |s| {
         assert!(Arc::ptr_eq(&s.sample, &first) || s.sample.len() == first.len());
     });
-    let names = |s: &[gatebot_core::task::Task]| -> Vec<String> {
+    let names = |s: &[gatebot_core::sim::task::Task]| -> Vec<String> {
         s.iter().map(|t| t.world().name.clone()).collect()
     };
     assert_eq!(names(&end.sample), names(&first));

@@ -3,10 +3,11 @@
 //! own commit with the new digest and a note of why (issue: performance without changing a
 //! single result). Parameters are spelled out so that changing a default does not move it.
 
-use gatebot_core::evolve::Evolution;
-use gatebot_core::params::{GaParams, ModelParams, MutationReading, MutationWeights, Selection};
-use gatebot_core::task::Task;
-use gatebot_core::world::World;
+use gatebot_core::learn::evolve::Evolution;
+use gatebot_core::learn::params::{GaParams, MutationReading, MutationWeights, Selection};
+use gatebot_core::sim::params::ModelParams;
+use gatebot_core::sim::task::Task;
+use gatebot_core::sim::world::World;
 
 const WORLD: &str = include_str!("good-worlds/golden.toml");
 
@@ -71,7 +72,7 @@ fn evolution_digest_is_unchanged() {
 /// It runs with leg credit (the default selection); the `golden` world runs with the paper's.
 #[test]
 fn concave_evolution_digest_is_unchanged() {
-    let text = gatebot_core::world::builtin("concave").unwrap();
+    let text = gatebot_core::sim::world::builtin("concave").unwrap();
     let digest = digest(text, "concave", 3, 40, Selection::LegCredit);
     assert_eq!(
         digest, GOLDEN_CONCAVE,

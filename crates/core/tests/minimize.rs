@@ -3,14 +3,16 @@
 //! small functions, and with don't-cares for the states a robot never visits it drives the same
 //! path.
 
-use gatebot_core::export;
-use gatebot_core::ga::{self, Purpose};
-use gatebot_core::handcoded;
-use gatebot_core::minimize::{self, Function, Options, Visited};
-use gatebot_core::params::{GaParams, ModelParams};
-use gatebot_core::pla::{ControllerFile, Pla, Row};
-use gatebot_core::task::{Controller, Task};
-use gatebot_core::world::World;
+use gatebot_core::ehw::export;
+use gatebot_core::ehw::handcoded;
+use gatebot_core::ehw::minimize::{self, Function, Options};
+use gatebot_core::ehw::pla::{ControllerFile, Pla, Row};
+use gatebot_core::ehw::states::StateSet;
+use gatebot_core::learn::ga::{self, Purpose};
+use gatebot_core::learn::params::GaParams;
+use gatebot_core::sim::params::ModelParams;
+use gatebot_core::sim::task::{Controller, Task};
+use gatebot_core::sim::world::World;
 use proptest::prelude::*;
 
 /// The evolved convex controller kept as test data (tests/data/README.md).
@@ -223,7 +225,7 @@ fn unseen_states_as_dont_cares_keep_the_path() {
     let task = Task::new(world, model).unwrap();
     for pla in [evolved(), handcoded::pla()] {
         let controller = Controller::from_pla(&pla).unwrap();
-        let mut visited = Visited::default();
+        let mut visited = StateSet::default();
         let eval = task.run(&controller, &mut visited);
         assert!(visited.count() > 0 && visited.count() < 256);
         let mut f = Function::from_pla(&pla).unwrap();

@@ -1,6 +1,6 @@
 //! The two PLA evaluators agree, and the bit string and controller file round-trip (SPEC §3).
 
-use gatebot_core::pla::{ControllerFile, Pla, Row};
+use gatebot_core::ehw::pla::{ControllerFile, Pla, Row};
 use proptest::prelude::*;
 
 /// A random row over `inputs` inputs and `outputs` outputs: any fuses, so contradictory rows

@@ -1,9 +1,9 @@
 //! The held-out test worlds (`world::TEST`, never used in training) are exactly the files of
 //! `worlds/test/`, and each is valid and gives 64 new positions.
 
-use gatebot_core::params::ModelParams;
-use gatebot_core::task::Task;
-use gatebot_core::world::{self, World};
+use gatebot_core::sim::params::ModelParams;
+use gatebot_core::sim::task::Task;
+use gatebot_core::sim::world::{self, World};
 
 #[test]
 fn held_out_test_worlds_are_the_files_and_valid() {

@@ -4,9 +4,9 @@
 
 use std::path::{Path, PathBuf};
 
-use gatebot_core::error::WorldError;
-use gatebot_core::params::ModelParams;
-use gatebot_core::world::{RESTARTS, World};
+use gatebot_core::sim::params::ModelParams;
+use gatebot_core::sim::world::WorldError;
+use gatebot_core::sim::world::{RESTARTS, World};
 
 fn corpus_dir(kind: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))

@@ -18,13 +18,19 @@ use std::sync::Arc;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{CheckpointError, ParamError};
-use crate::ga::{self, Purpose};
-use crate::params::{GaParams, ModelParams, Selection};
-use crate::pla::Pla;
-use crate::task::{Controller, Evaluation, Outcome, Task};
-use crate::world::RESTARTS;
-use crate::worldgen::{self, Recipe};
+use crate::ehw::pla::Pla;
+use crate::error::FieldError;
+use crate::learn::ga::{self, Purpose};
+use crate::learn::params::{GaParams, Selection};
+use crate::sim::params::ModelParams;
+use crate::sim::params::ParamError;
+use crate::sim::task::{Controller, Evaluation, Outcome, Task};
+use crate::sim::world::RESTARTS;
+use crate::sim::worldgen::{self, Recipe};
+
+/// A checkpoint whose state does not fit the run it claims to continue; the field is the
+/// checkpoint state's: `population`, `history`, `generation`.
+pub type CheckpointError = FieldError;
 
 /// One line of `generations.csv`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -1,5 +1,5 @@
 //! The world generator (beyond the paper): from a seed and a [`Recipe`], a valid [`World`]
-//! that keeps the worlds' rules ([`crate::rules`]), for training controllers that must work in
+//! that keeps the worlds' rules ([`crate::sim::rules`]), for training controllers that must work in
 //! worlds they have never seen, and for held-out worlds from seeds training never draws.
 //!
 //! A world is drawn in this order: the arena's size, the target (in a corner, along a wall or
@@ -17,12 +17,16 @@
 use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
 
-use crate::error::RecipeError;
-use crate::ga::Prng;
-use crate::geom::{Segment, Vec2, point_in_polygon};
-use crate::params::ModelParams;
-use crate::rules;
-use crate::world::{World, polygon_edges};
+use crate::error::FieldError;
+use crate::rng::Prng;
+use crate::sim::geom::{Segment, Vec2, point_in_polygon};
+use crate::sim::params::ModelParams;
+use crate::sim::rules;
+use crate::sim::world::{World, polygon_edges};
+
+/// A world recipe that does not parse, is out of range, or from which no world can be made;
+/// the field is the recipe's (`arena_width`, `obstacles`, `shapes`; `line L` for bad syntax).
+pub type RecipeError = FieldError;
 
 /// The shapes an obstacle can take.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -118,7 +122,7 @@ impl Recipe {
     /// Parses a recipe's TOML text and validates it.
     pub fn from_toml(text: &str) -> Result<Self, RecipeError> {
         let recipe: Self = toml::from_str(text).map_err(|e| {
-            let e = crate::world::toml_error(text, &e);
+            let e = crate::sim::world::toml_error(text, &e);
             RecipeError::new(e.field, e.reason)
         })?;
         recipe.validate()?;
@@ -400,7 +404,7 @@ impl<'a> Draw<'a> {
 
     /// A start pose anywhere free: a robot radius plus the restart clearance from every wall
     /// and obstacle, two reach radii from the target, heading a multiple of 15°.
-    fn start(&mut self, target: Vec2, obstacles: &[Vec<Vec2>]) -> Option<crate::robot::Pose> {
+    fn start(&mut self, target: Vec2, obstacles: &[Vec<Vec2>]) -> Option<crate::sim::robot::Pose> {
         let clearance = self.model.robot_radius() + self.model.restart_clearance;
         for _ in 0..200 {
             let p = Vec2::new(
@@ -412,7 +416,7 @@ impl<'a> Draw<'a> {
                 .all(|o| !point_in_polygon(p, o) && distance_to_point(o, p) >= clearance);
             if free && p.dist(target) >= 2.0 * self.model.reach_radius {
                 let degrees = f64::from(self.rng.random_range(0..24u32) * 15);
-                return Some(crate::robot::Pose::new(p.x, p.y, degrees.to_radians()));
+                return Some(crate::sim::robot::Pose::new(p.x, p.y, degrees.to_radians()));
             }
         }
         None

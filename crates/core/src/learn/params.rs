@@ -1,66 +1,12 @@
-//! Parameters as plain data: the robot model of SPEC §2 (paper §2) and the GA of paper §6.1.
-//! Each struct has the documented defaults and is checked once by `validate`;
-//! [`RunConfig::from_toml`] reads both from a run configuration file.
+//! The genetic algorithm's parameters of paper §6.1 and training in generated worlds, as plain
+//! data with the documented defaults, each checked once by `validate`; [`RunConfig::from_toml`]
+//! reads them, with the robot model, from a run configuration file.
 
 use serde::{Deserialize, Serialize};
+use thiserror::Error;
 
-use crate::error::{ConfigError, ParamError};
-
-/// The simulated robot and task. Lengths in metres.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct ModelParams {
-    /// Robot diameter; also the wheel base (paper: 25 cm).
-    pub robot_diameter: f64,
-    /// Length of each IR ray beyond the periphery (paper: 30 cm).
-    pub sensor_range: f64,
-    /// Wheel travel `d` of one motion step (SPEC default 5 cm).
-    pub step_length: f64,
-    /// A reach: robot centre within this distance of the target (SPEC default 30 cm).
-    pub reach_radius: f64,
-    /// A leg longer than this many steps is `stuck` (SPEC default 400).
-    pub max_steps: u32,
-    /// Extra clearance of generated restart positions beyond a robot radius (SPEC: 5 cm).
-    pub restart_clearance: f64,
-}
-
-impl Default for ModelParams {
-    fn default() -> Self {
-        Self {
-            robot_diameter: 0.25,
-            sensor_range: 0.30,
-            step_length: 0.05,
-            reach_radius: 0.30,
-            max_steps: 400,
-            restart_clearance: 0.2,
-        }
-    }
-}
-
-impl ModelParams {
-    /// Half the robot diameter.
-    pub fn robot_radius(&self) -> f64 {
-        self.robot_diameter / 2.0
-    }
-
-    /// Checks every field's range.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        positive("model.robot_diameter", self.robot_diameter, 10.0)?;
-        positive("model.sensor_range", self.sensor_range, 10.0)?;
-        positive("model.step_length", self.step_length, self.robot_diameter)?;
-        positive("model.reach_radius", self.reach_radius, 100.0)?;
-        if !(1..=1_000_000).contains(&self.max_steps) {
-            return Err(ParamError::new("model.max_steps", "must be in 1..=1000000"));
-        }
-        if !(self.restart_clearance.is_finite() && (0.0..=10.0).contains(&self.restart_clearance)) {
-            return Err(ParamError::new(
-                "model.restart_clearance",
-                "must be in 0..=10 metres",
-            ));
-        }
-        Ok(())
-    }
-}
+use crate::error::line_column;
+use crate::sim::params::{ModelParams, ParamError, probability};
 
 /// Relative weights of the five mutation kinds of paper §6.1.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -201,10 +147,10 @@ impl GaParams {
         if !(2..=10_000).contains(&self.population) {
             return Err(ParamError::new("ga.population", "must be in 2..=10000"));
         }
-        if !(1..=crate::pla::Limits::MAX_ROWS).contains(&self.rows) {
+        if !(1..=crate::ehw::pla::Limits::MAX_ROWS).contains(&self.rows) {
             return Err(ParamError::new(
                 "ga.rows",
-                format!("must be in 1..={}", crate::pla::Limits::MAX_ROWS),
+                format!("must be in 1..={}", crate::ehw::pla::Limits::MAX_ROWS),
             ));
         }
         if !(1..=self.population).contains(&self.tournament) {
@@ -257,7 +203,7 @@ impl GaParams {
 /// errors.
 ///
 /// ```
-/// use gatebot_core::params::{MutationReading, RunConfig};
+/// use gatebot_core::learn::params::{MutationReading, RunConfig};
 ///
 /// let config = RunConfig::from_toml("[ga]\nmutation_reading = \"per-row\"\n").unwrap();
 /// assert_eq!(config.ga.mutation_reading, MutationReading::PerRow);
@@ -332,33 +278,36 @@ impl RunConfig {
 /// A TOML error on one line, with its line and column when the parser gives a place.
 fn toml_error(text: &str, e: &toml::de::Error) -> ConfigError {
     ConfigError::Toml {
-        place: e
-            .span()
-            .map(|span| crate::world::line_column(text, span.start)),
+        place: e.span().map(|span| line_column(text, span.start)),
         message: e.message().trim().replace('\n', " "),
     }
 }
 
-fn positive(field: &str, v: f64, max: f64) -> Result<(), ParamError> {
-    if v.is_finite() && v > 0.0 && v <= max {
-        Ok(())
-    } else {
-        Err(ParamError::new(
-            field,
-            format!("must be a number in (0, {max}], found {v}"),
-        ))
-    }
+/// A run configuration (`[model]`, `[ga]` and `[train]` TOML) that does not parse or is out of
+/// range.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum ConfigError {
+    /// The text is not a run configuration: bad TOML syntax, an unknown table or key, a
+    /// value of the wrong type. Shown as `line L, column C: message` where the parser gives
+    /// a place, else as the message alone.
+    #[error("{}{message}", at_place(*.place))]
+    Toml {
+        /// The 1-based line and column where the parser stopped, when it says.
+        place: Option<(usize, usize)>,
+        /// The parser's message on one line; it names the key when one is unknown.
+        message: String,
+    },
+    /// A parameter is out of its range.
+    #[error(transparent)]
+    Param(#[from] ParamError),
 }
 
-fn probability(field: &str, p: f64) -> Result<(), ParamError> {
-    if p.is_finite() && (0.0..=1.0).contains(&p) {
-        Ok(())
-    } else {
-        Err(ParamError::new(
-            field,
-            format!("must be a probability in [0, 1], found {p}"),
-        ))
-    }
+/// `line L, column C: `, or nothing without a place.
+fn at_place(place: Option<(usize, usize)>) -> String {
+    place.map_or_else(String::new, |(line, column)| {
+        format!("line {line}, column {column}: ")
+    })
 }
 
 #[cfg(test)]
@@ -367,17 +316,11 @@ mod tests {
 
     #[test]
     fn defaults_are_valid() {
-        ModelParams::default().validate().unwrap();
         GaParams::default().validate().unwrap();
     }
 
     #[test]
     fn bad_values_name_their_field() {
-        let m = ModelParams {
-            step_length: f64::NAN,
-            ..Default::default()
-        };
-        assert_eq!(m.validate().unwrap_err().field, "model.step_length");
         let g = GaParams {
             tournament: 30,
             ..Default::default()

@@ -8,13 +8,10 @@
 //! OR connection adds the row's support to the output's support.
 
 use rand::{RngExt, SeedableRng};
-use rand_chacha::ChaCha8Rng;
 
-use crate::params::{GaParams, MutationReading, MutationWeights};
-use crate::pla::{Pla, Row};
-
-/// The one random generator type of gatebot.
-pub type Prng = ChaCha8Rng;
+use crate::ehw::pla::{Pla, Row};
+use crate::learn::params::{GaParams, MutationReading, MutationWeights};
+pub use crate::rng::Prng;
 
 /// What a random stream is used for; part of its key.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -225,7 +222,7 @@ pub fn offspring(population: &[Pla], fitness: &[f64], rng: &mut Prng, ga: &GaPar
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::pla::Bitset;
+    use crate::ehw::pla::Bitset;
 
     fn support(row: Row) -> Bitset {
         Pla::from_rows(8, 3, vec![row]).unwrap().row_supports()[0].clone()

@@ -11,13 +11,13 @@
 //!   floor is trapped in it (the paper's worlds have "no overly complex shapes such as
 //!   horseshoes"). Shallower pockets and two-walled corners (L, V, T) may face any way.
 //!
-//! [`check`] lists every broken rule of a world; the generator ([`crate::worldgen`]) keeps
+//! [`check`] lists every broken rule of a world; the generator ([`crate::sim::worldgen`]) keeps
 //! only worlds with none, and `gatebot worlds --check` prints them. The angle test compares
 //! cosines, so it needs no trigonometry and gives the same answer on every platform.
 
-use crate::geom::{Segment, Vec2, convex_hull, polygon_area2};
-use crate::params::ModelParams;
-use crate::world::{World, polygon_edges};
+use crate::sim::geom::{Segment, Vec2, convex_hull, polygon_area2};
+use crate::sim::params::ModelParams;
+use crate::sim::world::{World, polygon_edges};
 
 /// The sharpest convex corner allowed, in degrees.
 pub const MIN_CORNER_DEG: f64 = 80.0;

@@ -31,7 +31,7 @@
 //! one by one (irredundant, not necessarily the fewest OR fuses).
 //!
 //! With don't-cares ([`Function::set_dont_care`]) the result may differ from the original on
-//! those states: [`Visited`] records the input states an episode visits, so that the states a
+//! those states: [`StateSet`] records the input states an episode visits, so that the states a
 //! robot never met in a world can be left free — the minimised controller then drives the same
 //! path in that world, but may act differently elsewhere.
 
@@ -39,8 +39,8 @@ use std::collections::HashMap;
 
 use thiserror::Error;
 
-use crate::pla::{Limits, Pla, Row};
-pub use crate::task::Visited;
+use crate::ehw::pla::{Limits, Pla, Row};
+use crate::ehw::states::StateSet;
 
 /// A function the minimiser refuses.
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
@@ -162,6 +162,14 @@ impl Function {
         }
     }
 
+    /// Makes every output a don't-care at every state outside `known`: a controller's states
+    /// that no episode sensed are left free.
+    pub fn set_dont_care_outside(&mut self, known: &StateSet) {
+        for x in known.unseen() {
+            self.set_dont_care_state(u32::from(x));
+        }
+    }
+
     /// Whether state `x` is in output `j`'s ON-set.
     pub fn is_on(&self, x: u32, j: usize) -> bool {
         self.on[j][x as usize / 64] >> (x % 64) & 1 == 1
@@ -200,7 +208,7 @@ impl Function {
 /// tag (every output whose ON ∪ DC holds the cube) in `or`. Sorted, so deterministic.
 ///
 /// ```
-/// use gatebot_core::minimize::{prime_implicants, Function};
+/// use gatebot_core::ehw::minimize::{prime_implicants, Function};
 /// // y0 = x0 x1 + x0 ¬x1 = x0: one prime, x0
 /// let mut f = Function::new(2, 1).unwrap();
 /// f.set_on(0b01, 0);
@@ -330,7 +338,7 @@ const ROW_COST: u64 = 1 << 24;
 /// Minimises a controller's own function (no don't-cares) with the default options.
 ///
 /// ```
-/// use gatebot_core::{handcoded, minimize};
+/// use gatebot_core::ehw::{handcoded, minimize};
 /// let pla = handcoded::pla();
 /// let min = minimize::minimize_pla(&pla).unwrap();
 /// assert!(min.exact);
@@ -949,7 +957,7 @@ mod tests {
 
     #[test]
     fn handcoded_controller() {
-        let pla = crate::handcoded::pla();
+        let pla = crate::ehw::handcoded::pla();
         let min = minimize_pla(&pla).unwrap();
         assert!(min.exact);
         assert_eq!(min.pla.truth_table(), pla.truth_table());
@@ -966,7 +974,7 @@ mod tests {
 
     #[test]
     fn node_limit_gives_a_correct_cover() {
-        let pla = crate::handcoded::pla();
+        let pla = crate::ehw::handcoded::pla();
         let f = Function::from_pla(&pla).unwrap();
         let min = minimize(&f, &Options { node_limit: 0 });
         assert!(!min.exact);

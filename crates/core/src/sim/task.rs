@@ -8,14 +8,16 @@
 //!
 //! [`Task::evaluate`] is a pure function of the controller. [`Task::run`] takes an
 //! [`Observer`], whose methods do nothing by default, to record what happened.
-//! [`Task::leg_visits`] drives each of the 64 legs on its own and records, with [`Visited`],
+//! [`Task::leg_visits`] drives each of the 64 legs on its own and records, with [`StateSet`],
 //! which of the 256 input states it senses.
 
-use crate::error::{ControllerError, WorldError};
-use crate::params::ModelParams;
-use crate::pla::Pla;
-use crate::robot::{Frame, Motion, Pose, Scene, Step};
-use crate::world::{RESTARTS, World};
+use crate::ehw::pla::ControllerError;
+use crate::ehw::pla::Pla;
+use crate::ehw::states::StateSet;
+use crate::sim::params::ModelParams;
+use crate::sim::robot::{Frame, Motion, Pose, Scene, Step};
+use crate::sim::world::WorldError;
+use crate::sim::world::{RESTARTS, World};
 
 /// The reactive controller as the robot runs it: the motion code for each of the 256 input
 /// states, computed once from the EHW's truth table.
@@ -220,7 +222,7 @@ impl Task {
         std::iter::once(self.world.start)
             .chain(self.restarts[..RESTARTS - 1].iter().copied())
             .map(|start| {
-                let mut visited = Visited::default();
+                let mut visited = StateSet::default();
                 let leg = self.drive_leg(controller, Frame::new(start), 0, &mut visited);
                 LegVisit {
                     reached: leg.end == LegEnd::Reached,
@@ -231,8 +233,8 @@ impl Task {
     }
 
     /// The input states `controller` senses over the 64 legs, each driven on its own.
-    pub fn states_sensed(&self, controller: &Controller) -> Visited {
-        Visited::of_legs(&self.leg_visits(controller))
+    pub fn states_sensed(&self, controller: &Controller) -> StateSet {
+        LegVisit::sensed(&self.leg_visits(controller))
     }
 
     /// Drives one leg (number `leg`) from `frame` until a reach, a hit or `max_steps` steps,
@@ -335,61 +337,9 @@ impl Task {
     }
 }
 
-/// An [`Observer`] recording which of the robot's 256 input states an episode visits.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Visited {
-    seen: [bool; 256],
-}
-
-impl Default for Visited {
-    fn default() -> Self {
-        Self { seen: [false; 256] }
-    }
-}
-
-impl Visited {
-    /// Whether state `x` was sensed at some step.
-    pub fn contains(&self, x: u8) -> bool {
-        self.seen[x as usize]
-    }
-
-    /// Number of states visited.
-    pub fn count(&self) -> usize {
-        self.seen.iter().filter(|&&s| s).count()
-    }
-
-    /// The states never visited, in increasing order.
-    pub fn unseen(&self) -> impl Iterator<Item = u8> + '_ {
-        (0..=255u8).filter(|&x| !self.seen[x as usize])
-    }
-
-    /// The states sensed in any of `legs`.
-    pub fn of_legs(legs: &[LegVisit]) -> Self {
-        let mut all = Self::default();
-        for leg in legs {
-            all.add(&leg.visited);
-        }
-        all
-    }
-
-    /// Adds every state `other` visited.
-    pub fn add(&mut self, other: &Visited) {
-        for (s, o) in self.seen.iter_mut().zip(&other.seen) {
-            *s |= *o;
-        }
-    }
-
-    /// Number of states visited here but not in `known`.
-    pub fn count_outside(&self, known: &Visited) -> usize {
-        (0..=255u8)
-            .filter(|&x| self.contains(x) && !known.contains(x))
-            .count()
-    }
-}
-
-impl Observer for Visited {
+impl Observer for StateSet {
     fn step(&mut self, step: &StepRecord) {
-        self.seen[step.inputs as usize] = true;
+        self.insert(step.inputs);
     }
 }
 
@@ -399,10 +349,19 @@ pub struct LegVisit {
     /// Whether the leg reached the target (rather than hit or ran out of steps).
     pub reached: bool,
     /// The input states sensed on the way.
-    pub visited: Visited,
+    pub visited: StateSet,
 }
 
 impl LegVisit {
+    /// The states sensed in any of `legs`.
+    pub fn sensed(legs: &[LegVisit]) -> StateSet {
+        let mut all = StateSet::default();
+        for leg in legs {
+            all.add(&leg.visited);
+        }
+        all
+    }
+
     /// Of `legs` ([`Task::leg_visits`]), the number that reach: the legs completed on their own.
     pub fn reached_count(legs: &[LegVisit]) -> u32 {
         legs.iter().filter(|l| l.reached).count() as u32
@@ -446,7 +405,7 @@ impl Observer for Trajectory {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::pla::Row;
+    use crate::ehw::pla::Row;
 
     fn task() -> Task {
         let text = r#"
@@ -537,8 +496,8 @@ target = { x = 3.0, y = 2.0 }
     }
 
     #[test]
-    fn visited_records_states() {
-        let mut v = Visited::default();
+    fn a_state_set_observes_the_states_sensed() {
+        let mut v = StateSet::default();
         let pose = Pose::default();
         let record = StepRecord {
             leg: 0,
@@ -549,19 +508,11 @@ target = { x = 3.0, y = 2.0 }
             hit: false,
         };
         v.step(&record);
-        assert!(v.contains(7));
-        assert_eq!(v.count(), 1);
-        assert_eq!(v.unseen().count(), 255);
-        let mut w = Visited::default();
-        w.step(&StepRecord {
+        v.step(&StepRecord {
             inputs: 9,
             ..record
         });
-        assert_eq!((w.count_outside(&v), v.count_outside(&w)), (1, 1));
-        w.add(&v);
-        assert_eq!(
-            (w.count(), w.count_outside(&v), v.count_outside(&w)),
-            (2, 1, 0)
-        );
+        assert!(v.contains(7) && v.contains(9));
+        assert_eq!(v.count(), 2);
     }
 }

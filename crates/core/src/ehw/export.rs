@@ -24,7 +24,7 @@ use std::fmt::Write as _;
 
 use thiserror::Error;
 
-use crate::pla::{ControllerFile, Limits, Pla, Row};
+use crate::ehw::pla::{ControllerFile, Limits, Pla, Row};
 
 /// Where a controller came from, for the header comment of every exported file.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
@@ -121,7 +121,7 @@ fn verilog_product(row: &Row, inputs: usize) -> String {
 /// so an output it drives is assigned `1'b1`; an output no row drives is assigned `1'b0`.
 ///
 /// ```
-/// use gatebot_core::{export, handcoded};
+/// use gatebot_core::ehw::{export, handcoded};
 /// let v = export::verilog(&handcoded::pla(), &export::Provenance::new("handcoded"));
 /// assert!(v.contains("module gatebot_ctrl(input [7:0] x, output [2:0] y);"));
 /// assert!(v.contains("assign y[1] = (x[2])"));

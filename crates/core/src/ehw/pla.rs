@@ -15,7 +15,64 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::ControllerError;
+use thiserror::Error;
+
+/// A controller (PLA) that cannot be built or read.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum ControllerError {
+    /// The JSON text does not parse or lacks a required field.
+    #[error("{0}")]
+    Json(String),
+    /// `format` is not `gatebot-controller`.
+    #[error("format: expected \"gatebot-controller\", found {0:?}")]
+    Format(String),
+    /// `version` is not 1.
+    #[error("version: expected 1, found {0}")]
+    Version(u32),
+    /// A size is out of its bounds.
+    #[error("{field}: {value} is out of range {min}..={max}")]
+    Size {
+        /// `rows`, `inputs` or `outputs`.
+        field: &'static str,
+        /// The size asked for.
+        value: usize,
+        /// Smallest allowed.
+        min: usize,
+        /// Largest allowed.
+        max: usize,
+    },
+    /// `bits` has the wrong length for the sizes.
+    #[error("bits: expected {expected} characters (rows × (2·inputs + outputs)), found {found}")]
+    BitsLength {
+        /// rows × (2·inputs + outputs).
+        expected: usize,
+        /// Characters found.
+        found: usize,
+    },
+    /// `bits` holds a character other than 0 and 1.
+    #[error("bits: character {position} is not 0 or 1")]
+    BitsCharacter {
+        /// Index of the first bad character.
+        position: usize,
+    },
+    /// A row connects an input or output beyond the array's size.
+    #[error("row {row}: connects an input or output the array does not have")]
+    RowOutOfRange {
+        /// Index of the row.
+        row: usize,
+    },
+    /// The robot needs 8 inputs and 3 outputs.
+    #[error(
+        "inputs/outputs: the robot needs 8 inputs and 3 outputs, this controller has {inputs} and {outputs}"
+    )]
+    NotRobotSized {
+        /// Inputs of the controller.
+        inputs: usize,
+        /// Outputs of the controller.
+        outputs: usize,
+    },
+}
 
 /// The largest arrays gatebot builds; sizes are checked against these before allocating.
 #[derive(Debug, Clone, Copy)]

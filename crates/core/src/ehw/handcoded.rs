@@ -27,10 +27,10 @@
 //! (new position 5 lies in its mouth), as the paper's Fig. 11 shows for its own
 //! hand-coded strategy.
 
-use crate::pla::{ControllerFile, Pla};
+use crate::ehw::pla::{ControllerFile, Pla};
 
 /// The controller file, as shipped.
-pub const FILE: &str = include_str!("../../../controllers/handcoded.json");
+pub const FILE: &str = include_str!("../../../../controllers/handcoded.json");
 
 /// The hand-coded controller as a PLA (8 inputs, 3 outputs).
 pub fn pla() -> Pla {
@@ -83,9 +83,9 @@ mod tests {
 
     #[test]
     fn reaches_every_target_in_convex_and_fails_in_concave() {
-        use crate::params::ModelParams;
-        use crate::task::{Controller, Outcome, Task};
-        use crate::world::World;
+        use crate::sim::params::ModelParams;
+        use crate::sim::task::{Controller, Outcome, Task};
+        use crate::sim::world::World;
         let model = ModelParams::default();
         let controller = Controller::from_pla(&pla()).unwrap();
         let run = |name: &str| {

@@ -12,15 +12,17 @@
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::error::ControllerError;
-use crate::evolve::{Draws, Evolution, GenerationStats, State};
-use crate::ga;
-use crate::minimize::{self, Function, MinimizeError};
-use crate::params::{GaParams, ModelParams, MutationWeights, Selection, TrainParams};
-use crate::pla::Pla;
-use crate::task::{Controller, LegVisit, Task, Visited};
-use crate::world::RESTARTS;
-use crate::worldgen::Recipe;
+use crate::ehw::minimize::{self, Function, MinimizeError};
+use crate::ehw::pla::ControllerError;
+use crate::ehw::pla::Pla;
+use crate::ehw::states::StateSet;
+use crate::learn::evolve::{Draws, Evolution, GenerationStats, State};
+use crate::learn::ga;
+use crate::learn::params::{GaParams, MutationWeights, Selection, TrainParams};
+use crate::sim::params::ModelParams;
+use crate::sim::task::{Controller, LegVisit, Task};
+use crate::sim::world::RESTARTS;
+use crate::sim::worldgen::Recipe;
 
 /// One evolution experiment: a world and GA parameters, run once per seed.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -444,9 +446,9 @@ pub struct StateUse {
 
 /// The legs of a controller in one world ([`Task::leg_visits`]) beside `trained`, the states
 /// it sensed in training.
-pub fn state_use(legs: &[LegVisit], trained: &Visited) -> StateUse {
+pub fn state_use(legs: &[LegVisit], trained: &StateSet) -> StateUse {
     let mut used = StateUse {
-        new_states: Visited::of_legs(legs).count_outside(trained),
+        new_states: LegVisit::sensed(legs).count_outside(trained),
         failed: 0,
         failed_through_new: 0,
         reached_through_new: 0,
@@ -467,11 +469,9 @@ pub fn state_use(legs: &[LegVisit], trained: &Visited) -> StateUse {
 /// minimised exactly (fewest rows, then fewest AND fuses): the compact disjunctive normal form
 /// the paper credits with generalisation (§7). It computes what `pla` computes on every state
 /// in `trained`, so it drives every training leg the same way.
-pub fn minimised_beyond(pla: &Pla, trained: &Visited) -> Result<Pla, MinimizeError> {
+pub fn minimised_beyond(pla: &Pla, trained: &StateSet) -> Result<Pla, MinimizeError> {
     let mut function = Function::from_pla(pla)?;
-    for x in trained.unseen() {
-        function.set_dont_care_state(u32::from(x));
-    }
+    function.set_dont_care_outside(trained);
     Ok(minimize::minimize(&function, &minimize::Options::default()).pla)
 }
 
@@ -525,12 +525,12 @@ mod tests {
     /// In its own training world a controller meets no new state; the counts add up.
     #[test]
     fn state_use_counts_legs_through_states_never_met() {
-        use crate::params::ModelParams;
-        use crate::world::World;
+        use crate::sim::params::ModelParams;
+        use crate::sim::world::World;
         let model = ModelParams::default();
         let task = |name| Task::new(World::builtin(name, &model).unwrap().unwrap(), model);
         let (convex, complex) = (task("convex").unwrap(), task("complex").unwrap());
-        let hand = Controller::from_pla(&crate::handcoded::pla()).unwrap();
+        let hand = Controller::from_pla(&crate::ehw::handcoded::pla()).unwrap();
         let trained = convex.states_sensed(&hand);
         let own = state_use(&convex.leg_visits(&hand), &trained);
         assert_eq!((own.new_states, own.failed_through_new), (0, 0));
@@ -546,12 +546,13 @@ mod tests {
         both.add(&complex.states_sensed(&hand));
         assert_eq!(other.new_states, both.count() - trained.count());
         // minimised beyond the states met, the controller keeps its legs in training
-        let min =
-            Controller::from_pla(&minimised_beyond(&crate::handcoded::pla(), &trained).unwrap())
-                .unwrap();
+        let min = Controller::from_pla(
+            &minimised_beyond(&crate::ehw::handcoded::pla(), &trained).unwrap(),
+        )
+        .unwrap();
         assert_eq!(convex.assess(&min), convex.assess(&hand));
         // with nothing known, every leg senses a new state
-        let none = state_use(&complex.leg_visits(&hand), &Visited::default());
+        let none = state_use(&complex.leg_visits(&hand), &StateSet::default());
         assert_eq!(none.failed_through_new, none.failed);
         assert_eq!(none.reached_through_new, RESTARTS as u32 - none.failed);
     }

@@ -8,10 +8,14 @@
 
 use serde::Deserialize;
 
-use crate::error::WorldError;
-use crate::geom::{Segment, Vec2, convex_hull, point_in_polygon, polygon_area2};
-use crate::params::ModelParams;
-use crate::robot::Pose;
+use crate::error::{FieldError, line_column};
+use crate::sim::geom::{Segment, Vec2, convex_hull, point_in_polygon, polygon_area2};
+use crate::sim::params::ModelParams;
+use crate::sim::robot::Pose;
+
+/// A world file that is malformed or describes an impossible world; the field is a path into
+/// the file: `obstacle[2].points[1]`, `start`, `arena.width`.
+pub type WorldError = FieldError;
 
 /// Number of new positions (restarts) of the task: the paper's 64.
 pub const RESTARTS: usize = 64;
@@ -24,22 +28,28 @@ const MAX_POLYGON_POINTS: usize = 1000;
 
 /// The built-in worlds: name and TOML text.
 pub const BUILTIN: [(&str, &str); 3] = [
-    ("convex", include_str!("../../../worlds/convex.toml")),
-    ("concave", include_str!("../../../worlds/concave.toml")),
-    ("complex", include_str!("../../../worlds/complex.toml")),
+    ("convex", include_str!("../../../../worlds/convex.toml")),
+    ("concave", include_str!("../../../../worlds/concave.toml")),
+    ("complex", include_str!("../../../../worlds/complex.toml")),
 ];
 
 /// The test worlds (`worlds/test/`): never used in training, only to see how evolved
 /// controllers generalise. Name and TOML text; each is also a built-in world by its name.
 pub const TEST: [(&str, &str); 5] = [
-    ("open4", include_str!("../../../worlds/test/open4.toml")),
+    ("open4", include_str!("../../../../worlds/test/open4.toml")),
     (
         "corridor",
-        include_str!("../../../worlds/test/corridor.toml"),
+        include_str!("../../../../worlds/test/corridor.toml"),
     ),
-    ("centre6", include_str!("../../../worlds/test/centre6.toml")),
-    ("tall", include_str!("../../../worlds/test/tall.toml")),
-    ("cross5", include_str!("../../../worlds/test/cross5.toml")),
+    (
+        "centre6",
+        include_str!("../../../../worlds/test/centre6.toml"),
+    ),
+    ("tall", include_str!("../../../../worlds/test/tall.toml")),
+    (
+        "cross5",
+        include_str!("../../../../worlds/test/cross5.toml"),
+    ),
 ];
 
 /// The hand-made held-out worlds (`worlds/holdout/`), made by hands that never saw the world
@@ -48,32 +58,35 @@ pub const TEST: [(&str, &str); 5] = [
 pub const HOLDOUT: [(&str, &str); 8] = [
     (
         "small3",
-        include_str!("../../../worlds/holdout/small3.toml"),
+        include_str!("../../../../worlds/holdout/small3.toml"),
     ),
     (
         "open4x5",
-        include_str!("../../../worlds/holdout/open4x5.toml"),
+        include_str!("../../../../worlds/holdout/open4x5.toml"),
     ),
-    ("wall5", include_str!("../../../worlds/holdout/wall5.toml")),
+    (
+        "wall5",
+        include_str!("../../../../worlds/holdout/wall5.toml"),
+    ),
     (
         "tees6x4",
-        include_str!("../../../worlds/holdout/tees6x4.toml"),
+        include_str!("../../../../worlds/holdout/tees6x4.toml"),
     ),
     (
         "clutter6x5",
-        include_str!("../../../worlds/holdout/clutter6x5.toml"),
+        include_str!("../../../../worlds/holdout/clutter6x5.toml"),
     ),
     (
         "zigzag3.5x6",
-        include_str!("../../../worlds/holdout/zigzag3.5x6.toml"),
+        include_str!("../../../../worlds/holdout/zigzag3.5x6.toml"),
     ),
     (
         "pockets7x5",
-        include_str!("../../../worlds/holdout/pockets7x5.toml"),
+        include_str!("../../../../worlds/holdout/pockets7x5.toml"),
     ),
     (
         "wide8x6",
-        include_str!("../../../worlds/holdout/wide8x6.toml"),
+        include_str!("../../../../worlds/holdout/wide8x6.toml"),
     ),
 ];
 
@@ -539,7 +552,7 @@ pub fn generate_restarts(world: &World, model: &ModelParams) -> Result<Vec<Pose>
             Pose::new(
                 p.x,
                 p.y,
-                crate::geom::wrap_angle(to_target + k as f64 * golden),
+                crate::sim::geom::wrap_angle(to_target + k as f64 * golden),
             )
         })
         .collect())
@@ -681,14 +694,6 @@ pub(crate) fn toml_error(text: &str, e: &toml::de::Error) -> WorldError {
         (None, None) => format!("line {line}"),
     };
     WorldError::new(field, format!("{message} (line {line}, column {column})"))
-}
-
-/// The 1-based line and column of byte `offset` of `text`.
-pub fn line_column(text: &str, offset: usize) -> (usize, usize) {
-    let before = &text[..offset.min(text.len())];
-    let line = before.matches('\n').count() + 1;
-    let column = before.chars().rev().take_while(|c| *c != '\n').count() + 1;
-    (line, column)
 }
 
 fn is_key(s: &str) -> bool {

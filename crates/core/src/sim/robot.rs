@@ -10,8 +10,8 @@
 
 use std::f64::consts::{PI, TAU};
 
-use crate::geom::{Arc, Segment, Vec2, wrap_angle};
-use crate::params::ModelParams;
+use crate::sim::geom::{Arc, Segment, Vec2, wrap_angle};
+use crate::sim::params::ModelParams;
 
 /// Position and heading (radians counter-clockwise from +x) of the robot's centre.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -838,14 +838,14 @@ mod tests {
 
     #[test]
     fn fast_step_matches_sense_then_advance() {
-        use crate::ga::{Purpose, stream};
-        use rand::RngExt;
+        use crate::rng::Prng;
+        use rand::{RngExt, SeedableRng};
         let model = ModelParams::default();
-        let world = crate::world::World::builtin("concave", &model)
+        let world = crate::sim::world::World::builtin("concave", &model)
             .unwrap()
             .unwrap();
         let s = Scene::new(world.edges(), world.target, &model);
-        let mut rng = stream(9, 0, 0, Purpose::Sample);
+        let mut rng = Prng::seed_from_u64(9);
         let mut hits = 0;
         for _ in 0..20_000 {
             let pose = at(

@@ -1,0 +1,14 @@
+//! The robot and its world (paper §2, §7): geometry, the robot's IR sensors, camera and eight
+//! motions ([`robot`]), worlds, their rules and the generator of new ones, and the task: the
+//! episode of 64 legs a controller drives and the fitness it earns ([`task`]).
+//!
+//! It uses the EHW (`ehw`: a controller is a PLA's truth table) and must not use learning or
+//! the experiments (`learn`, `experiments`).
+
+pub mod geom;
+pub mod params;
+pub mod robot;
+pub mod rules;
+pub mod task;
+pub mod world;
+pub mod worldgen;
