@@ -5,14 +5,15 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use gatebot_core::evolve::Evolution;
-use gatebot_core::ga;
-use gatebot_core::handcoded;
-use gatebot_core::params::{GaParams, ModelParams};
-use gatebot_core::pla::Pla;
-use gatebot_core::robot::Frame;
-use gatebot_core::task::{Controller, Task};
-use gatebot_core::world::World;
+use gatebot_core::ehw::handcoded;
+use gatebot_core::ehw::pla::Pla;
+use gatebot_core::learn::evolve::Evolution;
+use gatebot_core::learn::ga;
+use gatebot_core::learn::params::GaParams;
+use gatebot_core::sim::params::ModelParams;
+use gatebot_core::sim::robot::Frame;
+use gatebot_core::sim::task::{Controller, Task};
+use gatebot_core::sim::world::World;
 
 fn convex() -> Task {
     let model = ModelParams::default();
@@ -50,7 +51,7 @@ fn robot_step(c: &mut Criterion) {
     let controller = Controller::from_pla(&handcoded::pla()).expect("robot-sized");
     let scene = task.scene();
     // the poses the hand-coded controller passes through in convex, replayed step by step
-    let mut trajectory = gatebot_core::task::Trajectory::default();
+    let mut trajectory = gatebot_core::sim::task::Trajectory::default();
     task.run(&controller, &mut trajectory);
     let frames: Vec<Frame> = trajectory
         .steps

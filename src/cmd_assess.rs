@@ -2,8 +2,8 @@
 //! 64 legs driven on their own (the generalisation measure), the paper's episode (reaches and
 //! outcome) and the input states sensed; then the means over the worlds.
 
-use gatebot_core::task::{Controller, Task};
-use gatebot_core::world::RESTARTS;
+use gatebot_core::sim::task::{Controller, Task};
+use gatebot_core::sim::world::RESTARTS;
 use rayon::prelude::*;
 use serde_json::json;
 

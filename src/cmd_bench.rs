@@ -6,13 +6,14 @@ use std::hint::black_box;
 use std::io::Write as _;
 use std::time::Instant;
 
-use gatebot_core::evolve::Evolution;
-use gatebot_core::ga;
-use gatebot_core::handcoded;
-use gatebot_core::params::{GaParams, ModelParams};
-use gatebot_core::pla::Pla;
-use gatebot_core::task::{Controller, Task};
-use gatebot_core::world::World;
+use gatebot_core::ehw::handcoded;
+use gatebot_core::ehw::pla::Pla;
+use gatebot_core::learn::evolve::Evolution;
+use gatebot_core::learn::ga;
+use gatebot_core::learn::params::GaParams;
+use gatebot_core::sim::params::ModelParams;
+use gatebot_core::sim::task::{Controller, Task};
+use gatebot_core::sim::world::World;
 use serde_json::json;
 
 use crate::args::BenchArgs;

@@ -6,12 +6,12 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::Context as _;
-use gatebot_core::evolve::{Checkpoint, Draws, Evolution, State};
-use gatebot_core::params::RunConfig;
-use gatebot_core::pla::ControllerFile;
-use gatebot_core::task::{Controller, Trajectory};
-use gatebot_core::world::RESTARTS;
-use gatebot_core::worldgen::{self, Recipe};
+use gatebot_core::ehw::pla::ControllerFile;
+use gatebot_core::learn::evolve::{Checkpoint, Draws, Evolution, State};
+use gatebot_core::learn::params::RunConfig;
+use gatebot_core::sim::task::{Controller, Trajectory};
+use gatebot_core::sim::world::RESTARTS;
+use gatebot_core::sim::worldgen::{self, Recipe};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
@@ -273,7 +273,7 @@ impl Run<'_> {
                 "held_out_seeds_from": worldgen::HELD_OUT,
                 "chosen_by": format!(
                     "the {} validation worlds, among the best of every draw",
-                    gatebot_core::evolve::VALIDATION_WORLDS
+                    gatebot_core::learn::evolve::VALIDATION_WORLDS
                 ),
                 "worlds": self.generated_files()?,
             }),

@@ -1,11 +1,11 @@
 //! `gatebot export`: a controller as files that hardware tools read (paper §5: the best
 //! architecture bits are "downloaded into the robot evolvable hardware board"). The text comes
-//! from `gatebot_core::export`; this command only picks the format and the destination.
+//! from `gatebot_core::ehw::export`; this command only picks the format and the destination.
 
 use std::io::Write as _;
 
 use anyhow::Context as _;
-use gatebot_core::export::{self, Provenance};
+use gatebot_core::ehw::export::{self, Provenance};
 
 use crate::args::{ExportArgs, ExportFormat};
 use crate::files::write_atomic;

@@ -1,8 +1,8 @@
 //! `gatebot import`: a Berkeley (espresso) PLA becomes a controller file, one row per cube, so
 //! that circuits designed or minimised elsewhere run in the simulator.
 
-use gatebot_core::export;
-use gatebot_core::pla::{ControllerFile, Pla};
+use gatebot_core::ehw::export;
+use gatebot_core::ehw::pla::{ControllerFile, Pla};
 use serde_json::json;
 
 use crate::args::ImportArgs;

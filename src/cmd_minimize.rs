@@ -1,12 +1,13 @@
 //! `gatebot minimize`: the fewest rows that compute a controller's function (exact two-level
-//! minimisation, `gatebot_core::minimize`), written as a controller file and a Berkeley PLA.
+//! minimisation, `gatebot_core::ehw::minimize`), written as a controller file and a Berkeley PLA.
 //! With `--dont-care unseen --world W`, the input states the controller never meets in W are
 //! left free, which shows how much of the circuit the task really needs.
 
-use gatebot_core::export::{self, Provenance};
-use gatebot_core::minimize::{self, Function, Options, Visited};
-use gatebot_core::pla::ControllerFile;
-use gatebot_core::task::Controller;
+use gatebot_core::ehw::export::{self, Provenance};
+use gatebot_core::ehw::minimize::{self, Function, Options};
+use gatebot_core::ehw::pla::ControllerFile;
+use gatebot_core::ehw::states::StateSet;
+use gatebot_core::sim::task::Controller;
 use serde_json::json;
 
 use crate::args::{DontCare, MinimizeArgs};
@@ -33,11 +34,9 @@ pub fn minimize(args: &MinimizeArgs) -> anyhow::Result<()> {
             Ok(c) => c,
             Err(e) => return bad(&args.controller, e),
         };
-        let mut visited = Visited::default();
+        let mut visited = StateSet::default();
         let eval = task.run(&controller, &mut visited);
-        for x in visited.unseen() {
-            function.set_dont_care_state(x as u32);
-        }
+        function.set_dont_care_outside(&visited);
         unseen = Some((task, visited, eval));
     }
 

@@ -12,10 +12,11 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use anyhow::Context;
-use gatebot_core::params::{GaParams, ModelParams};
-use gatebot_core::reproduce::{self, Experiment, RandomSearch, SeedRun};
-use gatebot_core::task::Task;
-use gatebot_core::world::{self, World};
+use gatebot_core::experiments::reproduce::{self, Experiment, RandomSearch, SeedRun};
+use gatebot_core::learn::params::GaParams;
+use gatebot_core::sim::params::ModelParams;
+use gatebot_core::sim::task::Task;
+use gatebot_core::sim::world::{self, World};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::de::DeserializeOwned;
@@ -413,7 +414,7 @@ fn world_text(experiment: &Experiment) -> anyhow::Result<String> {
         Some(text) => text.into(),
         None => format!(
             "recipe {}",
-            serde_json::to_string(&gatebot_core::worldgen::Recipe::default())?
+            serde_json::to_string(&gatebot_core::sim::worldgen::Recipe::default())?
         ),
     })
 }

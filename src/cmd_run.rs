@@ -4,7 +4,8 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use gatebot_core::task::{Controller, Evaluation, LegVisit, Task, Trajectory, Visited};
+use gatebot_core::ehw::states::StateSet;
+use gatebot_core::sim::task::{Controller, Evaluation, LegVisit, Task, Trajectory};
 use serde_json::json;
 
 use crate::args::RunArgs;
@@ -52,7 +53,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
 /// generalisation count them): how many reach, and the input states sensed in them.
 pub struct Legs {
     pub reached: u32,
-    pub sensed: Visited,
+    pub sensed: StateSet,
 }
 
 impl Legs {
@@ -60,7 +61,7 @@ impl Legs {
         let legs = task.leg_visits(controller);
         Legs {
             reached: LegVisit::reached_count(&legs),
-            sensed: Visited::of_legs(&legs),
+            sensed: LegVisit::sensed(&legs),
         }
     }
 }

@@ -5,10 +5,10 @@
 
 use std::path::Path;
 
-use gatebot_core::params::ModelParams;
-use gatebot_core::rules;
-use gatebot_core::world::{self, World};
-use gatebot_core::worldgen;
+use gatebot_core::sim::params::ModelParams;
+use gatebot_core::sim::rules;
+use gatebot_core::sim::world::{self, World};
+use gatebot_core::sim::worldgen;
 use serde_json::json;
 
 use crate::args::WorldsArgs;

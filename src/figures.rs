@@ -3,8 +3,9 @@
 
 use std::path::Path;
 
-use gatebot_core::evolve::GenerationStats;
-use gatebot_core::task::{Task, Trajectory, Visited};
+use gatebot_core::ehw::states::StateSet;
+use gatebot_core::learn::evolve::GenerationStats;
+use gatebot_core::sim::task::{Task, Trajectory};
 use gatebot_render as render;
 
 use crate::files::write_atomic;
@@ -36,7 +37,7 @@ pub fn write_trajectory(
 pub fn write_map(
     dir: &Path,
     table: &[u8; 256],
-    sensed: Option<(&Visited, &str)>,
+    sensed: Option<(&StateSet, &str)>,
 ) -> anyhow::Result<()> {
     write_atomic(&dir.join(MAP[0]), render::map_svg(table).as_bytes(), false)?;
     write_atomic(&dir.join(MAP[1]), &render::map_png(table)?, false)?;

@@ -4,12 +4,13 @@
 
 use std::path::{Path, PathBuf};
 
-use gatebot_core::handcoded;
-use gatebot_core::params::{ModelParams, RunConfig};
-use gatebot_core::pla::{ControllerFile, Pla};
-use gatebot_core::task::{Controller, Task};
-use gatebot_core::world::{self, World};
-use gatebot_core::worldgen::Recipe;
+use gatebot_core::ehw::handcoded;
+use gatebot_core::ehw::pla::{ControllerFile, Pla};
+use gatebot_core::learn::params::RunConfig;
+use gatebot_core::sim::params::ModelParams;
+use gatebot_core::sim::task::{Controller, Task};
+use gatebot_core::sim::world::{self, World};
+use gatebot_core::sim::worldgen::Recipe;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 

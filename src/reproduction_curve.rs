@@ -4,10 +4,10 @@
 //! in — the built-in worlds, the test worlds and the hand-made held-out worlds — beside the
 //! hand-coded controller and the controllers evolved in `concave` alone.
 
-use gatebot_core::handcoded;
-use gatebot_core::reproduce::{self, Spread};
-use gatebot_core::task::{Controller, LegVisit};
-use gatebot_core::world;
+use gatebot_core::ehw::handcoded;
+use gatebot_core::experiments::reproduce::{self, Spread};
+use gatebot_core::sim::task::{Controller, LegVisit};
+use gatebot_core::sim::world;
 use gatebot_render::{self as render, CurveFigure, CurvePoint};
 use serde_json::{Value, json};
 

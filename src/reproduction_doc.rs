@@ -7,11 +7,14 @@
 
 use std::path::Path;
 
-use gatebot_core::handcoded;
-use gatebot_core::pla::Pla;
-use gatebot_core::reproduce::{self, Experiment, RandomSearch, SeedRun, Spread, StateUse};
-use gatebot_core::task::{Controller, Evaluation, LegVisit, Task, Trajectory, Visited};
-use gatebot_core::world::RESTARTS;
+use gatebot_core::ehw::handcoded;
+use gatebot_core::ehw::pla::Pla;
+use gatebot_core::ehw::states::StateSet;
+use gatebot_core::experiments::reproduce::{
+    self, Experiment, RandomSearch, SeedRun, Spread, StateUse,
+};
+use gatebot_core::sim::task::{Controller, Evaluation, LegVisit, Task, Trajectory};
+use gatebot_core::sim::world::RESTARTS;
 use gatebot_render as render;
 use serde_json::{Value, json};
 
@@ -153,11 +156,11 @@ impl Replays {
                 )
             })
             .collect();
-        let trained: Vec<Visited> = visits
+        let trained: Vec<StateSet> = visits
             .iter()
             .find(|(w, _)| *w == TRAINED_ON)
             .map_or(Vec::new(), |(_, legs)| {
-                legs.iter().map(|l| Visited::of_legs(l)).collect()
+                legs.iter().map(|l| LegVisit::sensed(l)).collect()
             });
         let minimised: Vec<Pla> = plas
             .iter()

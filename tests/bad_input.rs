@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use gatebot_core::pla::{ControllerFile, Pla};
+use gatebot_core::ehw::pla::{ControllerFile, Pla};
 
 use crate::common::{assert_one_line_error, gatebot, repo_file, write};
 

@@ -1,8 +1,8 @@
 //! `gatebot evolve`: the files of a run directory (SPEC §4), thread-count independence, and
 //! refusing to overwrite a run.
 
-use gatebot_core::evolve::GenerationStats;
-use gatebot_core::pla::ControllerFile;
+use gatebot_core::ehw::pla::ControllerFile;
+use gatebot_core::learn::evolve::GenerationStats;
 
 use crate::common::{assert_ok, assert_same_files, code, gatebot, read_json, stderr};
 

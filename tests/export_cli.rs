@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use gatebot_core::pla::{ControllerFile, Pla};
+use gatebot_core::ehw::pla::{ControllerFile, Pla};
 
 use crate::common::{assert_ok, code, gatebot, repo_file, stderr, stdout, write};
 
@@ -110,7 +110,7 @@ fn import_round_trips_an_exported_pla() {
     let tmp = tempfile::tempdir().unwrap();
     for spec in ["handcoded".to_string(), evolved()] {
         let original = if spec == "handcoded" {
-            gatebot_core::handcoded::pla()
+            gatebot_core::ehw::handcoded::pla()
         } else {
             read_controller(Path::new(&spec))
         };

@@ -15,9 +15,9 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use gatebot_core::ga::{self, Purpose};
-use gatebot_core::params::GaParams;
-use gatebot_core::pla::{ControllerFile, Pla, Row};
+use gatebot_core::ehw::pla::{ControllerFile, Pla, Row};
+use gatebot_core::learn::ga::{self, Purpose};
+use gatebot_core::learn::params::GaParams;
 
 use crate::common::{assert_ok, gatebot, repo_file, stdout};
 use crate::tools;
@@ -44,7 +44,7 @@ fn cases(dir: &Path) -> Vec<Case> {
     v.push(Case {
         name: "handcoded".into(),
         spec: "handcoded".into(),
-        pla: gatebot_core::handcoded::pla(),
+        pla: gatebot_core::ehw::handcoded::pla(),
     });
     for seed in [1, 2] {
         let mut rng = ga::stream(seed, 0, 0, Purpose::Init);

@@ -70,13 +70,16 @@ fn evolved_controller_replays() {
 }
 
 /// The built-in `concave` world's task and the hand-coded controller.
-fn concave_and_handcoded() -> (gatebot_core::task::Task, gatebot_core::task::Controller) {
-    use gatebot_core::params::ModelParams;
-    use gatebot_core::task::{Controller, Task};
-    use gatebot_core::world::World;
+fn concave_and_handcoded() -> (
+    gatebot_core::sim::task::Task,
+    gatebot_core::sim::task::Controller,
+) {
+    use gatebot_core::sim::params::ModelParams;
+    use gatebot_core::sim::task::{Controller, Task};
+    use gatebot_core::sim::world::World;
     let model = ModelParams::default();
     let world = World::builtin("concave", &model).unwrap().unwrap();
-    let hand = Controller::from_pla(&gatebot_core::handcoded::pla()).unwrap();
+    let hand = Controller::from_pla(&gatebot_core::ehw::handcoded::pla()).unwrap();
     (Task::new(world, model).unwrap(), hand)
 }
 

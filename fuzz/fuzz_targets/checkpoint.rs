@@ -2,10 +2,11 @@
 //! continues for a generation without panicking.
 #![no_main]
 
-use gatebot_core::evolve::{Checkpoint, Evolution};
-use gatebot_core::params::{GaParams, ModelParams};
-use gatebot_core::task::Task;
-use gatebot_core::world::World;
+use gatebot_core::learn::evolve::{Checkpoint, Evolution};
+use gatebot_core::learn::params::GaParams;
+use gatebot_core::sim::params::ModelParams;
+use gatebot_core::sim::task::Task;
+use gatebot_core::sim::world::World;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

@@ -5,13 +5,13 @@
 //! builds a task for its model or refuses with an error.
 #![no_main]
 
-use gatebot_core::error::ConfigError;
-use gatebot_core::evolve::Evolution;
-use gatebot_core::ga::{self, Mutation, Purpose};
-use gatebot_core::params::RunConfig;
-use gatebot_core::pla::Pla;
-use gatebot_core::task::{Controller, Task};
-use gatebot_core::world::World;
+use gatebot_core::learn::params::ConfigError;
+use gatebot_core::learn::evolve::Evolution;
+use gatebot_core::learn::ga::{self, Mutation, Purpose};
+use gatebot_core::learn::params::RunConfig;
+use gatebot_core::ehw::pla::Pla;
+use gatebot_core::sim::task::{Controller, Task};
+use gatebot_core::sim::world::World;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

@@ -2,7 +2,7 @@
 //! round-trip and whose two evaluators agree.
 #![no_main]
 
-use gatebot_core::pla::{ControllerFile, Pla};
+use gatebot_core::ehw::pla::{ControllerFile, Pla};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

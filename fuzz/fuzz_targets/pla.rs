@@ -1,7 +1,7 @@
 //! Berkeley PLA files: any text is refused with a `PlaError` or parses without panicking.
 #![no_main]
 
-use gatebot_core::export::parse_berkeley_pla;
+use gatebot_core::ehw::export::parse_berkeley_pla;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

@@ -2,10 +2,10 @@
 //! gives a world in which the hand-coded controller runs an episode without panicking.
 #![no_main]
 
-use gatebot_core::handcoded;
-use gatebot_core::params::ModelParams;
-use gatebot_core::task::{Controller, Task};
-use gatebot_core::world::World;
+use gatebot_core::ehw::handcoded;
+use gatebot_core::sim::params::ModelParams;
+use gatebot_core::sim::task::{Controller, Task};
+use gatebot_core::sim::world::World;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

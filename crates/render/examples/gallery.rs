@@ -4,10 +4,12 @@
 
 use std::path::PathBuf;
 
-use gatebot_core::evolve::Evolution;
-use gatebot_core::params::{GaParams, ModelParams};
-use gatebot_core::task::{Controller, Task, Trajectory};
-use gatebot_core::{handcoded, world::World};
+use gatebot_core::ehw::handcoded;
+use gatebot_core::learn::evolve::Evolution;
+use gatebot_core::learn::params::GaParams;
+use gatebot_core::sim::params::ModelParams;
+use gatebot_core::sim::task::{Controller, Task, Trajectory};
+use gatebot_core::sim::world::World;
 use gatebot_render::{Report, config_pairs};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

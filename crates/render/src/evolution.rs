@@ -7,8 +7,8 @@
 //! [`parse_generations_csv`]. Pixels: the plot area spans the generations left to right and
 //! 0..=1 (more when a run reached every target: fitness then exceeds 64) bottom to top.
 
-use gatebot_core::evolve::GenerationStats;
-use gatebot_core::world::RESTARTS;
+use gatebot_core::learn::evolve::GenerationStats;
+use gatebot_core::sim::world::RESTARTS;
 
 use crate::Figure;
 use crate::canvas::{Canvas, Color, Point, Style, TextStyle};

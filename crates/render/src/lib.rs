@@ -16,8 +16,8 @@
 //! `String`s and bytes, and the caller writes them.
 //!
 //! ```
-//! use gatebot_core::{handcoded, params::ModelParams, task::{Controller, Task, Trajectory}};
-//! use gatebot_core::world::World;
+//! use gatebot_core::ehw::handcoded;
+//! use gatebot_core::sim::{params::ModelParams, task::{Controller, Task, Trajectory}, world::World};
 //!
 //! let model = ModelParams::default();
 //! let world = World::builtin("convex", &model).unwrap().unwrap();
@@ -54,8 +54,9 @@ pub use recording::Recording;
 pub use report::{Report, config_pairs, report_html};
 pub use trajectory::TrajectoryFigure;
 
-use gatebot_core::evolve::GenerationStats;
-use gatebot_core::task::{Task, Trajectory, Visited};
+use gatebot_core::ehw::states::StateSet;
+use gatebot_core::learn::evolve::GenerationStats;
+use gatebot_core::sim::task::{Task, Trajectory};
 
 /// Why a picture could not be made.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -149,7 +150,7 @@ pub fn map_png(table: &[u8; 256]) -> Result<Vec<u8>, RenderError> {
 
 /// All 256 input states of a motion table as a 16 × 16 grid, SVG; with `sensed` (the states
 /// sensed in a world, and its name) the others are faded.
-pub fn table_svg(table: &[u8; 256], sensed: Option<(&Visited, &str)>) -> String {
+pub fn table_svg(table: &[u8; 256], sensed: Option<(&StateSet, &str)>) -> String {
     svg(&table_figure(table, sensed))
 }
 
@@ -157,7 +158,7 @@ pub fn table_svg(table: &[u8; 256], sensed: Option<(&Visited, &str)>) -> String 
 /// [`table_svg`].
 pub fn table_png(
     table: &[u8; 256],
-    sensed: Option<(&Visited, &str)>,
+    sensed: Option<(&StateSet, &str)>,
 ) -> Result<Vec<u8>, RenderError> {
     png(&table_figure(table, sensed))
 }
@@ -165,7 +166,7 @@ pub fn table_png(
 /// The full table, faded where `sensed` (if any) says the states were never sensed.
 pub(crate) fn table_figure<'a>(
     table: &'a [u8; 256],
-    sensed: Option<(&'a Visited, &'a str)>,
+    sensed: Option<(&'a StateSet, &'a str)>,
 ) -> TableFigure<'a> {
     let figure = TableFigure::new(table);
     match sensed {

@@ -20,8 +20,8 @@
 //! arcs about the standing wheel for the four turning motions, a near-full circle for the
 //! rotations. A legend names the motions with the codes of `Motion::name()`.
 
-use gatebot_core::robot::Motion;
-use gatebot_core::task::Visited;
+use gatebot_core::ehw::states::StateSet;
+use gatebot_core::sim::robot::Motion;
 
 use crate::Figure;
 use crate::canvas::{Canvas, Color, Point, Style, TextStyle};
@@ -302,7 +302,7 @@ pub struct TableFigure<'a> {
     pub name: Option<&'a str>,
     /// The states the controller senses in a world, and the world's name: the others are
     /// drawn faded.
-    pub sensed: Option<(&'a Visited, &'a str)>,
+    pub sensed: Option<(&'a StateSet, &'a str)>,
 }
 
 /// The veil over a cell whose state was never sensed.
@@ -323,7 +323,7 @@ impl<'a> TableFigure<'a> {
     }
 
     /// The grid, with the states not in `sensed` (those never sensed in `world`) faded.
-    pub fn sensed(self, sensed: &'a Visited, world: &'a str) -> Self {
+    pub fn sensed(self, sensed: &'a StateSet, world: &'a str) -> Self {
         Self {
             sensed: Some((sensed, world)),
             ..self
@@ -456,10 +456,10 @@ mod tests {
     /// sample; without, none is.
     #[test]
     fn table_veils_exactly_the_states_never_sensed() {
-        use gatebot_core::robot::Pose;
-        use gatebot_core::task::{Observer, StepRecord};
+        use gatebot_core::sim::robot::Pose;
+        use gatebot_core::sim::task::{Observer, StepRecord};
         let table = [3u8; 256];
-        let mut sensed = Visited::default();
+        let mut sensed = StateSet::default();
         for x in [0u8, 5, 64, 255] {
             sensed.step(&StepRecord {
                 leg: 0,

@@ -14,8 +14,9 @@
 
 use std::fmt::Write;
 
-use gatebot_core::evolve::GenerationStats;
-use gatebot_core::task::{Task, Trajectory, Visited};
+use gatebot_core::ehw::states::StateSet;
+use gatebot_core::learn::evolve::GenerationStats;
+use gatebot_core::sim::task::{Task, Trajectory};
 
 use crate::svg::{SvgCanvas, escape, inline, num};
 use crate::trajectory::{TrajectoryFigure, legs};
@@ -44,7 +45,7 @@ pub struct Report<'a> {
     pub table: &'a [u8; 256],
     /// The input states it senses in the task's 64 legs (`Task::states_sensed`), if known:
     /// the full table fades the others.
-    pub sensed: Option<&'a Visited>,
+    pub sensed: Option<&'a StateSet>,
     /// The run's history, one entry per generation; empty for a replay (no Fig. 8 then).
     pub history: &'a [GenerationStats],
     /// The run's seed, if it was evolved.
@@ -346,7 +347,7 @@ fn animation_frames(figure: &TrajectoryFigure<'_>) -> (Vec<String>, Vec<usize>) 
     let frame = figure.frame();
     let mut out = Vec::new();
     let mut leg_starts = vec![0];
-    let push = |pose: &gatebot_core::robot::Pose, out: &mut Vec<String>| {
+    let push = |pose: &gatebot_core::sim::robot::Pose, out: &mut Vec<String>| {
         let p = frame.to_px(pose.position());
         out.push(format!("{:.1}", p.0));
         out.push(format!("{:.1}", p.1));

@@ -13,9 +13,9 @@
 //! The world maps to pixels by a [`Frame`]: metres scaled to fit [`ARENA_PX`], y up in the
 //! world and down on the canvas.
 
-use gatebot_core::geom::Vec2;
-use gatebot_core::robot::{Motion, Pose};
-use gatebot_core::task::{Outcome, Task, Trajectory};
+use gatebot_core::sim::geom::Vec2;
+use gatebot_core::sim::robot::{Motion, Pose};
+use gatebot_core::sim::task::{Outcome, Task, Trajectory};
 
 use crate::Figure;
 use crate::canvas::{Canvas, Color, Point, Style, TextStyle, dedup, text_width};

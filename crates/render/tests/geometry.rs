@@ -2,9 +2,9 @@
 //! sits on an obstacle edge where the robot's disc touches it, the loop of a stuck robot is
 //! highlighted, and every episode ending is marked.
 
-use gatebot_core::geom::Vec2;
-use gatebot_core::robot::Motion;
-use gatebot_core::task::{Outcome, Task};
+use gatebot_core::sim::geom::Vec2;
+use gatebot_core::sim::robot::Motion;
+use gatebot_core::sim::task::{Outcome, Task};
 use gatebot_render::recording::Item;
 use gatebot_render::{TrajectoryFigure, record};
 
@@ -198,7 +198,7 @@ fn everything_is_drawn_inside_the_canvas() {
 #[test]
 fn an_episode_not_yet_run_still_draws() {
     let task = task_from(TINY);
-    let empty = gatebot_core::task::Trajectory {
+    let empty = gatebot_core::sim::task::Trajectory {
         start: task.world().start,
         ..Default::default()
     };

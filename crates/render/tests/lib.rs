@@ -7,12 +7,14 @@ mod png_output;
 mod report;
 mod svg_output;
 
-use gatebot_core::evolve::{Evolution, GenerationStats};
-use gatebot_core::params::{GaParams, ModelParams};
-use gatebot_core::pla::{Pla, Row};
-use gatebot_core::robot::Motion;
-use gatebot_core::task::{Controller, Task, Trajectory};
-use gatebot_core::{handcoded, world::World};
+use gatebot_core::ehw::handcoded;
+use gatebot_core::ehw::pla::{Pla, Row};
+use gatebot_core::learn::evolve::{Evolution, GenerationStats};
+use gatebot_core::learn::params::GaParams;
+use gatebot_core::sim::params::ModelParams;
+use gatebot_core::sim::robot::Motion;
+use gatebot_core::sim::task::{Controller, Task, Trajectory};
+use gatebot_core::sim::world::World;
 
 /// The built-in worlds.
 pub const WORLDS: [&str; 3] = ["convex", "concave", "complex"];

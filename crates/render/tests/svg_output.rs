@@ -75,7 +75,7 @@ fn map_and_table_svgs_parse_with_all_cells_and_a_legend() {
     assert_eq!(count(&doc, "polygon", "cell"), 48);
     assert_eq!(count(&doc, "polygon", "legend-swatch"), 8);
     assert_eq!(count(&doc, "polyline", "glyph"), 48 + 8);
-    for m in gatebot_core::robot::Motion::ALL {
+    for m in gatebot_core::sim::robot::Motion::ALL {
         let name = format!("{} {}", m as u8, m.name());
         assert!(map.contains(&name), "the legend names {name}");
     }
@@ -103,7 +103,7 @@ fn evolution_svg_parses_with_three_curves() {
     assert!(text.contains("1 = 64 new positions"));
     // generations.csv read back draws the same picture
     let csv = {
-        let mut s = String::from(gatebot_core::evolve::GenerationStats::CSV_HEADER);
+        let mut s = String::from(gatebot_core::learn::evolve::GenerationStats::CSV_HEADER);
         for h in &history {
             s.push('\n');
             s.push_str(&h.csv_line());
