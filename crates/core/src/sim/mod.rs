@@ -9,6 +9,7 @@ pub mod geom;
 pub mod params;
 pub mod robot;
 pub mod rules;
+pub mod simulator;
 pub mod task;
 pub mod world;
 pub mod worldgen;

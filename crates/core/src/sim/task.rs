@@ -15,7 +15,8 @@ use crate::ehw::pla::ControllerError;
 use crate::ehw::pla::Pla;
 use crate::ehw::states::StateSet;
 use crate::sim::params::ModelParams;
-use crate::sim::robot::{Frame, Motion, Pose, Scene, Step};
+use crate::sim::robot::{Motion, Pose, Scene};
+use crate::sim::simulator::Simulator;
 use crate::sim::world::WorldError;
 use crate::sim::world::{RESTARTS, World};
 
@@ -141,33 +142,56 @@ enum LegEnd {
     Stuck,
 }
 
-/// One leg driven: how it ended, where the robot was then, and its steps.
-struct Leg {
+/// One leg driven: how it ended, the robot then, and its steps.
+struct Leg<R> {
     end: LegEnd,
-    frame: Frame,
+    robot: R,
     steps: u32,
 }
 
-/// A world made ready for episodes: the scene, the 64 new positions, and the model.
+/// A world made ready for episodes: its simulator (by default the exact one, [`Scene`]), the
+/// 64 new positions, and the model.
 #[derive(Debug, Clone)]
-pub struct Task {
+pub struct Task<S = Scene> {
     world: World,
     model: ModelParams,
-    scene: Scene,
+    simulator: S,
     restarts: Vec<Pose>,
 }
 
 impl Task {
-    /// The task in `world` for a robot of `model`.
+    /// The task in `world` for a robot of `model`, in the exact simulator.
     pub fn new(world: World, model: ModelParams) -> Result<Self, WorldError> {
-        let restarts = world.restart_positions(&model)?;
         let scene = Scene::new(world.edges(), world.target, &model);
+        Self::with_simulator(world, model, scene)
+    }
+
+    /// The exact simulator's scene.
+    pub fn scene(&self) -> &Scene {
+        &self.simulator
+    }
+}
+
+impl<S: Simulator> Task<S> {
+    /// The task in `world` for a robot of `model`, driven in `simulator` (a model of that
+    /// world).
+    pub fn with_simulator(
+        world: World,
+        model: ModelParams,
+        simulator: S,
+    ) -> Result<Self, WorldError> {
+        let restarts = world.restart_positions(&model)?;
         Ok(Self {
             world,
             model,
-            scene,
+            simulator,
             restarts,
         })
+    }
+
+    /// The simulator episodes run in.
+    pub fn simulator(&self) -> &S {
+        &self.simulator
     }
 
     /// The world.
@@ -178,11 +202,6 @@ impl Task {
     /// The robot model.
     pub fn model(&self) -> &ModelParams {
         &self.model
-    }
-
-    /// The simulation scene.
-    pub fn scene(&self) -> &Scene {
-        &self.scene
     }
 
     /// The 64 new positions, in the order the robot is moved to them.
@@ -209,7 +228,7 @@ impl Task {
         // leg k + 1 starts at new position k + 1, which is `restarts[k]`
         let failed = (episode.reaches as usize).min(RESTARTS - 1);
         for &start in &self.restarts[failed..RESTARTS - 1] {
-            let leg = self.drive_leg(controller, Frame::new(start), 0, &mut ());
+            let leg = self.drive_leg(controller, self.simulator.place(start), 0, &mut ());
             assessment.steps += u64::from(leg.steps);
             assessment.legs += u32::from(leg.end == LegEnd::Reached);
         }
@@ -223,7 +242,7 @@ impl Task {
             .chain(self.restarts[..RESTARTS - 1].iter().copied())
             .map(|start| {
                 let mut visited = StateSet::default();
-                let leg = self.drive_leg(controller, Frame::new(start), 0, &mut visited);
+                let leg = self.drive_leg(controller, self.simulator.place(start), 0, &mut visited);
                 LegVisit {
                     reached: leg.end == LegEnd::Reached,
                     visited,
@@ -237,50 +256,47 @@ impl Task {
         LegVisit::sensed(&self.leg_visits(controller))
     }
 
-    /// Drives one leg (number `leg`) from `frame` until a reach, a hit or `max_steps` steps,
+    /// Drives one leg (number `leg`) from `robot` until a reach, a hit or `max_steps` steps,
     /// reporting every step to `observer`.
     fn drive_leg<O: Observer + ?Sized>(
         &self,
         controller: &Controller,
-        mut frame: Frame,
+        mut robot: S::Robot,
         leg: u32,
         observer: &mut O,
-    ) -> Leg {
+    ) -> Leg<S::Robot> {
         let mut steps = 0u32;
         let end = loop {
-            let (inputs, motion, step) = self.scene.step(&frame, |x| controller.motion(x));
+            let from = self.simulator.pose(&robot);
+            let (inputs, motion, hit) = self.simulator.step(&mut robot, |x| controller.motion(x));
             steps += 1;
-            let to = match step {
-                Step::Moved(f) => f,
-                Step::Hit => frame,
-            };
+            let to = self.simulator.pose(&robot);
             observer.step(&StepRecord {
                 leg,
-                from: frame.pose,
+                from,
                 inputs,
                 motion,
-                to: to.pose,
-                hit: step == Step::Hit,
+                to,
+                hit,
             });
-            if step == Step::Hit {
+            if hit {
                 break LegEnd::Hit;
             }
-            frame = to;
             // a reach on the last allowed step counts
-            if self.reached(&frame) {
+            if self.reached(&to) {
                 break LegEnd::Reached;
             }
             if steps >= self.model.max_steps {
                 break LegEnd::Stuck;
             }
         };
-        Leg { end, frame, steps }
+        Leg { end, robot, steps }
     }
 
     /// Whether the robot's centre is within the reach radius of the target, compared
     /// squared, without a square root.
-    fn reached(&self, frame: &Frame) -> bool {
-        let to = frame.position() - self.world.target;
+    fn reached(&self, pose: &Pose) -> bool {
+        let to = pose.position() - self.world.target;
         to.dot(to) <= self.model.reach_radius * self.model.reach_radius
     }
 
@@ -293,14 +309,14 @@ impl Task {
     ) -> Evaluation {
         let target = self.world.target;
         let max_steps = self.model.max_steps;
-        let mut frame = Frame::new(self.world.start);
+        let mut robot = self.simulator.place(self.world.start);
         let mut reaches = 0u32;
         let mut steps = 0u64;
         observer.start(&self.world.start);
         let (outcome, leg_steps) = loop {
-            let leg = self.drive_leg(controller, frame, reaches, observer);
+            let leg = self.drive_leg(controller, robot, reaches, observer);
             steps += u64::from(leg.steps);
-            frame = leg.frame;
+            robot = leg.robot;
             match leg.end {
                 LegEnd::Hit => break (Outcome::Hit, leg.steps),
                 LegEnd::Stuck => break (Outcome::Stuck, leg.steps),
@@ -313,9 +329,9 @@ impl Task {
             }
             let next = self.restarts[reaches as usize - 1];
             observer.reach(reaches, Some(&next));
-            frame = Frame::new(next);
+            robot = self.simulator.place(next);
         };
-        let distance = frame.position().dist(target);
+        let distance = self.simulator.pose(&robot).position().dist(target);
         let s = if outcome == Outcome::Hit {
             max_steps
         } else {
