@@ -11,13 +11,18 @@
 //! second. When the animation shows the
 //! last frame the page sets `data-done="1"` on `<body>` (browser tests wait for it); a script
 //! error sets `data-error` on `<body>`.
-
-use std::fmt::Write;
+//!
+//! The page is written with [`maud::html!`], which escapes every value put in it (the world's
+//! and the controller's names, the configuration): escaping is the default, not a call to
+//! remember. What goes in unescaped is marked `PreEscaped` where it goes in: the figures' SVG,
+//! made by [`SvgCanvas`], which escapes its own text, and the constant CSS and scripts with the
+//! animation's numbers.
 
 use gatebot_core::evolve::GenerationStats;
 use gatebot_core::task::{Task, Trajectory, Visited};
+use maud::{DOCTYPE, Markup, PreEscaped, html};
 
-use crate::svg::{SvgCanvas, escape, inline, num};
+use crate::svg::{SvgCanvas, inline, num};
 use crate::trajectory::{TrajectoryFigure, legs};
 use crate::{EvolutionFigure, Figure, MapFigure};
 
@@ -119,38 +124,119 @@ figcaption { color: #5f6368; font-size: 13px; margin-top: 4px; }
 #status { font-family: 'DejaVu Sans Mono', Menlo, Consolas, monospace; color: #3c4043; }
 ";
 
-/// The report as one self-contained HTML page.
+/// The report as one self-contained HTML page. `maud::html!` escapes every value it is given;
+/// only the figures' SVG, the CSS and the scripts go in as `PreEscaped`.
 pub fn report_html(report: &Report<'_>) -> String {
     let world = report.task.world();
-    let e = report.trajectory.evaluation;
-    let mut h = String::with_capacity(512 * 1024);
     let title = format!("gatebot report — {} — {}", world.name, report.controller);
-    let _ = write!(
-        h,
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
-         <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n\
-         <title>{}</title>\n<style>{CSS}</style>\n\
-         <script>window.addEventListener('error', function (e) {{ \
-         document.body && document.body.setAttribute('data-error', String(e.message)); }});</script>\n\
-         </head>\n<body data-done=\"0\">\n",
-        escape(&title)
+    let figure = TrajectoryFigure::new(report.task, report.trajectory, report.controller);
+    let table = crate::table_figure(
+        report.table,
+        report.sensed.map(|v| (v, world.name.as_str())),
     );
-    let _ = writeln!(h, "<h1>{}</h1>", escape(&title));
-    h.push_str(
-        "<p class=\"lead\">A reimplementation of Keymeulen et al., <i>Robot Learning using \
-         Gate-Level Evolvable Hardware</i> (EWLR-6, 1998): a reactive PLA controller, evolved \
-         by a genetic algorithm, drives a simulated robot to a target while avoiding \
-         obstacles.</p>\n",
+    let table_caption = format!(
+        "The motion of every one of the 256 input states{}.",
+        if report.sensed.is_some() {
+            "; faded, the states never sensed in the world's 64 legs"
+        } else {
+            ""
+        }
     );
+    let page = html! {
+        (DOCTYPE)
+        html lang="en" {
+            (head(&title))
+            body data-done="0" {
+                h1 { (title) }
+                p.lead {
+                    "A reimplementation of Keymeulen et al., "
+                    i { "Robot Learning using Gate-Level Evolvable Hardware" }
+                    " (EWLR-6, 1998): a reactive PLA controller, evolved by a genetic algorithm, \
+                     drives a simulated robot to a target while avoiding obstacles."
+                }
+                (tables(report))
+                h2 { "Best individual's episode (Figs. 6, 9–11)" }
+                (controls())
+                (svg_figure(
+                    "trajectory",
+                    &trajectory_svg_with_robot(&figure),
+                    "Path coloured by leg; numbered circles are the 64 new positions in the order \
+                     the robot is moved to them after each reach; the magenta robot replays the \
+                     episode.",
+                ))
+                @if !report.history.is_empty() {
+                    h2 { "Evolution (Fig. 8)" }
+                    (svg_figure(
+                        "evolution",
+                        &crate::svg(&EvolutionFigure::new(report.history)),
+                        "Fitness of the best individual (1 = 64 new positions), its robot steps \
+                         and the mean fitness, per generation.",
+                    ))
+                }
+                h2 { "Sensor → motion map (Fig. 7)" }
+                (svg_figure(
+                    "map",
+                    &crate::svg(&MapFigure::new(report.table)),
+                    "The motion chosen in 48 representative input states: 12 obstacle patterns × \
+                     4 target directions.",
+                ))
+                (svg_figure("table", &crate::svg(&table), &table_caption))
+                (animation_script(&figure))
+            }
+        }
+    };
+    let mut out = page.into_string();
+    out.push('\n');
+    out
+}
 
-    // summary and configuration
-    h.push_str("<div class=\"tables\">\n<div>\n<h2>Summary</h2>\n");
+/// The `<head>`: the title, the CSS and the script that records a script error on `<body>`.
+fn head(title: &str) -> Markup {
+    html! {
+        head {
+            meta charset="utf-8";
+            meta name="viewport" content="width=device-width, initial-scale=1";
+            title { (title) }
+            // a constant: no value of the run is in it
+            style { (PreEscaped(CSS)) }
+            // a constant: no value of the run is in it
+            script { (PreEscaped(ERROR_JS)) }
+        }
+    }
+}
+
+/// Sets `data-error` on `<body>` at the first script error (the browser test reads it).
+const ERROR_JS: &str = "window.addEventListener('error', function (e) { \
+    document.body && document.body.setAttribute('data-error', String(e.message)); });";
+
+/// The summary table and, if there is one, the configuration table, side by side.
+fn tables(report: &Report<'_>) -> Markup {
+    html! {
+        div.tables {
+            div {
+                h2 { "Summary" }
+                (kv_table("summary", &summary(report)))
+            }
+            @if !report.config.is_empty() {
+                div {
+                    h2 { "Configuration" }
+                    (kv_table("config", &report.config))
+                }
+            }
+        }
+    }
+}
+
+/// The summary's rows: the world, the controller, the seed, the generations and the
+/// episode's evaluation; `—` for what is not known.
+fn summary(report: &Report<'_>) -> Vec<(&'static str, String)> {
+    let e = report.trajectory.evaluation;
     let generations = match report.history.last() {
         Some(last) => format!("{} (0–{})", report.history.len(), last.generation),
         None => "—".to_string(),
     };
-    let summary: Vec<(&str, String)> = vec![
-        ("world", world.name.clone()),
+    vec![
+        ("world", report.task.world().name.clone()),
         ("controller", report.controller.to_string()),
         ("seed", report.seed.map_or("—".into(), |s| s.to_string())),
         ("generations", generations),
@@ -168,100 +254,80 @@ pub fn report_html(report: &Report<'_>) -> String {
             e.map_or("—".into(), |e| format!("{:.6}", e.fitness)),
         ),
         ("gatebot", gatebot_core::VERSION.to_string()),
-    ];
-    kv_table(
-        &mut h,
-        "summary",
-        summary.iter().map(|(k, v)| (*k, v.as_str())),
-    );
-    h.push_str("</div>\n");
-    if !report.config.is_empty() {
-        h.push_str("<div>\n<h2>Configuration</h2>\n");
-        kv_table(
-            &mut h,
-            "config",
-            report.config.iter().map(|(k, v)| (k.as_str(), v.as_str())),
-        );
-        h.push_str("</div>\n");
-    }
-    h.push_str("</div>\n");
+    ]
+}
 
-    // the trajectory with its animation
-    let figure = TrajectoryFigure::new(report.task, report.trajectory, report.controller);
-    let (frames, leg_starts) = animation_frames(&figure);
-    h.push_str("<h2>Best individual's episode (Figs. 6, 9–11)</h2>\n");
-    h.push_str(
-        "<div class=\"controls\"><button id=\"play\" type=\"button\">Play</button>\
-         <input id=\"scrub\" type=\"range\" min=\"0\" max=\"0\" value=\"0\" \
-         aria-label=\"step\"><span id=\"status\">step 0</span></div>\n",
-    );
-    let _ = writeln!(
-        h,
-        "<figure id=\"trajectory\">{}<figcaption>Path coloured by leg; numbered circles are \
-         the 64 new positions in the order the robot is moved to them after each reach; the \
-         magenta robot replays the episode.</figcaption></figure>",
-        inline(&trajectory_svg_with_robot(&figure))
-    );
-
-    if !report.history.is_empty() {
-        h.push_str("<h2>Evolution (Fig. 8)</h2>\n");
-        let _ = writeln!(
-            h,
-            "<figure id=\"evolution\">{}<figcaption>Fitness of the best individual (1 = 64 new \
-             positions), its robot steps and the mean fitness, per generation.</figcaption>\
-             </figure>",
-            inline(&crate::svg(&EvolutionFigure::new(report.history)))
-        );
-    }
-
-    h.push_str("<h2>Sensor → motion map (Fig. 7)</h2>\n");
-    let _ = writeln!(
-        h,
-        "<figure id=\"map\">{}<figcaption>The motion chosen in 48 representative input states: \
-         12 obstacle patterns × 4 target directions.</figcaption></figure>",
-        inline(&crate::svg(&MapFigure::new(report.table)))
-    );
-    let _ = writeln!(
-        h,
-        "<figure id=\"table\">{}<figcaption>The motion of every one of the 256 input states{}.\
-         </figcaption></figure>",
-        inline(&crate::svg(&crate::table_figure(
-            report.table,
-            report.sensed.map(|v| (v, world.name.as_str()))
-        ))),
-        if report.sensed.is_some() {
-            "; faded, the states never sensed in the world's 64 legs"
-        } else {
-            ""
+/// A key/value table of class `kv {class}`, one row per pair.
+fn kv_table<K: AsRef<str>, V: AsRef<str>>(class: &str, rows: &[(K, V)]) -> Markup {
+    html! {
+        table.kv.(class) {
+            @for (k, v) in rows {
+                tr { th { (k.as_ref()) } td { (v.as_ref()) } }
+            }
         }
-    );
+    }
+}
 
-    // the animation
+/// The animation's controls: play / pause, the slider to scrub and the status line.
+fn controls() -> Markup {
+    html! {
+        div.controls {
+            button id="play" type="button" { "Play" }
+            input id="scrub" type="range" min="0" max="0" value="0" aria-label="step";
+            span id="status" { "step 0" }
+        }
+    }
+}
+
+/// A `<figure>` of the SVG picture `svg` with its caption.
+fn svg_figure(id: &str, svg: &str, caption: &str) -> Markup {
+    html! {
+        figure id=(id) {
+            // made by our SvgCanvas, which escapes every text and class it writes; the rest
+            // of it (and the report's robot) is numbers and constant markup
+            (PreEscaped(inline(svg)))
+            figcaption { (caption) }
+        }
+    }
+}
+
+/// The script that plays the episode of `figure`: its frames, leg starts, step count, outcome
+/// and pace as `var`s, then [`ANIMATION_JS`].
+fn animation_script(figure: &TrajectoryFigure<'_>) -> Markup {
+    let (frames, leg_starts) = animation_frames(figure);
     let steps = frames.len() / 3 - leg_starts.len();
-    let outcome = e.map_or("", |e| e.outcome.as_str());
-    let n = (frames.len() / 3).max(1) as f64;
+    let outcome = figure
+        .trajectory
+        .evaluation
+        .map_or("", |e| e.outcome.as_str());
+    let (per_tick, tick_ms) = pace(frames.len() / 3);
+    let legs: Vec<String> = leg_starts.iter().map(usize::to_string).collect();
+    let vars = format!(
+        "\nvar FRAMES = [{}];\nvar LEGS = [{}];\n\
+         var STEPS = {steps}, OUTCOME = {}, PER_TICK = {per_tick}, TICK_MS = {tick_ms};\n",
+        frames.join(","),
+        legs.join(","),
+        serde_json::Value::from(outcome),
+    );
+    html! {
+        script {
+            // script text is not HTML-escaped: it is numbers, the outcome's fixed name as a
+            // JSON string, and the constant ANIMATION_JS, none of which can hold `</script>`
+            (PreEscaped(vars))
+            (PreEscaped(ANIMATION_JS))
+        }
+    }
+}
+
+/// The frames shown per tick and the time between ticks in milliseconds, so that `frames`
+/// frames play in about [`PLAY_SECONDS`].
+fn pace(frames: usize) -> (f64, f64) {
+    let n = frames.max(1) as f64;
     let tick_ms = (PLAY_SECONDS * 1000.0 / n)
         .clamp(MIN_TICK_MS, MAX_TICK_MS)
         .round();
     let per_tick = (n * tick_ms / (PLAY_SECONDS * 1000.0)).ceil().max(1.0);
-    h.push_str("<script>\n");
-    let _ = writeln!(h, "var FRAMES = [{}];", frames.join(","));
-    let _ = writeln!(
-        h,
-        "var LEGS = [{}];",
-        leg_starts
-            .iter()
-            .map(|s| s.to_string())
-            .collect::<Vec<_>>()
-            .join(",")
-    );
-    let _ = writeln!(
-        h,
-        "var STEPS = {steps}, OUTCOME = \"{outcome}\", PER_TICK = {per_tick}, TICK_MS = {tick_ms};"
-    );
-    h.push_str(ANIMATION_JS);
-    h.push_str("</script>\n</body>\n</html>\n");
-    h
+    (per_tick, tick_ms)
 }
 
 /// The animation script: reads `FRAMES`, `LEGS`, `STEPS`, `OUTCOME`, `PER_TICK`, `TICK_MS`.
@@ -308,14 +374,6 @@ const ANIMATION_JS: &str = r#"(function () {
   start();
 })();
 "#;
-
-fn kv_table<'b>(h: &mut String, class: &str, rows: impl Iterator<Item = (&'b str, &'b str)>) {
-    let _ = writeln!(h, "<table class=\"kv {class}\">");
-    for (k, v) in rows {
-        let _ = writeln!(h, "<tr><th>{}</th><td>{}</td></tr>", escape(k), escape(v));
-    }
-    h.push_str("</table>\n");
-}
 
 /// The trajectory figure with the animated robot (`<g id="bot">`) on top.
 fn trajectory_svg_with_robot(figure: &TrajectoryFigure<'_>) -> String {
@@ -373,7 +431,61 @@ fn animation_frames(figure: &TrajectoryFigure<'_>) -> (Vec<String>, Vec<usize>) 
 
 #[cfg(test)]
 mod tests {
+    use gatebot_core::params::ModelParams;
+    use gatebot_core::task::Controller;
+    use gatebot_core::{handcoded, world::World};
+
     use super::*;
+
+    /// Markup in the world's name, the controller's name and a configuration value.
+    const WORLD: &str = r#"<script>W</script> "W" & W"#;
+    const CONTROLLER: &str = r#"<script>C</script> "C" & C"#;
+    const VALUE: &str = r#"<script>V</script> "V" & V"#;
+
+    /// The report of the hand-coded controller on `convex` renamed [`WORLD`], named
+    /// [`CONTROLLER`], with [`VALUE`] in its configuration.
+    fn hostile_report() -> String {
+        let model = ModelParams::default();
+        let mut world = World::builtin("convex", &model).unwrap().unwrap();
+        world.name = WORLD.to_string();
+        let task = Task::new(world, model).unwrap();
+        let controller = Controller::from_pla(&handcoded::pla()).unwrap();
+        let mut trajectory = Trajectory::default();
+        task.run(&controller, &mut trajectory);
+        let sensed = task.states_sensed(&controller);
+        let mut report = Report::new(&task, &trajectory, CONTROLLER, controller.table());
+        report.sensed = Some(&sensed);
+        report.config = config_pairs(&serde_json::json!({ "note": VALUE }));
+        report_html(&report)
+    }
+
+    #[test]
+    fn values_are_escaped_by_default() {
+        let html = hostile_report();
+        for (value, name) in [(WORLD, "W"), (CONTROLLER, "C"), (VALUE, "V")] {
+            let escaped =
+                format!("&lt;script&gt;{name}&lt;/script&gt; &quot;{name}&quot; &amp; {name}");
+            assert!(html.contains(&escaped), "{value} escaped");
+            assert!(!html.contains(&format!("<script>{name}")), "{value} raw");
+        }
+        assert!(html.contains("<th>controller</th><td>&lt;script&gt;C"));
+        assert!(html.contains("<th>note</th><td>&lt;script&gt;V"));
+        assert!(html.contains("<title>gatebot report — &lt;script&gt;W"));
+        // only the page's own two scripts
+        assert_eq!(html.matches("<script>").count(), 2);
+    }
+
+    #[test]
+    fn figures_go_in_unescaped() {
+        let html = hostile_report();
+        for id in ["trajectory", "map", "table"] {
+            assert!(html.contains(&format!("<figure id=\"{id}\"><svg ")), "{id}");
+        }
+        assert_eq!(html.matches("</svg>").count(), 3);
+        assert!(!html.contains("&lt;svg"));
+        assert!(html.contains("<style>\nbody {"), "the CSS as it is");
+        assert!(html.contains("OUTCOME = \""), "the script as it is");
+    }
 
     #[test]
     fn config_flattens_objects() {

@@ -162,19 +162,12 @@ pub fn inline(svg: &str) -> String {
     svg.replacen(XMLNS, "", 1)
 }
 
-/// Escapes `&`, `<`, `>`, `"` and `'` for XML text and attributes.
+/// Escapes `&`, `<`, `>` and `"` for XML text and double-quoted attributes, with maud's
+/// escaper, the one of the HTML report. `'` is left as it is: it is plain in text, and every
+/// attribute written here is in double quotes.
 pub fn escape(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            c => out.push(c),
-        }
-    }
+    let _ = maud::Escaper::new(&mut out).write_str(s);
     out
 }
 
@@ -224,9 +217,29 @@ mod tests {
         );
         let s = c.finish();
         assert!(s.contains(r##"<circle class="dot" cx="1" cy="2" r="3" fill="#000000"/>"##));
-        assert!(s.contains("a&lt;b &amp; &#39;c&#39;"));
+        assert!(s.contains("a&lt;b &amp; 'c'"));
         assert!(s.contains(r#"stroke-opacity="0.5""#));
         assert!(s.ends_with("</svg>\n"));
         assert!(!inline(&s).contains("http"));
+    }
+
+    #[test]
+    fn escaped_text_and_attributes_read_back_as_written() {
+        const MARKUP: &str = r#"<a href="x">&'y'</a>"#;
+        assert_eq!(
+            escape(MARKUP),
+            "&lt;a href=&quot;x&quot;&gt;&amp;'y'&lt;/a&gt;"
+        );
+        let mut c = SvgCanvas::new(10.0, 10.0);
+        let style = TextStyle::new(9.0, Color::BLACK).class(MARKUP);
+        c.text((0.0, 5.0), MARKUP, &style);
+        let svg = c.finish();
+        let doc = roxmltree::Document::parse(&svg).expect("well-formed XML");
+        let text = doc
+            .descendants()
+            .find(|n| n.has_tag_name("text"))
+            .expect("a text");
+        assert_eq!(text.attribute("class"), Some(MARKUP));
+        assert_eq!(text.text(), Some(MARKUP));
     }
 }
