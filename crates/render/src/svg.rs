@@ -162,20 +162,13 @@ pub fn inline(svg: &str) -> String {
     svg.replacen(XMLNS, "", 1)
 }
 
-/// Escapes `&`, `<`, `>`, `"` and `'` for XML text and attributes.
+/// Escapes text for XML text and attributes with maud's escaper, the one of the HTML report
+/// (`&`, `<`, `>`, `"`), and `'` as `&#39;` too, as the figures have always been written, so
+/// that a figure made again is the same file.
 pub fn escape(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            c => out.push(c),
-        }
-    }
-    out
+    let _ = maud::Escaper::new(&mut out).write_str(s);
+    out.replace('\'', "&#39;")
 }
 
 /// A coordinate with at most 2 decimals, no trailing zeros.
@@ -228,5 +221,25 @@ mod tests {
         assert!(s.contains(r#"stroke-opacity="0.5""#));
         assert!(s.ends_with("</svg>\n"));
         assert!(!inline(&s).contains("http"));
+    }
+
+    #[test]
+    fn escaped_text_and_attributes_read_back_as_written() {
+        const MARKUP: &str = r#"<a href="x">&'y'</a>"#;
+        assert_eq!(
+            escape(MARKUP),
+            "&lt;a href=&quot;x&quot;&gt;&amp;&#39;y&#39;&lt;/a&gt;"
+        );
+        let mut c = SvgCanvas::new(10.0, 10.0);
+        let style = TextStyle::new(9.0, Color::BLACK).class(MARKUP);
+        c.text((0.0, 5.0), MARKUP, &style);
+        let svg = c.finish();
+        let doc = roxmltree::Document::parse(&svg).expect("well-formed XML");
+        let text = doc
+            .descendants()
+            .find(|n| n.has_tag_name("text"))
+            .expect("a text");
+        assert_eq!(text.attribute("class"), Some(MARKUP));
+        assert_eq!(text.text(), Some(MARKUP));
     }
 }
