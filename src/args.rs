@@ -245,7 +245,7 @@ pub struct ImportArgs {
 #[derive(Debug, Args)]
 pub struct ReproduceArgs {
     /// Seeds per experiment (seeds 1..=N).
-    #[arg(long, default_value_t = crate::cmd_reproduce::Plan::DEFAULT_SEEDS, conflicts_with_all = ["quick", "resume"])]
+    #[arg(long, default_value_t = gatebot_core::experiments::plan::Plan::DEFAULT_SEEDS, conflicts_with_all = ["quick", "resume"])]
     pub seeds: u64,
     /// Most generations of each evolution (default 500).
     #[arg(long, conflicts_with = "resume")]

@@ -12,11 +12,14 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use anyhow::Context;
+use gatebot_core::experiments::plan::{Findings, MAX_SEEDS, Plan, curve_worlds};
+use gatebot_core::experiments::replays::{Curve, Replays};
 use gatebot_core::experiments::reproduce::{self, Experiment, RandomSearch, SeedRun};
 use gatebot_core::learn::params::GaParams;
 use gatebot_core::sim::params::ModelParams;
 use gatebot_core::sim::task::Task;
 use gatebot_core::sim::world::{self, World};
+use gatebot_render as render;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::de::DeserializeOwned;
@@ -25,140 +28,9 @@ use serde::{Deserialize, Serialize};
 use crate::args::ReproduceArgs;
 use crate::files::{create_dir, write_atomic};
 use crate::input::{bad, read_json};
-use crate::reproduction_doc;
 
 /// The plan file in a reproduction directory.
 const PLAN: &str = "plan.json";
-
-/// Most seeds of a reproduction.
-const MAX_SEEDS: u64 = 1000;
-
-/// What a reproduction runs; stored in `plan.json` so that `--resume` needs nothing else.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Plan {
-    pub format: String,
-    pub version: u32,
-    /// Seeds of every experiment.
-    pub seeds: Vec<u64>,
-    /// Most generations of each evolution.
-    pub generations: u32,
-    /// Whether this is the `--quick` smoke test.
-    pub quick: bool,
-}
-
-impl Plan {
-    const FORMAT: &'static str = "gatebot-reproduction-plan";
-    /// Seeds of a full reproduction unless `--seeds` says otherwise.
-    pub const DEFAULT_SEEDS: u64 = 10;
-    /// Seeds and generations of the `--quick` smoke test.
-    pub const QUICK: (u64, u32) = (2, 60);
-
-    /// Generations of each evolution unless `--generations` says otherwise: the quick test's,
-    /// or the GA's default (500).
-    pub fn default_generations(quick: bool) -> u32 {
-        if quick {
-            Self::QUICK.1
-        } else {
-            GaParams::default().generations
-        }
-    }
-
-    fn from_args(args: &ReproduceArgs) -> Self {
-        let seeds = if args.quick {
-            Self::QUICK.0
-        } else {
-            args.seeds
-        };
-        Self {
-            format: Self::FORMAT.into(),
-            version: 1,
-            seeds: (1..=seeds).collect(),
-            generations: args
-                .generations
-                .unwrap_or(Self::default_generations(args.quick)),
-            quick: args.quick,
-        }
-    }
-
-    /// Seeds of the generalisation curve: its runs cost 1–16 times a paper run's.
-    pub const CURVE_SEEDS: usize = 3;
-
-    /// The paper's experiments, then the generalisation curve (in the quick smoke test, only
-    /// its one generated world and the drawn ones).
-    pub fn experiments(&self) -> Vec<Experiment> {
-        let fixed: &[u32] = if self.quick {
-            &reproduce::CURVE_FIXED[..1]
-        } else {
-            &reproduce::CURVE_FIXED
-        };
-        let mut all = reproduce::experiments(self.generations);
-        all.extend(reproduce::curve_experiments(self.generations, fixed));
-        all
-    }
-
-    /// The seeds `experiment` runs with: every seed, but the first [`Plan::CURVE_SEEDS`] (one
-    /// in the quick smoke test) for the generalisation curve.
-    pub fn seeds_of(&self, experiment: &Experiment) -> &[u64] {
-        if experiment.generated.is_none() {
-            return &self.seeds;
-        }
-        let n = if self.quick { 1 } else { Self::CURVE_SEEDS };
-        &self.seeds[..n.min(self.seeds.len())]
-    }
-
-    /// Bad input from `source` unless the seeds are 1 to [`MAX_SEEDS`] different ones and the
-    /// generations valid (the flags cannot give other seeds; a `plan.json` can).
-    fn check(&self, source: impl std::fmt::Display) -> anyhow::Result<()> {
-        if self.seeds.is_empty() || self.seeds.len() as u64 > MAX_SEEDS {
-            return bad(source, format!("seeds: must hold 1 to {MAX_SEEDS} seeds"));
-        }
-        let mut distinct = self.seeds.clone();
-        distinct.sort_unstable();
-        distinct.dedup();
-        if distinct.len() != self.seeds.len() {
-            return bad(source, "seeds: must all differ");
-        }
-        match self.experiments()[0].ga.validate() {
-            Ok(()) => Ok(()),
-            Err(e) => bad(source, e),
-        }
-    }
-}
-
-/// Everything a reproduction found, before it is written up.
-pub struct Findings {
-    pub plan: Plan,
-    /// Per experiment, its runs in seed order.
-    pub runs: Vec<(Experiment, Vec<SeedRun>)>,
-    /// Random search on each training world, in seed order, on the GA's budget of that seed.
-    pub random: Vec<(String, Vec<RandomSearch>)>,
-    /// The tasks of every world, by name.
-    pub tasks: BTreeMap<String, Task>,
-    /// Wall time of this invocation.
-    pub seconds: f64,
-    /// Whether it resumed an earlier one, whose finished runs were reused and are not in
-    /// `seconds`.
-    pub resumed: bool,
-    pub threads: usize,
-}
-
-/// The worlds evolved controllers are replayed in: the built-in ones, then the test worlds.
-pub fn replay_worlds() -> Vec<&'static str> {
-    world::BUILTIN
-        .iter()
-        .chain(&world::TEST)
-        .map(|(name, _)| *name)
-        .collect()
-}
-
-/// The worlds of the generalisation curve, none of them trained in: the replay worlds, then
-/// the hand-made held-out worlds.
-pub fn curve_worlds() -> Vec<&'static str> {
-    let mut worlds = replay_worlds();
-    worlds.extend(world::HOLDOUT.iter().map(|(name, _)| *name));
-    worlds
-}
 
 pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
     let (plan, out) = match &args.resume {
@@ -167,9 +39,11 @@ pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
             if !(1..=MAX_SEEDS).contains(&args.seeds) {
                 return bad("--seeds", format!("must be 1 to {MAX_SEEDS}"));
             }
-            let plan = Plan::from_args(args);
+            let plan = Plan::new(args.seeds, args.generations, args.quick);
             let out = args.out.clone().unwrap_or(PathBuf::from("runs/reproduce"));
-            plan.check("--generations")?;
+            if let Err(e) = plan.check() {
+                return bad("--generations", e);
+            }
             prepare_out_dir(&out, &plan, args.force)?;
             (plan, out)
         }
@@ -191,14 +65,43 @@ pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
         seconds: started.elapsed().as_secs_f64(),
         resumed: args.resume.is_some(),
         threads: pool.current_num_threads(),
+        machine: machine(),
     };
-    let headline = reproduction_doc::write(&findings, &out)?;
+    let headline = write_up(&findings, &out)?;
     outln!(
         "{headline}\nWrote {}/: reproduction.json, reproduction.md, reproduction.html, \
          figures/ and jobs/.",
         out.display()
     )?;
     Ok(())
+}
+
+/// Writes the write-up of `findings` into `out`: the JSON, Markdown, HTML and figures;
+/// returns its one-line summary.
+fn write_up(findings: &Findings, out: &Path) -> anyhow::Result<String> {
+    let replays = Replays::measure(findings)?;
+    let curve = Curve::measure(findings)?;
+    let write_up = render::reproduction::write_up(findings, &replays, curve.as_ref())?;
+    create_dir(&out.join("figures"))?;
+    for f in &write_up.figures {
+        write_atomic(&out.join("figures").join(&f.file), f.svg.as_bytes(), false)?;
+    }
+    write_atomic(
+        &out.join("reproduction.json"),
+        write_up.json.as_bytes(),
+        true,
+    )?;
+    write_atomic(
+        &out.join("reproduction.md"),
+        write_up.markdown.as_bytes(),
+        true,
+    )?;
+    write_atomic(
+        &out.join("reproduction.html"),
+        write_up.html.as_bytes(),
+        true,
+    )?;
+    Ok(write_up.headline)
 }
 
 /// Refuses to overwrite an earlier reproduction unless `force`, which clears its runs;
@@ -236,7 +139,9 @@ fn read_plan(dir: &Path) -> anyhow::Result<Plan> {
             format!("format: expected {} version 1", Plan::FORMAT),
         );
     }
-    plan.check(path.display())?;
+    if let Err(e) = plan.check() {
+        return bad(path.display(), e);
+    }
     create_dir(&dir.join("jobs"))?;
     Ok(plan)
 }
@@ -478,4 +383,22 @@ fn read_job<T: DeserializeOwned>(path: &Path) -> anyhow::Result<Option<T>> {
         return Ok(None);
     }
     read_json(path).map(Some)
+}
+/// The processor and system, for the record.
+fn machine() -> String {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|info| {
+            info.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|m| m.trim().to_string())
+        })
+        .unwrap_or_else(|| "an unknown processor".into());
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    format!(
+        "{cpu} ({cores} cores, {} {})",
+        std::env::consts::OS,
+        std::env::consts::ARCH
+    )
 }

@@ -25,8 +25,6 @@ mod cmd_worlds;
 mod figures;
 mod files;
 mod input;
-mod reproduction_curve;
-mod reproduction_doc;
 
 use std::io::Write as _;
 use std::process::ExitCode;

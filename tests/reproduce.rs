@@ -152,7 +152,7 @@ fn quick_reproduction_writes_every_table_and_figure() {
         );
     }
     // the same controllers minimised beyond the states met in training: at most as many rows
-    let minimised = &r["generalisation"]["minimised_beyond_training"];
+    let minimised = &r["generalisation"]["minimized_beyond_training"];
     for n in minimised["rows"].as_array().unwrap() {
         assert!((1..=50).contains(&n.as_u64().unwrap()), "{minimised}");
     }

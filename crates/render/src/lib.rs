@@ -38,11 +38,13 @@
 
 pub mod canvas;
 pub mod curve;
+pub mod document;
 pub mod evolution;
 pub mod map;
 pub mod raster;
 pub mod recording;
 pub mod report;
+pub mod reproduction;
 pub mod svg;
 pub mod trajectory;
 

@@ -1,7 +1,11 @@
-//! The experiments (paper §7 and beyond): what a reproduction runs, one seed's evolution reduced
-//! to its numbers, random search on a budget of robot steps, replays of the evolved controllers
-//! in worlds they never saw, and the statistics that summarise them over seeds.
+//! The experiments (paper §7 and beyond): what a reproduction runs ([`plan`]), one seed's
+//! evolution reduced to its numbers, random search on a budget of robot steps and the
+//! statistics that summarise seeds ([`reproduce`]), and the replays of the evolved controllers
+//! in worlds they never saw ([`replays`]).
 //!
-//! It may use every other part of the core; nothing in the core uses it.
+//! It may use every other part of the core; nothing in the core uses it. It does no I/O: the
+//! command line reads and writes the jobs, the render crate writes the findings up.
 
+pub mod plan;
+pub mod replays;
 pub mod reproduce;

@@ -469,10 +469,15 @@ pub fn state_use(legs: &[LegVisit], trained: &StateSet) -> StateUse {
 /// minimised exactly (fewest rows, then fewest AND fuses): the compact disjunctive normal form
 /// the paper credits with generalisation (§7). It computes what `pla` computes on every state
 /// in `trained`, so it drives every training leg the same way.
-pub fn minimised_beyond(pla: &Pla, trained: &StateSet) -> Result<Pla, MinimizeError> {
+pub fn minimized_beyond(pla: &Pla, trained: &StateSet) -> Result<Pla, MinimizeError> {
     let mut function = Function::from_pla(pla)?;
     function.set_dont_care_outside(trained);
     Ok(minimize::minimize(&function, &minimize::Options::default()).pla)
+}
+
+/// The mean of counts of targets reached, as a share of the 64, in percent (0 for none).
+pub fn percent_of_targets(reached: impl IntoIterator<Item = f64>) -> f64 {
+    Spread::of(reached).map_or(0.0, |s| 100.0 * s.mean / RESTARTS as f64)
 }
 
 /// The index of the median run of `runs` for the figures: among the solved ones the one with
@@ -547,7 +552,7 @@ mod tests {
         assert_eq!(other.new_states, both.count() - trained.count());
         // minimised beyond the states met, the controller keeps its legs in training
         let min = Controller::from_pla(
-            &minimised_beyond(&crate::ehw::handcoded::pla(), &trained).unwrap(),
+            &minimized_beyond(&crate::ehw::handcoded::pla(), &trained).unwrap(),
         )
         .unwrap();
         assert_eq!(convex.assess(&min), convex.assess(&hand));

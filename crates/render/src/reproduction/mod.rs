@@ -5,61 +5,64 @@
 //! The document is built once as a list of blocks (headings, paragraphs, tables, figures) and
 //! then printed as Markdown and as HTML, so the two never disagree.
 
-use std::path::Path;
-
 use gatebot_core::ehw::handcoded;
-use gatebot_core::ehw::pla::Pla;
-use gatebot_core::ehw::states::StateSet;
+use gatebot_core::experiments::plan::{Findings, Plan, TRAINED_ON, solved_at};
+use gatebot_core::experiments::replays::{Curve, ReplayError, Replays};
 use gatebot_core::experiments::reproduce::{
     self, Experiment, RandomSearch, SeedRun, Spread, StateUse,
 };
-use gatebot_core::sim::task::{Controller, Evaluation, LegVisit, Task, Trajectory};
+use gatebot_core::sim::task::{Controller, Task, Trajectory};
 use gatebot_core::sim::world::RESTARTS;
-use gatebot_render as render;
 use serde_json::{Value, json};
 
-use crate::cmd_reproduce::{Findings, Plan, replay_worlds};
-use crate::files::{create_dir, write_atomic};
-use crate::reproduction_curve::{self, Curve};
+use crate::document::{self, Block, FigureFile, table};
 
-/// The world the generalisation controllers were trained in.
-pub const TRAINED_ON: &str = "concave";
+mod curve;
 
-/// Writes the JSON, Markdown, HTML and figures into `out`; returns a one-line summary.
-pub fn write(findings: &Findings, out: &Path) -> anyhow::Result<String> {
-    let replays = Replays::of(findings);
-    let curve = Curve::of(findings);
+/// The write-up of a reproduction, ready to be written to files.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WriteUp {
+    /// `reproduction.json`: every number.
+    pub json: String,
+    /// `reproduction.md`.
+    pub markdown: String,
+    /// `reproduction.html`, self-contained.
+    pub html: String,
+    /// The figures, for `figures/`.
+    pub figures: Vec<FigureFile>,
+    /// One line for the terminal.
+    pub headline: String,
+}
+
+/// The write-up of `findings`, their replays and their generalisation curve (if the plan ran
+/// its experiments).
+pub fn write_up(
+    findings: &Findings,
+    replays: &Replays,
+    curve: Option<&Curve>,
+) -> Result<WriteUp, ReplayError> {
     let mut figures = figures(findings)?;
-    figures.extend(curve.as_ref().map(Curve::figure));
-    create_dir(&out.join("figures"))?;
-    for f in &figures {
-        write_atomic(&out.join("figures").join(&f.file), f.svg.as_bytes(), false)?;
+    figures.extend(curve.map(curve::figure));
+    let blocks = document(findings, replays, curve, &figures);
+    let mut summary = summary_json(findings, replays);
+    if let Some(curve) = curve {
+        summary["generalisation_curve"] = curve::json(curve);
     }
-    let blocks = document(findings, &replays, curve.as_ref(), &figures);
-    let mut summary = summary_json(findings, &replays);
-    if let Some(curve) = &curve {
-        summary["generalisation_curve"] = curve.json();
-    }
-    let mut json_text = serde_json::to_string_pretty(&summary)?;
-    json_text.push('\n');
-    write_atomic(&out.join("reproduction.json"), json_text.as_bytes(), true)?;
-    write_atomic(
-        &out.join("reproduction.md"),
-        markdown(&blocks, &figures).as_bytes(),
-        true,
-    )?;
-    write_atomic(
-        &out.join("reproduction.html"),
-        html(&blocks, &figures).as_bytes(),
-        true,
-    )?;
-    Ok(headline(findings, &replays))
+    let mut json = serde_json::to_string_pretty(&summary).expect("JSON values print");
+    json.push('\n');
+    Ok(WriteUp {
+        json,
+        markdown: document::markdown(&blocks, &figures),
+        html: document::html("gatebot: reproduction", &blocks, &figures),
+        figures,
+        headline: headline(findings, replays),
+    })
 }
 
 /// One line for the terminal.
 fn headline(findings: &Findings, replays: &Replays) -> String {
     let part = |name: &str| {
-        let runs = runs_of(findings, name);
+        let runs = findings.runs_of(name);
         format!(
             "{name}: {}{}",
             solved_text(runs),
@@ -79,241 +82,22 @@ fn headline(findings: &Findings, replays: &Replays) -> String {
     )
 }
 
-fn runs_of_experiment<'a>(findings: &'a Findings, experiment: &str) -> Option<&'a Experiment> {
-    findings
-        .runs
-        .iter()
-        .map(|(e, _)| e)
-        .find(|e| e.name == experiment)
-}
-
-/// The mean of counts of targets reached, as a share of the 64, in percent (0 for none).
-pub fn percent_of_targets(reached: impl IntoIterator<Item = f64>) -> f64 {
-    Spread::of(reached).map_or(0.0, |s| 100.0 * s.mean / RESTARTS as f64)
-}
-
-/// The best individual of each run of `experiment`, in seed order.
-fn best_plas(findings: &Findings, experiment: &str) -> Vec<Pla> {
-    runs_of(findings, experiment)
-        .iter()
-        .map(|r| r.best_pla().expect("checked when its job was read"))
-        .collect()
-}
-
-/// The controllers of robot-sized PLAs.
-fn robots(plas: &[Pla]) -> Vec<Controller> {
-    plas.iter()
-        .map(|pla| Controller::from_pla(pla).expect("robot-sized"))
-        .collect()
-}
-
-fn runs_of<'a>(findings: &'a Findings, experiment: &str) -> &'a [SeedRun] {
-    findings
-        .runs
-        .iter()
-        .find(|(e, _)| e.name == experiment)
-        .map_or(&[], |(_, r)| r.as_slice())
-}
-
-fn solved_at(runs: &[SeedRun]) -> Option<Spread> {
-    Spread::of(runs.iter().filter_map(|r| r.solved_at.map(f64::from)))
-}
-
-/// The replays: every controller evolved on [`TRAINED_ON`] in every world, and the
-/// hand-coded controller in every world.
-struct Replays {
-    /// Per world: its name, and for each seed's controller the reaches of its episode and the
-    /// legs it completes on their own ([`Task::assess`]).
-    generalisation: Vec<(String, Vec<(u32, u32)>)>,
-    /// Per seed: how many of the 256 input states its controller sensed in training.
-    trained_states: Vec<usize>,
-    /// Per unseen world, per seed: its legs there beside the states it sensed in training.
-    state_use: Vec<(String, Vec<StateUse>)>,
-    /// Per seed: the rows of its controller minimised beyond the states it sensed in training
-    /// ([`reproduce::minimised_beyond`]).
-    minimised_rows: Vec<usize>,
-    /// Per unseen world, per seed: the legs the minimised controller completes there.
-    minimised_legs: Vec<(String, Vec<u32>)>,
-    /// Per world, whether [`reproduce::SEVERAL_WORLDS`] trained in it, and per seed the legs
-    /// its controller completes there.
-    several: Vec<(String, bool, Vec<u32>)>,
-    handcoded: Vec<(String, Evaluation)>,
-}
-
-impl Replays {
-    fn of(findings: &Findings) -> Self {
-        let plas = best_plas(findings, TRAINED_ON);
-        let controllers = robots(&plas);
-        let hand = Controller::from_pla(&handcoded::pla()).expect("robot-sized");
-        // every controller's 64 legs in every world, each driven once
-        let visits: Vec<(&str, Vec<Vec<LegVisit>>)> = replay_worlds()
-            .into_iter()
-            .map(|name| {
-                let task = &findings.tasks[name];
-                (
-                    name,
-                    controllers.iter().map(|c| task.leg_visits(c)).collect(),
-                )
-            })
-            .collect();
-        let trained: Vec<StateSet> = visits
-            .iter()
-            .find(|(w, _)| *w == TRAINED_ON)
-            .map_or(Vec::new(), |(_, legs)| {
-                legs.iter().map(|l| LegVisit::sensed(l)).collect()
-            });
-        let minimised: Vec<Pla> = plas
-            .iter()
-            .zip(&trained)
-            .map(|(pla, t)| reproduce::minimised_beyond(pla, t).expect("robot-sized"))
-            .collect();
-        let minimised_controllers = robots(&minimised);
-        let several_controllers = robots(&best_plas(findings, reproduce::SEVERAL_WORLDS));
-        let several_trained =
-            runs_of_experiment(findings, reproduce::SEVERAL_WORLDS).map_or(Vec::new(), |e| {
-                std::iter::once(e.world.clone())
-                    .chain(e.also.iter().cloned())
-                    .collect()
-            });
-        let mut several = Vec::new();
-        let mut minimised_legs = Vec::new();
-        let mut generalisation = Vec::new();
-        let mut state_use = Vec::new();
-        let mut handcoded = Vec::new();
-        for (name, legs) in &visits {
-            let task = &findings.tasks[*name];
-            if *name != TRAINED_ON {
-                let used = legs
-                    .iter()
-                    .zip(&trained)
-                    .map(|(l, t)| reproduce::state_use(l, t))
-                    .collect();
-                state_use.push((name.to_string(), used));
-                let legs = minimised_controllers
-                    .iter()
-                    .map(|c| task.assess(c).legs)
-                    .collect();
-                minimised_legs.push((name.to_string(), legs));
-            }
-            let reaches = legs
-                .iter()
-                .map(|l| (LegVisit::episode_reaches(l), LegVisit::reached_count(l)))
-                .collect();
-            generalisation.push((name.to_string(), reaches));
-            handcoded.push((name.to_string(), task.evaluate(&hand)));
-            if !several_controllers.is_empty() {
-                let legs = several_controllers
-                    .iter()
-                    .map(|c| task.assess(c).legs)
-                    .collect();
-                let trained = several_trained.iter().any(|w| w == name);
-                several.push((name.to_string(), trained, legs));
-            }
-        }
-        Self {
-            generalisation,
-            trained_states: trained.iter().map(|t| t.count()).collect(),
-            state_use,
-            minimised_rows: minimised.iter().map(|p| p.rows()).collect(),
-            minimised_legs,
-            several,
-            handcoded,
-        }
-    }
-
-    /// The worlds the controllers never saw, with their reaches.
-    fn unseen(&self) -> impl Iterator<Item = &(String, Vec<(u32, u32)>)> {
-        self.generalisation.iter().filter(|(w, _)| w != TRAINED_ON)
-    }
-
-    /// Of the legs in unseen worlds (over worlds and seeds) that sense an input state never
-    /// sensed in training (`through_new`) or that do not, the share that fail, in percent.
-    fn fail_percent(&self, through_new: bool) -> f64 {
-        let uses = self.state_use.iter().flat_map(|(_, u)| u);
-        let (failed, all) = uses.fold((0, 0), |(f, a), u| {
-            let new = u.failed_through_new + u.reached_through_new;
-            if through_new {
-                (f + u.failed_through_new, a + new)
-            } else {
-                (
-                    f + u.failed - u.failed_through_new,
-                    a + RESTARTS as u32 - new,
-                )
-            }
-        });
-        if all == 0 {
-            0.0
-        } else {
-            100.0 * f64::from(failed) / f64::from(all)
-        }
-    }
-
-    /// Mean share of the 64 targets the [`reproduce::SEVERAL_WORLDS`] controllers reach leg by
-    /// leg, over seeds and the worlds they trained in (`trained`) or never saw, in percent.
-    fn several_percent(&self, trained: bool) -> f64 {
-        let legs = self.several.iter().filter(|(_, t, _)| *t == trained);
-        let all = legs.flat_map(|(_, _, l)| l).map(|&l| f64::from(l));
-        percent_of_targets(all)
-    }
-
-    /// Mean share of the 64 targets the [`TRAINED_ON`] controllers reach leg by leg, over seeds
-    /// and the worlds the [`reproduce::SEVERAL_WORLDS`] controllers never saw, in percent.
-    fn one_world_percent_where_several_unseen(&self) -> f64 {
-        let unseen: Vec<&String> = self
-            .several
-            .iter()
-            .filter(|(_, t, _)| !t)
-            .map(|(w, _, _)| w)
-            .collect();
-        let legs = self
-            .generalisation
-            .iter()
-            .filter(|(w, _)| unseen.contains(&w));
-        let all = legs.flat_map(|(_, r)| r).map(|&(_, l)| f64::from(l));
-        percent_of_targets(all)
-    }
-
-    /// Mean share of the 64 targets the minimised controllers reach on unseen worlds, leg by
-    /// leg, over worlds and seeds, in percent.
-    fn minimised_percent(&self) -> f64 {
-        let all = self.minimised_legs.iter().flat_map(|(_, l)| l);
-        percent_of_targets(all.map(|&l| f64::from(l)))
-    }
-
-    /// Mean share of the 64 targets reached on unseen worlds, over worlds and seeds, in
-    /// episodes (`legs` false) or leg by leg (`legs` true).
-    fn unseen_percent(&self, legs: bool) -> f64 {
-        let all: Vec<f64> = self
-            .unseen()
-            .flat_map(|(_, r)| r.iter().map(|&(e, l)| f64::from(if legs { l } else { e })))
-            .collect();
-        percent_of_targets(all)
-    }
-}
-
-/// A figure of the write-up: its file under `figures/`, caption and SVG text.
-pub struct Figure {
-    pub file: String,
-    pub caption: String,
-    pub svg: String,
-}
-
 /// The paper's figures remade from the median seeds (see [`reproduce::median_run`]).
-fn figures(findings: &Findings) -> anyhow::Result<Vec<Figure>> {
+fn figures(findings: &Findings) -> Result<Vec<FigureFile>, ReplayError> {
     let mut figures = Vec::new();
     let trajectory = |task: &Task, controller: &Controller, name: String| {
         let mut t = Trajectory::default();
         task.run(controller, &mut t);
-        render::trajectory_svg(task, &t, &name)
+        crate::trajectory_svg(task, &t, &name)
     };
     let median = |name: &str| {
-        let runs = runs_of(findings, name);
+        let runs = findings.runs_of(name);
         reproduce::median_run(runs).map(|i| &runs[i])
     };
     if let Some(run) = median("convex") {
         let controller = Controller::from_pla(&run.best_pla()?)?;
         let task = &findings.tasks["convex"];
-        figures.push(Figure {
+        figures.push(FigureFile {
             file: "fig6-convex.svg".into(),
             caption: format!(
                 "Fig. 6: the best controller of the median convex seed ({}) in `convex`.",
@@ -321,27 +105,27 @@ fn figures(findings: &Findings) -> anyhow::Result<Vec<Figure>> {
             ),
             svg: trajectory(task, &controller, format!("convex seed {}", run.seed)),
         });
-        figures.push(Figure {
+        figures.push(FigureFile {
             file: "fig7-map.svg".into(),
             caption: format!(
                 "Fig. 7: its sensor→motion map, 12 obstacle patterns × 4 target sectors \
                  (seed {}).",
                 run.seed
             ),
-            svg: render::map_svg(controller.table()),
+            svg: crate::map_svg(controller.table()),
         });
-        figures.push(Figure {
+        figures.push(FigureFile {
             file: "fig8-fitness.svg".into(),
             caption: format!(
                 "Fig. 8: fitness and steps of the best individual per generation (seed {}).",
                 run.seed
             ),
-            svg: render::evolution_svg(&run.history),
+            svg: crate::evolution_svg(&run.history),
         });
     }
     if let Some(run) = median(TRAINED_ON) {
         let controller = Controller::from_pla(&run.best_pla()?)?;
-        figures.push(Figure {
+        figures.push(FigureFile {
             file: "fig9-concave.svg".into(),
             caption: format!(
                 "Fig. 9: the best controller of the median concave seed ({}) in `concave`.",
@@ -353,7 +137,7 @@ fn figures(findings: &Findings) -> anyhow::Result<Vec<Figure>> {
                 format!("concave seed {}", run.seed),
             ),
         });
-        figures.push(Figure {
+        figures.push(FigureFile {
             file: "fig10-complex.svg".into(),
             caption: format!(
                 "Fig. 10: the same controller, with no further learning, in the unseen \
@@ -368,24 +152,12 @@ fn figures(findings: &Findings) -> anyhow::Result<Vec<Figure>> {
         });
     }
     let hand = Controller::from_pla(&handcoded::pla())?;
-    figures.push(Figure {
+    figures.push(FigureFile {
         file: "fig11-handcoded.svg".into(),
         caption: "Fig. 11: the hand-coded controller in `concave`.".into(),
         svg: trajectory(&findings.tasks[TRAINED_ON], &hand, "hand-coded".into()),
     });
     Ok(figures)
-}
-
-/// One block of the document.
-pub enum Block {
-    Heading(String),
-    Subheading(String),
-    Para(String),
-    Table {
-        head: Vec<String>,
-        rows: Vec<Vec<String>>,
-    },
-    Figure(usize),
 }
 
 /// "median 120 (quartiles 80–200)", or "—" for an empty sample.
@@ -423,7 +195,7 @@ fn document(
     findings: &Findings,
     replays: &Replays,
     curve: Option<&Curve>,
-    figures: &[Figure],
+    figures: &[FigureFile],
 ) -> Vec<Block> {
     let figure = |file: &str| {
         figures
@@ -441,7 +213,7 @@ fn document(
     ablations(&mut doc, findings);
     several_worlds(&mut doc, findings, replays);
     if let Some(curve) = curve {
-        curve.section(&mut doc, figure(reproduction_curve::FIGURE));
+        curve::section(curve, &mut doc, figure(curve::FIGURE));
     }
     how_to(&mut doc, &findings.plan);
     doc
@@ -462,7 +234,7 @@ fn header(doc: &mut Vec<Block>, findings: &Findings) {
         command(plan),
         gatebot_core::VERSION,
         gatebot_core::MODEL_VERSION,
-        machine(),
+        findings.machine,
         findings.threads,
         duration_text(findings.seconds),
         if findings.resumed {
@@ -491,8 +263,8 @@ fn header(doc: &mut Vec<Block>, findings: &Findings) {
 
 /// Each claim of the paper beside what was measured.
 fn claims(doc: &mut Vec<Block>, findings: &Findings, replays: &Replays) {
-    let convex = runs_of(findings, "convex");
-    let concave = runs_of(findings, TRAINED_ON);
+    let convex = findings.runs_of("convex");
+    let concave = findings.runs_of(TRAINED_ON);
     doc.push(Block::Subheading("The paper's claims beside ours".into()));
     let hand = |w: &str| {
         replays
@@ -607,7 +379,7 @@ fn evolutions(doc: &mut Vec<Block>, findings: &Findings, figure: &FigureOf) {
     .into_iter()
     .enumerate()
     {
-        let runs = runs_of(findings, name);
+        let runs = findings.runs_of(name);
         doc.push(Block::Subheading(format!("{}. {title}", n + 1)));
         doc.push(Block::Para(format!(
             "{}; generation of success {}; steps of the best at the end {}.",
@@ -690,7 +462,7 @@ fn input_states(doc: &mut Vec<Block>, replays: &Replays) {
         replays.fail_percent(true),
         replays.fail_percent(false),
     )));
-    let rows = Spread::of(replays.minimised_rows.iter().map(|&n| n as f64));
+    let rows = Spread::of(replays.minimized_rows.iter().map(|&n| n as f64));
     doc.push(Block::Para(format!(
         "Those states are free for any circuit that drives the same training legs. Left free \
          and minimised exactly (fewest rows, then fewest AND fuses, as `gatebot minimize \
@@ -699,9 +471,9 @@ fn input_states(doc: &mut Vec<Block>, replays: &Replays) {
          need a median of {:.0} rows; on the unseen worlds they reach {:.1}% of the targets leg \
          by leg, against {:.1}% as evolved. {}",
         rows.map_or(0.0, |r| r.median),
-        replays.minimised_percent(),
+        replays.minimized_percent(),
         replays.unseen_percent(true),
-        if replays.minimised_percent() > replays.unseen_percent(true) {
+        if replays.minimized_percent() > replays.unseen_percent(true) {
             "The compact sum of products generalises better, as the paper argues (§7)."
         } else {
             "Here the compact sum of products does not generalise better."
@@ -722,7 +494,7 @@ fn input_states(doc: &mut Vec<Block>, replays: &Replays) {
         replays
             .state_use
             .iter()
-            .zip(&replays.minimised_legs)
+            .zip(&replays.minimized_legs)
             .map(|((w, u), (_, legs))| {
                 let legs = Spread::of(legs.iter().map(|&l| f64::from(l)));
                 vec![
@@ -781,7 +553,7 @@ fn training_cost(doc: &mut Vec<Block>, findings: &Findings) {
     ));
     let mut rows = Vec::new();
     for (world, searches) in &findings.random {
-        for (run, search) in runs_of(findings, world).iter().zip(searches) {
+        for (run, search) in findings.runs_of(world).iter().zip(searches) {
             rows.push(vec![
                 format!("`{world}`"),
                 run.seed.to_string(),
@@ -839,7 +611,7 @@ fn ablations(doc: &mut Vec<Block>, findings: &Findings) {
 
 /// Section 7, beyond the paper: training in several worlds at once.
 fn several_worlds(doc: &mut Vec<Block>, findings: &Findings, replays: &Replays) {
-    let Some(e) = runs_of_experiment(findings, reproduce::SEVERAL_WORLDS) else {
+    let Some(e) = findings.experiment(reproduce::SEVERAL_WORLDS) else {
         return;
     };
     if replays.several.is_empty() {
@@ -970,25 +742,6 @@ fn command(plan: &Plan) -> String {
     c
 }
 
-/// The processor and system, for the record.
-fn machine() -> String {
-    let cpu = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|info| {
-            info.lines()
-                .find(|l| l.starts_with("model name"))
-                .and_then(|l| l.split(':').nth(1))
-                .map(|m| m.trim().to_string())
-        })
-        .unwrap_or_else(|| "an unknown processor".into());
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    format!(
-        "{cpu} ({cores} cores, {} {})",
-        std::env::consts::OS,
-        std::env::consts::ARCH
-    )
-}
-
 /// `reproduction.json`: the plan, every run (without its per-generation history, which is in
 /// `jobs/`), the summaries, the replays and the random searches.
 fn summary_json(findings: &Findings, replays: &Replays) -> Value {
@@ -1032,7 +785,7 @@ fn summary_json(findings: &Findings, replays: &Replays) -> Value {
         "gatebot_version": gatebot_core::VERSION,
         "model_version": gatebot_core::MODEL_VERSION,
         "plan": findings.plan,
-        "machine": machine(),
+        "machine": findings.machine,
         "threads": findings.threads,
         "seconds": findings.seconds,
         "resumed": findings.resumed,
@@ -1054,10 +807,10 @@ fn summary_json(findings: &Findings, replays: &Replays) -> Value {
                 "fail_percent_through_new_states": replays.fail_percent(true),
                 "fail_percent_otherwise": replays.fail_percent(false),
             },
-            "minimised_beyond_training": {
-                "rows": replays.minimised_rows,
-                "worlds": replays.minimised_legs.iter().map(|(w, l)| json!({"world": w, "legs_reached": l})).collect::<Vec<_>>(),
-                "unseen_percent_legs": replays.minimised_percent(),
+            "minimized_beyond_training": {
+                "rows": replays.minimized_rows,
+                "worlds": replays.minimized_legs.iter().map(|(w, l)| json!({"world": w, "legs_reached": l})).collect::<Vec<_>>(),
+                "unseen_percent_legs": replays.minimized_percent(),
             },
         },
         "several_worlds": {
@@ -1078,105 +831,4 @@ fn summary_json(findings: &Findings, replays: &Replays) -> Value {
             "outcome": e.outcome.as_str(),
         })).collect::<Vec<_>>(),
     })
-}
-
-/// The document as Markdown; figures are linked from `figures/`.
-fn markdown(blocks: &[Block], figures: &[Figure]) -> String {
-    let mut md = String::new();
-    for block in blocks {
-        match block {
-            Block::Heading(t) => md.push_str(&format!("# {t}\n\n")),
-            Block::Subheading(t) => md.push_str(&format!("## {t}\n\n")),
-            Block::Para(t) => md.push_str(&format!("{t}\n\n")),
-            Block::Table { head, rows } => {
-                let line = |cells: &[String]| format!("| {} |\n", cells.join(" | "));
-                md.push_str(&line(head));
-                md.push_str(&line(&vec!["---".to_string(); head.len()]));
-                for row in rows {
-                    md.push_str(&line(row));
-                }
-                md.push('\n');
-            }
-            Block::Figure(i) => {
-                let f = &figures[*i];
-                md.push_str(&format!(
-                    "![{}](figures/{})\n\n*{}*\n\n",
-                    f.file, f.file, f.caption
-                ));
-            }
-        }
-    }
-    md
-}
-
-/// The document as one self-contained HTML page, the figures inline.
-fn html(blocks: &[Block], figures: &[Figure]) -> String {
-    let mut body = String::new();
-    for block in blocks {
-        match block {
-            Block::Heading(t) => body.push_str(&format!("<h1>{}</h1>\n", inline(t))),
-            Block::Subheading(t) => body.push_str(&format!("<h2>{}</h2>\n", inline(t))),
-            Block::Para(t) => body.push_str(&format!("<p>{}</p>\n", inline(t))),
-            Block::Table { head, rows } => {
-                let row = |cells: &[String], tag: &str| {
-                    let cells: String = cells
-                        .iter()
-                        .map(|c| format!("<{tag}>{}</{tag}>", inline(c)))
-                        .collect();
-                    format!("<tr>{cells}</tr>\n")
-                };
-                body.push_str("<table>\n");
-                body.push_str(&row(head, "th"));
-                for r in rows {
-                    body.push_str(&row(r, "td"));
-                }
-                body.push_str("</table>\n");
-            }
-            Block::Figure(i) => {
-                let f = &figures[*i];
-                body.push_str(&format!(
-                    "<figure>{}<figcaption>{}</figcaption></figure>\n",
-                    render::svg::inline(&f.svg),
-                    inline(&f.caption)
-                ));
-            }
-        }
-    }
-    format!(
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
-         <title>gatebot: reproduction</title>\n<style>\n{STYLE}</style>\n</head>\n\
-         <body>\n{body}</body>\n</html>\n"
-    )
-}
-
-const STYLE: &str = "body { font-family: sans-serif; max-width: 60em; margin: 2em auto; \
-                     line-height: 1.4; }\n\
-                     table { border-collapse: collapse; margin: 1em 0; }\n\
-                     th, td { border: 1px solid #bbb; padding: 0.2em 0.6em; text-align: left; }\n\
-                     figure { margin: 1em 0; } figure svg { max-width: 100%; height: auto; }\n\
-                     code { background: #f2f2f2; padding: 0 0.2em; }\n";
-
-/// Text with `code` spans, escaped for HTML.
-fn inline(text: &str) -> String {
-    let escaped = text
-        .replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;");
-    let mut out = String::new();
-    for (i, part) in escaped.split('`').enumerate() {
-        if i % 2 == 1 {
-            out.push_str(&format!("<code>{part}</code>"));
-        } else {
-            out.push_str(part);
-        }
-    }
-    out
-}
-
-/// A table with the column names `head`.
-pub fn table(head: &[&str], rows: Vec<Vec<String>>) -> Block {
-    Block::Table {
-        head: head.iter().map(|h| h.to_string()).collect(),
-        rows,
-    }
 }

@@ -1,0 +1,181 @@
+//! What a reproduction runs and what it found: the [`Plan`] (seeds and generations, and from
+//! them the experiments and the seeds each runs with), the worlds its controllers are replayed
+//! in, and the [`Findings`] (every seed's run and random search) that the write-up is made
+//! from.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use crate::ehw::pla::{ControllerError, Pla};
+use crate::error::FieldError;
+use crate::experiments::reproduce::{self, Experiment, RandomSearch, SeedRun, Spread};
+use crate::learn::params::GaParams;
+use crate::sim::task::{Controller, Task};
+use crate::sim::world;
+
+/// The world the generalisation controllers were trained in.
+pub const TRAINED_ON: &str = "concave";
+
+/// Most seeds of a reproduction.
+pub const MAX_SEEDS: u64 = 1000;
+
+/// What a reproduction runs; stored in `plan.json` so that `--resume` needs nothing else.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Plan {
+    /// `gatebot-reproduction-plan`.
+    pub format: String,
+    /// The plan file's version, 1.
+    pub version: u32,
+    /// Seeds of every experiment.
+    pub seeds: Vec<u64>,
+    /// Most generations of each evolution.
+    pub generations: u32,
+    /// Whether this is the `--quick` smoke test.
+    pub quick: bool,
+}
+
+impl Plan {
+    /// The `format` of a plan file.
+    pub const FORMAT: &'static str = "gatebot-reproduction-plan";
+    /// Seeds of a full reproduction unless `--seeds` says otherwise.
+    pub const DEFAULT_SEEDS: u64 = 10;
+    /// Seeds and generations of the `--quick` smoke test.
+    pub const QUICK: (u64, u32) = (2, 60);
+
+    /// Generations of each evolution unless `--generations` says otherwise: the quick test's,
+    /// or the GA's default (500).
+    pub fn default_generations(quick: bool) -> u32 {
+        if quick {
+            Self::QUICK.1
+        } else {
+            GaParams::default().generations
+        }
+    }
+
+    /// The plan of seeds 1 to `seeds` (the quick test's two when `quick`) with at most
+    /// `generations` generations (by default [`Plan::default_generations`]).
+    pub fn new(seeds: u64, generations: Option<u32>, quick: bool) -> Self {
+        let seeds = if quick { Self::QUICK.0 } else { seeds };
+        Self {
+            format: Self::FORMAT.into(),
+            version: 1,
+            seeds: (1..=seeds).collect(),
+            generations: generations.unwrap_or(Self::default_generations(quick)),
+            quick,
+        }
+    }
+
+    /// Seeds of the generalisation curve: its runs cost 1–16 times a paper run's.
+    pub const CURVE_SEEDS: usize = 3;
+
+    /// The paper's experiments, then the generalisation curve (in the quick smoke test, only
+    /// its one generated world and the drawn ones).
+    pub fn experiments(&self) -> Vec<Experiment> {
+        let fixed: &[u32] = if self.quick {
+            &reproduce::CURVE_FIXED[..1]
+        } else {
+            &reproduce::CURVE_FIXED
+        };
+        let mut all = reproduce::experiments(self.generations);
+        all.extend(reproduce::curve_experiments(self.generations, fixed));
+        all
+    }
+
+    /// The seeds `experiment` runs with: every seed, but the first [`Plan::CURVE_SEEDS`] (one
+    /// in the quick smoke test) for the generalisation curve.
+    pub fn seeds_of(&self, experiment: &Experiment) -> &[u64] {
+        if experiment.generated.is_none() {
+            return &self.seeds;
+        }
+        let n = if self.quick { 1 } else { Self::CURVE_SEEDS };
+        &self.seeds[..n.min(self.seeds.len())]
+    }
+
+    /// Checks that the seeds are 1 to [`MAX_SEEDS`] different ones and the generations valid
+    /// (the flags cannot give other seeds; a `plan.json` can).
+    pub fn check(&self) -> Result<(), FieldError> {
+        if self.seeds.is_empty() || self.seeds.len() as u64 > MAX_SEEDS {
+            return Err(FieldError::new(
+                "seeds",
+                format!("must hold 1 to {MAX_SEEDS} seeds"),
+            ));
+        }
+        let mut distinct = self.seeds.clone();
+        distinct.sort_unstable();
+        distinct.dedup();
+        if distinct.len() != self.seeds.len() {
+            return Err(FieldError::new("seeds", "must all differ"));
+        }
+        self.experiments()[0].ga.validate()
+    }
+}
+
+/// Everything a reproduction found, before it is written up.
+pub struct Findings {
+    /// What was run.
+    pub plan: Plan,
+    /// Per experiment, its runs in seed order.
+    pub runs: Vec<(Experiment, Vec<SeedRun>)>,
+    /// Random search on each training world, in seed order, on the GA's budget of that seed.
+    pub random: Vec<(String, Vec<RandomSearch>)>,
+    /// The tasks of every world, by name.
+    pub tasks: BTreeMap<String, Task>,
+    /// Wall time of this invocation.
+    pub seconds: f64,
+    /// Whether it resumed an earlier one, whose finished runs were reused and are not in
+    /// `seconds`.
+    pub resumed: bool,
+    /// Worker threads it ran on.
+    pub threads: usize,
+    /// The processor and system it ran on, for the record.
+    pub machine: String,
+}
+
+/// The worlds evolved controllers are replayed in: the built-in ones, then the test worlds.
+pub fn replay_worlds() -> Vec<&'static str> {
+    world::BUILTIN
+        .iter()
+        .chain(&world::TEST)
+        .map(|(name, _)| *name)
+        .collect()
+}
+
+/// The worlds of the generalisation curve, none of them trained in: the replay worlds, then
+/// the hand-made held-out worlds.
+pub fn curve_worlds() -> Vec<&'static str> {
+    let mut worlds = replay_worlds();
+    worlds.extend(world::HOLDOUT.iter().map(|(name, _)| *name));
+    worlds
+}
+
+impl Findings {
+    /// The experiment named `name`, if the plan ran it.
+    pub fn experiment(&self, name: &str) -> Option<&Experiment> {
+        self.runs.iter().map(|(e, _)| e).find(|e| e.name == name)
+    }
+
+    /// The runs of experiment `name` in seed order (none if the plan did not run it).
+    pub fn runs_of(&self, name: &str) -> &[SeedRun] {
+        self.runs
+            .iter()
+            .find(|(e, _)| e.name == name)
+            .map_or(&[], |(_, r)| r.as_slice())
+    }
+
+    /// The best individual of each run of experiment `name`, in seed order.
+    pub fn best_plas(&self, name: &str) -> Result<Vec<Pla>, ControllerError> {
+        self.runs_of(name).iter().map(SeedRun::best_pla).collect()
+    }
+}
+
+/// The controllers of `plas`.
+pub fn controllers(plas: &[Pla]) -> Result<Vec<Controller>, ControllerError> {
+    plas.iter().map(Controller::from_pla).collect()
+}
+
+/// The generation at which each solved run of `runs` first reached every target, spread.
+pub fn solved_at(runs: &[SeedRun]) -> Option<Spread> {
+    Spread::of(runs.iter().filter_map(|r| r.solved_at.map(f64::from)))
+}
