@@ -12,18 +12,18 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use anyhow::Context;
+use gatebot_core::experiments::jobs::{EvolutionDef, EvolutionJob, SearchDef, SearchJob, TRAINING};
 use gatebot_core::experiments::plan::{Findings, MAX_SEEDS, Plan, curve_worlds};
 use gatebot_core::experiments::replays::{Curve, Replays};
-use gatebot_core::experiments::reproduce::{self, Experiment, RandomSearch, SeedRun};
+use gatebot_core::experiments::reproduce::{Experiment, RandomSearch, SeedRun};
 use gatebot_core::learn::params::GaParams;
 use gatebot_core::sim::params::ModelParams;
 use gatebot_core::sim::task::Task;
-use gatebot_core::sim::world::{self, World};
+use gatebot_core::sim::world::World;
 use gatebot_render as render;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::de::DeserializeOwned;
-use serde::{Deserialize, Serialize};
 
 use crate::args::ReproduceArgs;
 use crate::files::{create_dir, write_atomic};
@@ -146,53 +146,10 @@ fn read_plan(dir: &Path) -> anyhow::Result<Plan> {
     Ok(plan)
 }
 
-/// What defines an evolution run: a job file is reused only for the same definition.
-#[derive(Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct EvolutionDef {
-    model_version: u32,
-    experiment: Experiment,
-    world_text: String,
-    /// The TOML of the experiment's `also` worlds, in order.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    also_texts: Vec<String>,
-    seed: u64,
-}
-
-/// A finished evolution run in `jobs/`.
-#[derive(Debug, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct EvolutionJob {
-    definition: EvolutionDef,
-    run: SeedRun,
-}
-
-/// What defines a random search.
-#[derive(Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct SearchDef {
-    model_version: u32,
-    world_text: String,
-    ga: GaParams,
-    seed: u64,
-    budget: u64,
-}
-
-/// A finished random search in `jobs/`.
-#[derive(Debug, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct SearchJob {
-    definition: SearchDef,
-    search: RandomSearch,
-}
-
 type Runs = (
     Vec<(Experiment, Vec<SeedRun>)>,
     Vec<(String, Vec<RandomSearch>)>,
 );
-
-/// The worlds evolution is trained in, where random search is compared with it.
-const TRAINING: [&str; 2] = ["convex", "concave"];
 
 /// Runs every evolution of the plan, then random search in each training world with the
 /// budget the GA spent on the same seed; finished runs found in `jobs/` are kept.
@@ -264,17 +221,7 @@ fn evolve_all(
             let path = out
                 .join("jobs")
                 .join(format!("{}-seed{seed}.json", experiment.name));
-            let definition = EvolutionDef {
-                model_version: gatebot_core::MODEL_VERSION,
-                experiment: experiment.clone(),
-                world_text: world_text(experiment)?,
-                also_texts: experiment
-                    .also
-                    .iter()
-                    .map(|w| world::builtin(w).expect("built in").into())
-                    .collect(),
-                seed,
-            };
+            let definition = EvolutionDef::of(experiment, seed);
             if let Some(job) = read_job::<EvolutionJob>(&path)?
                 && job.definition == definition
             {
@@ -289,13 +236,7 @@ fn evolve_all(
                 progress.bar.inc(1);
                 shown += 1;
             };
-            let run = if experiment.generated.is_some() {
-                reproduce::evolve_generated(&ModelParams::default(), experiment, seed, after)
-            } else {
-                let also: Vec<Task> = experiment.also.iter().map(|w| tasks[w].clone()).collect();
-                let task = &tasks[&experiment.world];
-                reproduce::evolve_seed(task, also, experiment, seed, after)
-            };
+            let run = definition.run(tasks, after);
             let job = EvolutionJob { definition, run };
             write_atomic(&path, serde_json::to_string(&job)?.as_bytes(), true)?;
             progress.finished(shown);
@@ -310,18 +251,6 @@ fn evolve_all(
             (e, finished.by_ref().take(n).collect())
         })
         .collect())
-}
-
-/// What an experiment evolves in, as text for its job's definition: its world's TOML, or for
-/// generated worlds the recipe (JSON).
-fn world_text(experiment: &Experiment) -> anyhow::Result<String> {
-    Ok(match world::builtin(&experiment.world) {
-        Some(text) => text.into(),
-        None => format!(
-            "recipe {}",
-            serde_json::to_string(&gatebot_core::sim::worldgen::Recipe::default())?
-        ),
-    })
 }
 
 /// Random search in each training world for every seed, in parallel, on the budget of robot
@@ -345,20 +274,14 @@ fn search_all(
         .par_iter()
         .map(|&(w, seed, budget)| {
             let path = out.join("jobs").join(format!("random-{w}-seed{seed}.json"));
-            let definition = SearchDef {
-                model_version: gatebot_core::MODEL_VERSION,
-                world_text: world::builtin(w).expect("built in").into(),
-                ga,
-                seed,
-                budget,
-            };
+            let definition = SearchDef::of(w, &ga, seed, budget);
             if let Some(job) = read_job::<SearchJob>(&path)?
                 && job.definition == definition
             {
                 progress.finished(0);
                 return Ok(job.search);
             }
-            let search = reproduce::random_search(&tasks[w], &ga, seed, budget);
+            let search = definition.run(&tasks[w]);
             let job = SearchJob { definition, search };
             write_atomic(&path, serde_json::to_string(&job)?.as_bytes(), true)?;
             progress.finished(0);

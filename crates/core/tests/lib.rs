@@ -6,6 +6,7 @@ mod evolution;
 mod export;
 mod generated_worlds;
 mod golden;
+mod layering;
 mod minimize;
 mod pla_equivalence;
 mod test_worlds;

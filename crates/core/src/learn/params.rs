@@ -81,7 +81,7 @@ pub enum Selection {
     Paper,
     /// The paper's fitness plus one for each of the 64 legs the controller completes when
     /// every leg is driven on its own from its new position, so the legs after the first
-    /// failure count too (a departure from the paper; see the README).
+    /// failure count too (a departure from the paper; see docs/model.md).
     LegCredit,
 }
 
@@ -96,7 +96,7 @@ pub struct GaParams {
     /// Tournament size `s` (paper: 5).
     pub tournament: usize,
     /// Probability of a mutation, per row or per row and array as `mutation_reading` says
-    /// (paper: 0.05, unit not given; default 0.1 per row and array, see the README).
+    /// (paper: 0.05, unit not given; default 0.1 per row and array, see docs/model.md).
     pub mutation_rate: f64,
     /// Weights of the five mutation kinds.
     pub mutation_weights: MutationWeights,

@@ -1,4 +1,4 @@
-//! The worlds' rules (README "The worlds' rules"): three properties that make a world fair to a
+//! The worlds' rules (docs/model.md, "The worlds' rules"): three properties that make a world fair to a
 //! reactive robot with ten IR rays, beyond what a world file must be to load at all.
 //!
 //! - **No corner sharper than 80°.** The rays are 36° apart; a sharper tip that points between

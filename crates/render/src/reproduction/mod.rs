@@ -357,7 +357,7 @@ fn claims(doc: &mut Vec<Block>, findings: &Findings, replays: &Replays) {
         "The paper shows one run of each experiment; here every number is over seeds. A \
          success rate over 10 seeds moves by about ±2 between neighbouring configurations. \
          The sweeps behind the defaults, and what the trajectories say about the runs that \
-         fail, are in the README (\"Model parameters\", \"Reproducing the paper\")."
+         fail, are in `docs/model.md` and `docs/experiments.md`."
             .into(),
     ));
 }

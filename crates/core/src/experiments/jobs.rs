@@ -1,0 +1,125 @@
+//! The jobs of a reproduction: one evolution (experiment × seed) or one random search (world
+//! × seed, on the budget the GA spent on that seed). A job's definition holds everything its
+//! result depends on — the model version, the experiment, the worlds' text, the seed — so a
+//! finished job kept in a file is reused only for the same definition. The command line reads
+//! and writes the job files; running one is here.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use crate::experiments::reproduce::{self, Experiment, RandomSearch, SeedRun};
+use crate::learn::evolve::State;
+use crate::learn::params::GaParams;
+use crate::sim::params::ModelParams;
+use crate::sim::task::Task;
+use crate::sim::world;
+use crate::sim::worldgen::Recipe;
+
+/// The worlds evolution is trained in, where random search is compared with it.
+pub const TRAINING: [&str; 2] = ["convex", "concave"];
+
+/// What defines an evolution run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EvolutionDef {
+    /// The model version the run was made with.
+    pub model_version: u32,
+    /// The experiment.
+    pub experiment: Experiment,
+    /// The TOML of its world, or for generated worlds `recipe` and the recipe's JSON.
+    pub world_text: String,
+    /// The TOML of the experiment's `also` worlds, in order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub also_texts: Vec<String>,
+    /// The seed.
+    pub seed: u64,
+}
+
+impl EvolutionDef {
+    /// The run of `experiment` with `seed` in this model version. Its worlds are built in.
+    pub fn of(experiment: &Experiment, seed: u64) -> Self {
+        let builtin = |w: &str| world::builtin(w).unwrap_or_default().to_string();
+        let world_text = match world::builtin(&experiment.world) {
+            Some(text) => text.into(),
+            None => format!(
+                "recipe {}",
+                serde_json::to_string(&Recipe::default()).expect("a recipe prints as JSON")
+            ),
+        };
+        Self {
+            model_version: crate::MODEL_VERSION,
+            experiment: experiment.clone(),
+            world_text,
+            also_texts: experiment.also.iter().map(|w| builtin(w)).collect(),
+            seed,
+        }
+    }
+
+    /// Runs the evolution in `tasks` (the tasks of every world, by name), calling `after`
+    /// after every generation.
+    pub fn run(&self, tasks: &BTreeMap<String, Task>, after: impl FnMut(&State)) -> SeedRun {
+        let experiment = &self.experiment;
+        if experiment.generated.is_some() {
+            reproduce::evolve_generated(&ModelParams::default(), experiment, self.seed, after)
+        } else {
+            let also: Vec<Task> = experiment.also.iter().map(|w| tasks[w].clone()).collect();
+            let task = &tasks[&experiment.world];
+            reproduce::evolve_seed(task, also, experiment, self.seed, after)
+        }
+    }
+}
+
+/// A finished evolution run, as `jobs/` keeps it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EvolutionJob {
+    /// What defines it.
+    pub definition: EvolutionDef,
+    /// What it found.
+    pub run: SeedRun,
+}
+
+/// What defines a random search.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SearchDef {
+    /// The model version the search was made with.
+    pub model_version: u32,
+    /// The TOML of its world.
+    pub world_text: String,
+    /// The GA's parameters, which say how an individual is drawn.
+    pub ga: GaParams,
+    /// The seed.
+    pub seed: u64,
+    /// Robot steps it may spend.
+    pub budget: u64,
+}
+
+impl SearchDef {
+    /// Random search in the built-in world `world` with `seed` on `budget` robot steps.
+    pub fn of(world: &str, ga: &GaParams, seed: u64, budget: u64) -> Self {
+        Self {
+            model_version: crate::MODEL_VERSION,
+            world_text: world::builtin(world).unwrap_or_default().into(),
+            ga: *ga,
+            seed,
+            budget,
+        }
+    }
+
+    /// Runs the search in `task`, the task of its world.
+    pub fn run(&self, task: &Task) -> RandomSearch {
+        reproduce::random_search(task, &self.ga, self.seed, self.budget)
+    }
+}
+
+/// A finished random search, as `jobs/` keeps it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SearchJob {
+    /// What defines it.
+    pub definition: SearchDef,
+    /// What it found.
+    pub search: RandomSearch,
+}
