@@ -26,7 +26,9 @@ fn convex() -> Task {
 /// Random 50-row PLAs as the GA initialises them.
 fn random_plas() -> Vec<Pla> {
     let ga = GaParams::default();
-    (0..64).map(|i| ga::sample(7, i, &ga)).collect()
+    (0..64)
+        .map(|i| ga::sample(7, i, &ga).expect("the default GaParams are valid"))
+        .collect()
 }
 
 fn truth_table(c: &mut Criterion) {

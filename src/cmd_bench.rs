@@ -30,7 +30,7 @@ pub fn bench(args: &BenchArgs) -> anyhow::Result<()> {
     };
 
     say("truth table of a random 50-row PLA ...");
-    let truth_table_ns = truth_table_ns();
+    let truth_table_ns = truth_table_ns()?;
     say(&format!("  {truth_table_ns:.1} ns"));
 
     say("robot step on convex (hand-coded controller) ...");
@@ -92,9 +92,11 @@ pub fn bench(args: &BenchArgs) -> anyhow::Result<()> {
 
 /// Time of one `motion_table` of a random 50-row PLA: the median of 15 batches' means, so
 /// that a batch slowed by another process does not count.
-fn truth_table_ns() -> f64 {
+fn truth_table_ns() -> anyhow::Result<f64> {
     let ga = GaParams::default();
-    let plas: Vec<Pla> = (0..64).map(|i| ga::sample(7, i, &ga)).collect();
+    let plas: Vec<Pla> = (0..64)
+        .map(|i| ga::sample(7, i, &ga))
+        .collect::<Result<_, _>>()?;
     let rounds = 5_000;
     let mut batches: Vec<f64> = (0..15)
         .map(|_| {
@@ -106,7 +108,7 @@ fn truth_table_ns() -> f64 {
         })
         .collect();
     batches.sort_by(f64::total_cmp);
-    batches[batches.len() / 2]
+    Ok(batches[batches.len() / 2])
 }
 
 /// Mean time of one step (sense, look up, move with collision) over hand-coded episodes.

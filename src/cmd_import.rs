@@ -15,7 +15,10 @@ pub fn import(args: &ImportArgs) -> anyhow::Result<()> {
         Ok(p) => p,
         Err(e) => return bad(args.pla.display(), e),
     };
-    let pla = parsed.to_pla();
+    let pla = match parsed.to_pla() {
+        Ok(p) => p,
+        Err(e) => return bad(args.pla.display(), e),
+    };
     let mut extra = serde_json::Map::new();
     extra.insert(
         "imported_from".into(),

@@ -385,11 +385,11 @@ fn evolve_all(
                 shown += 1;
             };
             let run = if experiment.generated.is_some() {
-                reproduce::evolve_generated(&ModelParams::default(), experiment, seed, after)
+                reproduce::evolve_generated(&ModelParams::default(), experiment, seed, after)?
             } else {
                 let also: Vec<Task> = experiment.also.iter().map(|w| tasks[w].clone()).collect();
                 let task = &tasks[&experiment.world];
-                reproduce::evolve_seed(task, also, experiment, seed, after)
+                reproduce::evolve_seed(task, also, experiment, seed, after)?
             };
             let job = EvolutionJob { definition, run };
             write_atomic(&path, serde_json::to_string(&job)?.as_bytes(), true)?;
@@ -453,7 +453,7 @@ fn search_all(
                 progress.finished(0);
                 return Ok(job.search);
             }
-            let search = reproduce::random_search(&tasks[w], &ga, seed, budget);
+            let search = reproduce::random_search(&tasks[w], &ga, seed, budget)?;
             let job = SearchJob { definition, search };
             write_atomic(&path, serde_json::to_string(&job)?.as_bytes(), true)?;
             progress.finished(0);

@@ -48,7 +48,7 @@ fn cases(dir: &Path) -> Vec<Case> {
     });
     for seed in [1, 2] {
         let mut rng = ga::stream(seed, 0, 0, Purpose::Init);
-        let pla = ga::random_individual(&mut rng, &GaParams::default(), 8, 3);
+        let pla = ga::random_individual(&mut rng, &GaParams::default(), 8, 3).unwrap();
         v.push(write_case(dir, &format!("random{seed}"), pla));
     }
     let mut rng = ga::stream(3, 0, 0, Purpose::Init);
@@ -59,7 +59,7 @@ fn cases(dir: &Path) -> Vec<Case> {
     v.push(write_case(
         dir,
         "random-5x2",
-        ga::random_individual(&mut rng, &small, 5, 2),
+        ga::random_individual(&mut rng, &small, 5, 2).unwrap(),
     ));
     v
 }

@@ -52,6 +52,7 @@ fuzz_target!(|data: &[u8]| {
         .map(|i| {
             let mut rng = ga::stream(1, 0, i, Purpose::Init);
             ga::random_individual(&mut rng, &ga, Pla::ROBOT_INPUTS, Pla::ROBOT_OUTPUTS)
+                .expect("a validated GaParams draws a robot-sized individual")
         })
         .collect();
     let mut rng = ga::stream(1, 1, 0, Purpose::Breed);

@@ -106,7 +106,7 @@ proptest! {
         let live = pla.row_slice().iter().filter(|r| r.or != 0 && !r.is_contradictory()).count();
         prop_assert_eq!(parsed.cubes.len(), live);
         prop_assert_eq!((parsed.inputs, parsed.outputs), (pla.inputs(), pla.outputs()));
-        prop_assert_eq!(parsed.to_pla().truth_table(), pla.truth_table());
+        prop_assert_eq!(parsed.to_pla().unwrap().truth_table(), pla.truth_table());
     }
 
     /// The bitstream is the bit string, one bit per line, bit 0 first.
@@ -155,14 +155,17 @@ fn robot1_parses() {
     // the first cube, "11111111 001": all inputs 1, the third output
     assert_eq!(p.cubes[0].row.direct, 0xFF);
     assert_eq!(p.cubes[0].row.or, 0b100);
-    let pla = p.to_pla();
+    let pla = p.to_pla().unwrap();
     let tt = pla.truth_table();
     for c in &p.cubes {
         assert_eq!(tt.output(c.row.direct), c.row.or);
     }
     // and exported again, it reads back the same
     let again = export::berkeley_pla(&pla, &Provenance::new("robot1"));
-    let back = export::parse_berkeley_pla(&again).unwrap().to_pla();
+    let back = export::parse_berkeley_pla(&again)
+        .unwrap()
+        .to_pla()
+        .unwrap();
     assert_eq!(back.truth_table(), tt);
 }
 

@@ -27,7 +27,7 @@ fn evolved() -> Pla {
 /// A GA-initialised robot controller (50 rows, SPEC §2 initialisation).
 fn random_controller(seed: u64) -> Pla {
     let mut rng = ga::stream(seed, 0, 0, Purpose::Init);
-    ga::random_individual(&mut rng, &GaParams::default(), 8, 3)
+    ga::random_individual(&mut rng, &GaParams::default(), 8, 3).unwrap()
 }
 
 /// An incompletely specified function of `n` inputs and `m` outputs: per (state, output)
@@ -169,7 +169,7 @@ proptest! {
         prop_assert_eq!(min.pla.truth_table(), pla.truth_table());
         prop_assert!(min.pla.rows() <= minimize::live_rows(&pla).max(1));
         let text = export::berkeley_pla(&min.pla, &export::Provenance::new("min"));
-        let back = export::parse_berkeley_pla(&text).unwrap().to_pla();
+        let back = export::parse_berkeley_pla(&text).unwrap().to_pla().unwrap();
         prop_assert_eq!(back.truth_table(), pla.truth_table());
     }
 
@@ -208,7 +208,7 @@ fn evolved_controller() {
 #[test]
 fn robot1_minimises_to_13_terms() {
     let parsed = export::parse_berkeley_pla(ROBOT1).unwrap();
-    let pla = parsed.to_pla();
+    let pla = parsed.to_pla().unwrap();
     assert_eq!(pla.rows(), 256);
     let min = minimize::minimize_pla(&pla).unwrap();
     assert!(min.exact);

@@ -24,7 +24,8 @@ use std::fmt::Write as _;
 
 use thiserror::Error;
 
-use crate::ehw::pla::{ControllerFile, Limits, Pla, Row};
+use crate::ehw::pla::{ControllerError, ControllerFile, Limits, Pla, Row};
+use crate::error::FieldError;
 
 /// Where a controller came from, for the header comment of every exported file.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
@@ -367,13 +368,47 @@ impl BerkeleyPla {
     /// holds it. Don't-care outputs are not connected (the don't-care states read as 0); see
     /// [`BerkeleyPla::dont_care_cubes`]. A file with no cube gives one row that drives nothing
     /// (a controller has at least one row), whose outputs are all 0 as the file's are.
-    pub fn to_pla(&self) -> Pla {
+    ///
+    /// # Errors
+    ///
+    /// What [`parse_berkeley_pla`] checks, for a `BerkeleyPla` built by hand (its fields are
+    /// public), named by field: `inputs` or `outputs` outside the controller's [`Limits`],
+    /// `cubes` more than [`Limits::MAX_ROWS`], `cubes[k].row` connecting an input or output
+    /// beyond `inputs` or `outputs`. One parsed from a file never fails.
+    pub fn to_pla(&self) -> Result<Pla, FieldError> {
         let mut rows: Vec<Row> = self.cubes.iter().map(|c| c.row).collect();
         if rows.is_empty() {
             rows.push(Row::default());
         }
-        Pla::from_rows(self.inputs, self.outputs, rows)
-            .expect("sizes and masks were checked while parsing")
+        Pla::from_rows(self.inputs, self.outputs, rows).map_err(|e| match e {
+            ControllerError::Size {
+                field: "rows",
+                value,
+                max,
+                ..
+            } => FieldError::new(
+                "cubes",
+                format!("{value} cubes, a controller has at most {max} rows"),
+            ),
+            ControllerError::Size {
+                field,
+                value,
+                min,
+                max,
+            } => FieldError::new(field, format!("{value} is out of range {min}..={max}")),
+            ControllerError::RowOutOfRange { row } => FieldError::new(
+                format!("cubes[{row}].row"),
+                format!(
+                    "connects an input or output beyond the {} inputs and {} outputs{}",
+                    self.inputs,
+                    self.outputs,
+                    self.cubes
+                        .get(row)
+                        .map_or_else(String::new, |c| format!(" (line {})", c.line)),
+                ),
+            ),
+            other => FieldError::new("cubes", other.to_string()),
+        })
     }
 }
 
@@ -736,7 +771,7 @@ mod tests {
         assert!(text.contains(".ilb x0 x1 x2 x3\n.ob y0 y1\n"));
         let back = parse_berkeley_pla(&text).unwrap();
         assert_eq!(back.cubes.len(), 2);
-        assert_eq!(back.to_pla().truth_table(), pla.truth_table());
+        assert_eq!(back.to_pla().unwrap().truth_table(), pla.truth_table());
     }
 
     #[test]
@@ -754,8 +789,9 @@ mod tests {
         let f = parse_berkeley_pla(".i 1\n.o 1\n.type f\n- -\n").unwrap();
         assert_eq!(f.cubes[0].dont_care, 0, "type f has no don't-care set");
         let empty = parse_berkeley_pla(".i 2\n.o 1\n.p 0\n.end\n").unwrap();
-        assert_eq!(empty.to_pla().rows(), 1);
-        assert_eq!(empty.to_pla().truth_table().support(0).count(), 0);
+        let empty = empty.to_pla().unwrap();
+        assert_eq!(empty.rows(), 1);
+        assert_eq!(empty.truth_table().support(0).count(), 0);
     }
 
     #[test]
@@ -785,5 +821,77 @@ mod tests {
         let e = parse_berkeley_pla(&many).unwrap_err();
         assert_eq!(e.field, "cube");
         assert_eq!(e.line, Limits::MAX_ROWS + 3);
+    }
+
+    #[test]
+    fn hand_built_pla_with_bad_sizes_or_masks_is_an_error() {
+        let good = parse_berkeley_pla(".i 2\n.o 1\n10 1\n-1 1\n").unwrap();
+        assert!(good.to_pla().is_ok());
+        let cases: [(BerkeleyPla, &str, &str); 6] = [
+            (
+                BerkeleyPla {
+                    inputs: 0,
+                    ..good.clone()
+                },
+                "inputs",
+                "0 is out of range",
+            ),
+            (
+                BerkeleyPla {
+                    inputs: Limits::MAX_INPUTS + 1,
+                    ..good.clone()
+                },
+                "inputs",
+                "out of range",
+            ),
+            (
+                BerkeleyPla {
+                    outputs: 0,
+                    ..good.clone()
+                },
+                "outputs",
+                "0 is out of range",
+            ),
+            (
+                BerkeleyPla {
+                    cubes: vec![good.cubes[0]; Limits::MAX_ROWS + 1],
+                    ..good.clone()
+                },
+                "cubes",
+                "at most",
+            ),
+            (
+                // a cube naming input 2 of a 2-input PLA
+                BerkeleyPla {
+                    cubes: vec![
+                        good.cubes[0],
+                        PlaCube {
+                            row: Row::new(0b100, 0, 1),
+                            ..good.cubes[1]
+                        },
+                    ],
+                    ..good.clone()
+                },
+                "cubes[1].row",
+                "(line 4)",
+            ),
+            (
+                // a cube connected to output 1 of a 1-output PLA
+                BerkeleyPla {
+                    cubes: vec![PlaCube {
+                        row: Row::new(0b01, 0, 0b10),
+                        ..good.cubes[0]
+                    }],
+                    ..good.clone()
+                },
+                "cubes[0].row",
+                "beyond the 2 inputs and 1 outputs",
+            ),
+        ];
+        for (pla, field, phrase) in cases {
+            let e = pla.to_pla().unwrap_err();
+            assert_eq!(e.field, field, "{e}");
+            assert!(e.reason.contains(phrase), "{e}");
+        }
     }
 }

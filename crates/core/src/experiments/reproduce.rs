@@ -19,7 +19,7 @@ use crate::ehw::states::StateSet;
 use crate::learn::evolve::{Draws, Evolution, GenerationStats, State};
 use crate::learn::ga;
 use crate::learn::params::{GaParams, MutationWeights, Selection, TrainParams};
-use crate::sim::params::ModelParams;
+use crate::sim::params::{ModelParams, ParamError};
 use crate::sim::task::{Controller, LegVisit, Task};
 use crate::sim::world::RESTARTS;
 use crate::sim::worldgen::Recipe;
@@ -242,46 +242,52 @@ impl SeedRun {
 
 /// Runs `experiment` with `seed` in `task` (its world), and also in `also` (its `also`
 /// worlds, in order), calling `after` with each generation.
+///
+/// # Errors
+///
+/// As [`Evolution::new`]: `experiment.ga` out of its ranges.
 pub fn evolve_seed(
     task: &Task,
     also: Vec<Task>,
     experiment: &Experiment,
     seed: u64,
     after: impl FnMut(&State),
-) -> SeedRun {
-    let evolution = Evolution::new(task.clone(), experiment.ga, seed)
-        .expect("the experiments' parameters are valid")
-        .also_in(also);
-    seed_run(experiment, seed, evolution.run(after))
+) -> Result<SeedRun, ParamError> {
+    let evolution = Evolution::new(task.clone(), experiment.ga, seed)?.also_in(also);
+    Ok(seed_run(experiment, seed, evolution.run(after)))
 }
 
 /// Runs `experiment` (one of [`curve_experiments`]) with `seed` in generated worlds for a
 /// robot of `model`, calling `after` with each generation; the run's controller is its
 /// champion, and its reaches, steps, outcome and fitness are the champion's in the
 /// validation worlds (summed).
+///
+/// # Errors
+///
+/// As [`Evolution::in_drawn_worlds`]: `experiment.ga` or `experiment.generated` out of
+/// their ranges.
 pub fn evolve_generated(
     model: &ModelParams,
     experiment: &Experiment,
     seed: u64,
     after: impl FnMut(&State),
-) -> SeedRun {
+) -> Result<SeedRun, ParamError> {
     let train = experiment.generated.unwrap_or_default();
     let draws = Draws {
         recipe: Recipe::default(),
         count: train.worlds,
         every: train.redraw_every,
     };
-    let evolution = Evolution::in_drawn_worlds(draws, *model, experiment.ga, seed)
-        .expect("the curve's parameters are valid");
+    let evolution = Evolution::in_drawn_worlds(draws, *model, experiment.ga, seed)?;
     let mut state = evolution.run(after);
     if let Some(champion) = evolution.champion(&state) {
         state.best = champion;
     }
-    SeedRun {
+    Ok(SeedRun {
         solved_at: None,
         training_steps: state.history.last().map_or(0, |h| h.robot_steps),
         ..seed_run(experiment, seed, state)
-    }
+    })
 }
 
 /// A finished run's numbers.
@@ -345,7 +351,16 @@ pub struct RandomSearch {
 /// the budget is finished): individual `i` comes from the stream (seed, 0, i,
 /// [`ga::Purpose::Sample`]), as [`ga::sample`] draws it. Batches are evaluated in parallel and
 /// read in order, so the result does not depend on the thread count.
-pub fn random_search(task: &Task, ga: &GaParams, seed: u64, budget: u64) -> RandomSearch {
+///
+/// # Errors
+///
+/// As [`ga::sample`]: `ga.rows` out of range, or `ga.init_or` not a probability.
+pub fn random_search(
+    task: &Task,
+    ga: &GaParams,
+    seed: u64,
+    budget: u64,
+) -> Result<RandomSearch, ParamError> {
     const BATCH: usize = 64;
     let mut search = RandomSearch {
         world: task.world().name.clone(),
@@ -362,10 +377,11 @@ pub fn random_search(task: &Task, ga: &GaParams, seed: u64, budget: u64) -> Rand
         let batch: Vec<_> = (next..next + BATCH)
             .into_par_iter()
             .map(|i| {
-                let pla = ga::sample(seed, i, ga);
-                task.evaluate(&Controller::from_pla(&pla).expect("robot-sized"))
+                let pla = ga::sample(seed, i, ga)?;
+                Ok(task
+                    .evaluate(&Controller::from_pla(&pla).expect("ga::sample draws robot-sized")))
             })
-            .collect();
+            .collect::<Result<_, ParamError>>()?;
         next += BATCH;
         for eval in batch {
             if search.steps >= budget {
@@ -381,7 +397,7 @@ pub fn random_search(task: &Task, ga: &GaParams, seed: u64, budget: u64) -> Rand
             }
         }
     }
-    search
+    Ok(search)
 }
 
 /// The spread of a sample: its size, extremes and quartiles (linear interpolation between

@@ -365,7 +365,11 @@ impl Evolution {
         let population: Vec<Pla> = (0..self.ga.population)
             .map(|i| {
                 let mut rng = ga::stream(self.seed, 0, i, Purpose::Init);
+                // unreachable: every constructor validates `self.ga` (GaParams::validate
+                // bounds `rows` and `init_or`), the field is private, and the sizes are the
+                // robot's
                 ga::random_individual(&mut rng, &self.ga, Pla::ROBOT_INPUTS, Pla::ROBOT_OUTPUTS)
+                    .expect("GaParams validated by Evolution::new draw robot-sized individuals")
             })
             .collect();
         let sample = self.worlds_of_draw(0);

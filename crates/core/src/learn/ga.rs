@@ -9,9 +9,10 @@
 
 use rand::{RngExt, SeedableRng};
 
-use crate::ehw::pla::{Pla, Row};
+use crate::ehw::pla::{ControllerError, Pla, Row};
 use crate::learn::params::{GaParams, MutationReading, MutationWeights};
 pub use crate::rng::Prng;
+use crate::sim::params::{ParamError, probability};
 
 /// What a random stream is used for; part of its key.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -37,15 +38,44 @@ pub fn stream(seed: u64, generation: u32, individual: usize, purpose: Purpose) -
 
 /// Sample `i` of `seed`: a robot-sized random individual drawn like the first generation, from
 /// the stream (seed, 0, i, [`Purpose::Sample`]) — for random search and benchmarks.
-pub fn sample(seed: u64, i: usize, ga: &GaParams) -> Pla {
+///
+/// # Errors
+///
+/// As [`random_individual`]: `ga.rows` out of range, or `ga.init_or` not a probability.
+pub fn sample(seed: u64, i: usize, ga: &GaParams) -> Result<Pla, ParamError> {
     let mut rng = stream(seed, 0, i, Purpose::Sample);
     random_individual(&mut rng, ga, Pla::ROBOT_INPUTS, Pla::ROBOT_OUTPUTS)
 }
 
 /// A random individual: per (row, input) a direct fuse with probability `init_direct`, an
 /// inverse one with `init_inverse`, else none; per (row, output) an OR fuse with `init_or`.
-pub fn random_individual(rng: &mut Prng, ga: &GaParams, inputs: usize, outputs: usize) -> Pla {
-    let mut pla = Pla::empty(ga.rows, inputs, outputs).expect("GaParams are validated");
+///
+/// # Errors
+///
+/// What the drawing needs of `ga` and the sizes, checked before anything is drawn (so `rng`
+/// is left as it was): `ga.rows`, `inputs` or `outputs` outside the controller's
+/// [`Limits`](crate::ehw::pla::Limits), or `ga.init_or` not a probability. A `ga` that passes
+/// [`GaParams::validate`] never fails with robot-sized controllers.
+pub fn random_individual(
+    rng: &mut Prng,
+    ga: &GaParams,
+    inputs: usize,
+    outputs: usize,
+) -> Result<Pla, ParamError> {
+    let mut pla = Pla::empty(ga.rows, inputs, outputs).map_err(|e| match e {
+        ControllerError::Size {
+            field,
+            value,
+            min,
+            max,
+        } => ParamError::new(
+            if field == "rows" { "ga.rows" } else { field },
+            format!("{value} is out of range {min}..={max}"),
+        ),
+        // Pla::empty checks the sizes alone
+        other => ParamError::new("ga.rows", other.to_string()),
+    })?;
+    probability("ga.init_or", ga.init_or)?;
     for row in pla.rows_mut() {
         for i in 0..inputs {
             let u: f64 = rng.random();
@@ -61,7 +91,7 @@ pub fn random_individual(rng: &mut Prng, ga: &GaParams, inputs: usize, outputs: 
             }
         }
     }
-    pla
+    Ok(pla)
 }
 
 /// The five mutation kinds of paper §6.1.
@@ -222,7 +252,7 @@ pub fn offspring(population: &[Pla], fitness: &[f64], rng: &mut Prng, ga: &GaPar
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ehw::pla::Bitset;
+    use crate::ehw::pla::{Bitset, Limits};
 
     fn support(row: Row) -> Bitset {
         Pla::from_rows(8, 3, vec![row]).unwrap().row_supports()[0].clone()
@@ -233,7 +263,7 @@ mod tests {
             rows: 1,
             ..Default::default()
         };
-        random_individual(rng, &ga, 8, 3).row_slice()[0]
+        random_individual(rng, &ga, 8, 3).unwrap().row_slice()[0]
     }
 
     #[test]
@@ -292,7 +322,7 @@ mod tests {
         let mut rng = stream(3, 0, 0, Purpose::Init);
         let ga = GaParams::default();
         for _ in 0..50 {
-            let mut pla = random_individual(&mut rng, &ga, 8, 3);
+            let mut pla = random_individual(&mut rng, &ga, 8, 3).unwrap();
             let r = rng.random_range(0..pla.rows());
             let j = rng.random_range(0..3);
             let before = pla.truth_table();
@@ -315,7 +345,7 @@ mod tests {
             rows: 2000,
             ..Default::default()
         };
-        let pla = random_individual(&mut stream(4, 0, 0, Purpose::Init), &ga, 8, 3);
+        let pla = random_individual(&mut stream(4, 0, 0, Purpose::Init), &ga, 8, 3).unwrap();
         let n = (2000 * 8) as f64;
         let direct: u32 = pla.row_slice().iter().map(|r| r.direct.count_ones()).sum();
         let inverse: u32 = pla.row_slice().iter().map(|r| r.inverse.count_ones()).sum();
@@ -324,6 +354,46 @@ mod tests {
         assert!((inverse as f64 / n - 0.3).abs() < 0.02);
         assert!((or as f64 / 6000.0 - 0.5).abs() < 0.03);
         assert!(pla.row_slice().iter().all(|r| !r.is_contradictory()));
+    }
+
+    #[test]
+    fn unvalidated_params_or_sizes_are_errors_and_draw_nothing() {
+        let ga = GaParams::default();
+        let cases = [
+            (GaParams { rows: 0, ..ga }, 8, 3, "ga.rows"),
+            (
+                GaParams {
+                    rows: Limits::MAX_ROWS + 1,
+                    ..ga
+                },
+                8,
+                3,
+                "ga.rows",
+            ),
+            (ga, 0, 3, "inputs"),
+            (ga, Limits::MAX_INPUTS + 1, 3, "inputs"),
+            (ga, 8, 40, "outputs"),
+            (GaParams { init_or: 1.5, ..ga }, 8, 3, "ga.init_or"),
+            (
+                GaParams {
+                    init_or: f64::NAN,
+                    ..ga
+                },
+                8,
+                3,
+                "ga.init_or",
+            ),
+        ];
+        for (params, inputs, outputs, field) in cases {
+            let mut rng = stream(8, 0, 0, Purpose::Init);
+            let e = random_individual(&mut rng, &params, inputs, outputs).unwrap_err();
+            assert_eq!(e.field, field, "{e}");
+            assert_eq!(rng, stream(8, 0, 0, Purpose::Init), "nothing drawn");
+        }
+        assert_eq!(
+            sample(1, 0, &GaParams { rows: 0, ..ga }).unwrap_err().field,
+            "ga.rows"
+        );
     }
 
     #[test]
@@ -344,8 +414,8 @@ mod tests {
     #[test]
     fn crossover_takes_whole_rows() {
         let ga = GaParams::default();
-        let a = random_individual(&mut stream(6, 0, 0, Purpose::Init), &ga, 8, 3);
-        let b = random_individual(&mut stream(6, 0, 1, Purpose::Init), &ga, 8, 3);
+        let a = random_individual(&mut stream(6, 0, 0, Purpose::Init), &ga, 8, 3).unwrap();
+        let b = random_individual(&mut stream(6, 0, 1, Purpose::Init), &ga, 8, 3).unwrap();
         let c = crossover(&a, &b, &mut stream(6, 1, 0, Purpose::Breed));
         let mut from_b = 0;
         for ((rc, ra), rb) in c.row_slice().iter().zip(a.row_slice()).zip(b.row_slice()) {
