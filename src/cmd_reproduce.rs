@@ -236,7 +236,7 @@ fn evolve_all(
                 progress.bar.inc(1);
                 shown += 1;
             };
-            let run = definition.run(tasks, after);
+            let run = definition.run(tasks, after)?;
             let job = EvolutionJob { definition, run };
             write_atomic(&path, serde_json::to_string(&job)?.as_bytes(), true)?;
             progress.finished(shown);
@@ -281,7 +281,7 @@ fn search_all(
                 progress.finished(0);
                 return Ok(job.search);
             }
-            let search = definition.run(&tasks[w]);
+            let search = definition.run(&tasks[w])?;
             let job = SearchJob { definition, search };
             write_atomic(&path, serde_json::to_string(&job)?.as_bytes(), true)?;
             progress.finished(0);

@@ -165,8 +165,10 @@ impl Function {
     /// Makes every output a don't-care at every state outside `known`: a controller's states
     /// that no episode sensed are left free.
     pub fn set_dont_care_outside(&mut self, known: &StateSet) {
-        for x in known.unseen() {
-            self.set_dont_care_state(u32::from(x));
+        for x in known.unseen().map(u32::from) {
+            if (x as usize) < self.states() {
+                self.set_dont_care_state(x);
+            }
         }
     }
 
@@ -867,6 +869,17 @@ mod tests {
         let min = minimize(&strict, &Options::default());
         assert_eq!((min.pla.rows(), literals(&min.pla)), (3, 9));
         assert!(!f.admits(&Pla::empty(1, 4, 1).unwrap()));
+    }
+
+    #[test]
+    fn the_states_outside_a_set_are_left_free() {
+        // y = x0 on 2 inputs, state 0b11 known: the other three are free, for any size
+        let mut f = single(2, &[0b01, 0b11], &[]);
+        let mut known = StateSet::default();
+        known.insert(0b11);
+        f.set_dont_care_outside(&known);
+        assert_eq!((0..4).filter(|&x| f.is_dont_care(x, 0)).count(), 3);
+        assert!(f.is_on(0b11, 0) && !f.is_dont_care(0b11, 0));
     }
 
     #[test]

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use crate::experiments::reproduce::{self, Experiment, RandomSearch, SeedRun};
 use crate::learn::evolve::State;
 use crate::learn::params::GaParams;
-use crate::sim::params::ModelParams;
+use crate::sim::params::{ModelParams, ParamError};
 use crate::sim::task::Task;
 use crate::sim::world;
 use crate::sim::worldgen::Recipe;
@@ -57,8 +57,12 @@ impl EvolutionDef {
     }
 
     /// Runs the evolution in `tasks` (the tasks of every world, by name), calling `after`
-    /// after every generation.
-    pub fn run(&self, tasks: &BTreeMap<String, Task>, after: impl FnMut(&State)) -> SeedRun {
+    /// after every generation; an error when the experiment's parameters are out of range.
+    pub fn run(
+        &self,
+        tasks: &BTreeMap<String, Task>,
+        after: impl FnMut(&State),
+    ) -> Result<SeedRun, ParamError> {
         let experiment = &self.experiment;
         if experiment.generated.is_some() {
             reproduce::evolve_generated(&ModelParams::default(), experiment, self.seed, after)
@@ -109,7 +113,7 @@ impl SearchDef {
     }
 
     /// Runs the search in `task`, the task of its world.
-    pub fn run(&self, task: &Task) -> RandomSearch {
+    pub fn run(&self, task: &Task) -> Result<RandomSearch, ParamError> {
         reproduce::random_search(task, &self.ga, self.seed, self.budget)
     }
 }
