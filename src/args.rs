@@ -30,7 +30,7 @@ pub enum Command {
     /// Write a controller as hardware: Verilog, the reconfigurable EHW fabric, its bitstream,
     /// or a Berkeley PLA.
     Export(ExportArgs),
-    /// Minimise a controller exactly (fewest rows, then fewest AND fuses); writes
+    /// Minimize a controller exactly (fewest rows, then fewest AND fuses); writes
     /// minimized.json and minimized.pla.
     Minimize(MinimizeArgs),
     /// Turn a Berkeley (espresso) PLA file into a controller file.

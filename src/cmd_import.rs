@@ -1,5 +1,5 @@
 //! `gatebot import`: a Berkeley (espresso) PLA becomes a controller file, one row per cube, so
-//! that circuits designed or minimised elsewhere run in the simulator.
+//! that circuits designed or minimized elsewhere run in the simulator.
 
 use gatebot_core::ehw::export;
 use gatebot_core::ehw::pla::{ControllerFile, Pla};
@@ -48,7 +48,7 @@ pub fn import(args: &ImportArgs) -> anyhow::Result<()> {
     if (parsed.inputs, parsed.outputs) != (Pla::ROBOT_INPUTS, Pla::ROBOT_OUTPUTS) {
         outln!(
             "Note: the robot needs 8 inputs and 3 outputs; this controller can be exported and \
-             minimised, but not run."
+             minimized, but not run."
         )?;
     }
     Ok(())

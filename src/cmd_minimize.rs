@@ -1,5 +1,5 @@
 //! `gatebot minimize`: the fewest rows that compute a controller's function (exact two-level
-//! minimisation, `gatebot_core::ehw::minimize`), written as a controller file and a Berkeley PLA.
+//! minimization, `gatebot_core::ehw::minimize`), written as a controller file and a Berkeley PLA.
 //! With `--dont-care unseen --world W`, the input states the controller never meets in W are
 //! left free, which shows how much of the circuit the task really needs.
 
@@ -14,7 +14,7 @@ use crate::args::{DontCare, MinimizeArgs};
 use crate::files::{create_dir, write_atomic};
 use crate::input::{bad, load_config, load_controller, load_task};
 
-/// Fields of the original file that describe a run the minimised controller may not repeat
+/// Fields of the original file that describe a run the minimized controller may not repeat
 /// when don't-cares were used.
 const RUN_FIELDS: [&str; 5] = ["fitness", "reaches", "steps", "outcome", "leg_steps"];
 
@@ -50,7 +50,7 @@ pub fn minimize(args: &MinimizeArgs) -> anyhow::Result<()> {
         minimize::literals(&pla)
     )?;
     outln!(
-        "Minimised: {} rows after ({} AND fuses); {} ({} prime implicants, {} search nodes).",
+        "Minimized: {} rows after ({} AND fuses); {} ({} prime implicants, {} search nodes).",
         min.rows(),
         minimize::literals(min),
         if result.exact {
@@ -68,7 +68,7 @@ pub fn minimize(args: &MinimizeArgs) -> anyhow::Result<()> {
             // the same function, checked on every input state
             anyhow::ensure!(
                 min.truth_table() == pla.truth_table(),
-                "internal error: the minimised controller computes another function"
+                "internal error: the minimized controller computes another function"
             );
             "none".to_string()
         }
@@ -80,14 +80,14 @@ pub fn minimize(args: &MinimizeArgs) -> anyhow::Result<()> {
                  their outputs were left free."
             )?;
             outln!(
-                "WARNING: the minimised controller may act differently from the original on \
+                "WARNING: the minimized controller may act differently from the original on \
                  those {free} unseen states (in other worlds, or from other positions)."
             )?;
             let controller = Controller::from_pla(min).expect("the same size");
             let again = task.evaluate(&controller);
             anyhow::ensure!(
                 again == *eval,
-                "internal error: the minimised controller drives another path in {name}"
+                "internal error: the minimized controller drives another path in {name}"
             );
             outln!(
                 "In {name} it drives the same path as the original: {} targets reached, {} \

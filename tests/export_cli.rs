@@ -183,9 +183,9 @@ fn import_refuses_bad_pla_files() {
     );
 }
 
-/// Keane's table imports as 256 rows and minimises to 13.
+/// Keane's table imports as 256 rows and minimizes to 13.
 #[test]
-fn robot1_imports_and_minimises_to_13_rows() {
+fn robot1_imports_and_minimizes_to_13_rows() {
     let tmp = tempfile::tempdir().unwrap();
     let esp = repo_file("tests/data/robot1_in.esp");
     let o = gatebot(
@@ -218,7 +218,7 @@ fn robot1_imports_and_minimises_to_13_rows() {
 }
 
 /// With --dont-care unseen, the result says it may act differently elsewhere, records how it
-/// was made, and is no bigger than the strict minimisation.
+/// was made, and is no bigger than the strict minimization.
 #[test]
 fn minimize_with_unseen_dont_cares() {
     let tmp = tempfile::tempdir().unwrap();
@@ -308,7 +308,7 @@ fn minimize_usage_errors() {
         ],
         &["nowhere"],
     );
-    // a controller of another size minimises, but cannot be run for --dont-care
+    // a controller of another size minimizes, but cannot be run for --dont-care
     let pla = Pla::empty(2, 5, 2).unwrap();
     let file = write(
         tmp.path(),

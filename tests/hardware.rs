@@ -4,7 +4,7 @@
 //! - Icarus Verilog simulates `gatebot_ctrl` and `gatebot_ehw` (after shifting the bitstream
 //!   in through its configuration chain) on every input state against the Rust truth table,
 //!   and a changed fuse makes those simulations fail;
-//! - ABC's `cec` proves the PLA and the Verilog equivalent, and the minimised controller
+//! - ABC's `cec` proves the PLA and the Verilog equivalent, and the minimized controller
 //!   equivalent to the original;
 //! - Yosys synthesises both modules (the cell counts are printed);
 //! - Verilator lints both with `-Wall` (unused inputs allowed).
@@ -378,7 +378,7 @@ fn abc_proves_the_pla_and_the_verilog_equivalent() {
     }
 }
 
-/// `gatebot minimize` on `spec` into `dir/min`: the minimised controller.
+/// `gatebot minimize` on `spec` into `dir/min`: the minimized controller.
 fn minimize(dir: &Path, spec: &str) -> (PathBuf, Pla, String) {
     let out = dir.join("min");
     let o = gatebot(
@@ -398,7 +398,7 @@ fn minimize(dir: &Path, spec: &str) -> (PathBuf, Pla, String) {
 }
 
 #[test]
-fn abc_proves_the_minimised_controller_equivalent() {
+fn abc_proves_the_minimized_controller_equivalent() {
     let Some(abc) = tools::abc() else {
         return;
     };
@@ -417,7 +417,7 @@ fn abc_proves_the_minimised_controller_equivalent() {
         export(&dir, &changed.spec, "pla", "changed.pla");
         assert!(!cec(&dir, &abc, "original.pla", "changed.pla", false).0);
     }
-    // Keane's robot table against its 13-row minimisation (inputs named s1.. in the file, so
+    // Keane's robot table against its 13-row minimization (inputs named s1.. in the file, so
     // matched by order)
     let dir = subdir(tmp.path(), "robot1");
     std::fs::copy(
@@ -461,7 +461,7 @@ fn synth(dir: &Path, yosys: &Path, file: &str, module: &str) -> (usize, usize) {
     cells(&tools::run_ok(dir, yosys, &["-p", &script]))
 }
 
-/// Both modules synthesise for the evolved and hand-coded controllers and their minimised
+/// Both modules synthesise for the evolved and hand-coded controllers and their minimized
 /// forms; the fabric has one flip-flop per architecture bit. The cell counts are printed.
 #[test]
 fn yosys_synthesises_both_modules() {
@@ -480,7 +480,7 @@ fn yosys_synthesises_both_modules() {
             dir.clone(),
         ));
         jobs.push((
-            format!("{} minimised", case.name),
+            format!("{} minimized", case.name),
             json.display().to_string(),
             min,
             subdir(&dir, "min-synth"),
@@ -537,7 +537,7 @@ fn verilator_lints_both_modules() {
     }
 }
 
-/// The minimised evolved controller has fewer rows, and says so.
+/// The minimized evolved controller has fewer rows, and says so.
 #[test]
 fn minimize_reports_rows_before_and_after() {
     let tmp = tempfile::tempdir().unwrap();
@@ -550,7 +550,7 @@ fn minimize_reports_rows_before_and_after() {
     );
     assert!(out.contains(&format!("{} rows after", min.rows())), "{out}");
     assert!(out.contains("exact"), "{out}");
-    // a controller whose every row is constant 0 minimises to one row driving nothing
+    // a controller whose every row is constant 0 minimizes to one row driving nothing
     let zero = write_case(
         tmp.path(),
         "zero",

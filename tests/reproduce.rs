@@ -151,13 +151,13 @@ fn quick_reproduction_writes_every_table_and_figure() {
             "{key}"
         );
     }
-    // the same controllers minimised beyond the states met in training: at most as many rows
-    let minimised = &r["generalisation"]["minimized_beyond_training"];
-    for n in minimised["rows"].as_array().unwrap() {
-        assert!((1..=50).contains(&n.as_u64().unwrap()), "{minimised}");
+    // the same controllers minimized beyond the states met in training: at most as many rows
+    let minimized = &r["generalisation"]["minimized_beyond_training"];
+    for n in minimized["rows"].as_array().unwrap() {
+        assert!((1..=50).contains(&n.as_u64().unwrap()), "{minimized}");
     }
-    assert_eq!(minimised["worlds"].as_array().unwrap().len(), 7);
-    let percent = minimised["unseen_percent_legs"].as_f64().unwrap();
+    assert_eq!(minimized["worlds"].as_array().unwrap().len(), 7);
+    let percent = minimized["unseen_percent_legs"].as_f64().unwrap();
     assert!((0.0..=100.0).contains(&percent));
 
     // beyond the paper: the generalisation curve, in the 16 worlds none of it trained in

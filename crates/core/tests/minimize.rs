@@ -1,4 +1,4 @@
-//! Exact two-level minimisation (paper §5, Fig. 3): the minimised array computes the same
+//! Exact two-level minimization (paper §5, Fig. 3): the minimized array computes the same
 //! function, has no more rows than the original, is as small as a brute-force search finds on
 //! small functions, and with don't-cares for the states a robot never visits it drives the same
 //! path.
@@ -123,7 +123,7 @@ fn for_each_subset<'a>(
     }
 }
 
-/// Rows and AND fuses that matter (a minimised array has one row driving nothing only when
+/// Rows and AND fuses that matter (a minimized array has one row driving nothing only when
 /// every output is 0 or free).
 fn cost(pla: &Pla) -> (usize, usize) {
     let rows = pla.row_slice().iter().filter(|r| r.or != 0).count();
@@ -206,7 +206,7 @@ fn evolved_controller() {
 /// Keane's robot table (256 minterm cubes, tests/data): 13 product terms, as its documentation
 /// and espresso report.
 #[test]
-fn robot1_minimises_to_13_terms() {
+fn robot1_minimizes_to_13_terms() {
     let parsed = export::parse_berkeley_pla(ROBOT1).unwrap();
     let pla = parsed.to_pla().unwrap();
     assert_eq!(pla.rows(), 256);
@@ -216,7 +216,7 @@ fn robot1_minimises_to_13_terms() {
     assert_eq!(min.pla.truth_table(), pla.truth_table());
 }
 
-/// With the states never visited in convex free, the minimised controller is smaller and
+/// With the states never visited in convex free, the minimized controller is smaller and
 /// drives exactly the same episode there.
 #[test]
 fn unseen_states_as_dont_cares_keep_the_path() {
@@ -248,7 +248,7 @@ fn unseen_states_as_dont_cares_keep_the_path() {
     }
 }
 
-/// A function of 12 inputs (the limit) minimises; 13 is refused.
+/// A function of 12 inputs (the limit) minimizes; 13 is refused.
 #[test]
 fn input_limit() {
     let pla = Pla::from_rows(

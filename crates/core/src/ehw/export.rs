@@ -14,7 +14,7 @@
 //! - [`bitstream`]: the architecture bits one per line, bit 0 first — the order they are
 //!   shifted into the fabric, and a file `$readmemb` reads.
 //! - [`berkeley_pla`] and [`parse_berkeley_pla`]: the Berkeley (espresso) PLA format, one cube
-//!   per row, so that logic minimisers and equivalence checkers (espresso, ABC) read the circuit
+//!   per row, so that logic minimizers and equivalence checkers (espresso, ABC) read the circuit
 //!   and circuits designed elsewhere run in the simulator.
 //!
 //! Names follow the controller's sizes: inputs `x[n-1:0]`, outputs `y[m-1:0]` (in a PLA file

@@ -1,7 +1,7 @@
-//! Exact two-level minimisation of the EHW's function (paper §5, Fig. 3): the fewest AND rows
+//! Exact two-level minimization of the EHW's function (paper §5, Fig. 3): the fewest AND rows
 //! that compute what an evolved array computes.
 //!
-//! The EHW is a PLA: its AND rows are shared by all outputs, so the function is minimised as a
+//! The EHW is a PLA: its AND rows are shared by all outputs, so the function is minimized as a
 //! *multiple-output* problem, where one product term may serve several outputs at the cost of
 //! one row. The method is Quine–McCluskey's, extended to several outputs and don't-cares:
 //!
@@ -32,7 +32,7 @@
 //!
 //! With don't-cares ([`Function::set_dont_care`]) the result may differ from the original on
 //! those states: [`StateSet`] records the input states an episode visits, so that the states a
-//! robot never met in a world can be left free — the minimised controller then drives the same
+//! robot never met in a world can be left free — the minimized controller then drives the same
 //! path in that world, but may act differently elsewhere.
 
 use std::collections::HashMap;
@@ -42,12 +42,12 @@ use thiserror::Error;
 use crate::ehw::pla::{Limits, Pla, Row};
 use crate::ehw::states::StateSet;
 
-/// A function the minimiser refuses.
+/// A function the minimizer refuses.
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
 #[non_exhaustive]
 pub enum MinimizeError {
     /// More inputs than [`MAX_INPUTS`]: the `3^n` cubes would not fit.
-    #[error("inputs: minimisation handles at most {max} inputs, this function has {inputs}")]
+    #[error("inputs: minimization handles at most {max} inputs, this function has {inputs}")]
     TooManyInputs {
         /// Inputs of the function.
         inputs: usize,
@@ -66,7 +66,7 @@ pub enum MinimizeError {
     },
 }
 
-/// Most inputs the minimiser takes (the robot has 8).
+/// Most inputs the minimizer takes (the robot has 8).
 pub const MAX_INPUTS: usize = 12;
 
 /// An incompletely specified multiple-output Boolean function: for each output its ON-set and
@@ -301,7 +301,7 @@ impl Default for Options {
 /// The result of [`minimize`].
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Minimized {
-    /// The minimised array: one row per chosen prime (at least one row).
+    /// The minimized array: one row per chosen prime (at least one row).
     pub pla: Pla,
     /// Whether the search finished, proving the fewest rows, then the fewest AND fuses.
     pub exact: bool,
@@ -312,7 +312,7 @@ pub struct Minimized {
 }
 
 /// Rows that can make an output 1 (drive one and are not the constant 0), each distinct cube
-/// once: what the array needs of its rows before minimisation.
+/// once: what the array needs of its rows before minimization.
 pub fn live_rows(pla: &Pla) -> usize {
     let mut cubes: Vec<(u32, u32)> = pla
         .row_slice()
@@ -337,7 +337,7 @@ pub fn literals(pla: &Pla) -> usize {
 /// The weight of a row in the cost; an AND fuse costs 1, so rows count first.
 const ROW_COST: u64 = 1 << 24;
 
-/// Minimises a controller's own function (no don't-cares) with the default options.
+/// Minimizes a controller's own function (no don't-cares) with the default options.
 ///
 /// ```
 /// use gatebot_core::ehw::{handcoded, minimize};
@@ -942,7 +942,7 @@ mod tests {
                 cube("--0", 0b10)
             ])
         );
-        // minimised one output at a time, the same function would take four rows
+        // minimized one output at a time, the same function would take four rows
         assert!(f.admits(&min.pla));
     }
 

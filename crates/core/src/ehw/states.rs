@@ -1,5 +1,5 @@
 //! A set of the robot's 256 input states: which states a controller was seen to sense. The
-//! minimiser leaves the states outside such a set free (don't-cares); the episode code fills
+//! minimizer leaves the states outside such a set free (don't-cares); the episode code fills
 //! one as the robot drives (an `Observer` of the task).
 
 /// A set of input states, each one of the 256 values of the 8 input bits.

@@ -1,7 +1,7 @@
 //! The replays of a reproduction: the controllers it evolved, driven again in worlds they
 //! never saw. [`Replays`] holds the paper's generalisation test (every controller evolved in
 //! [`TRAINED_ON`] in every built-in and test world, the input states it met there, the same
-//! controllers minimised beyond those states, the several-worlds ablation and the hand-coded
+//! controllers minimized beyond those states, the several-worlds ablation and the hand-coded
 //! controller); [`Curve`] the generalisation curve beyond the paper (controllers evolved in
 //! generated worlds in every world none of them trained in). Both are numbers only; the
 //! write-up is the render crate's.
@@ -23,7 +23,7 @@ pub enum ReplayError {
     /// A best individual that is no robot-sized PLA.
     #[error(transparent)]
     Controller(#[from] ControllerError),
-    /// A best individual the minimiser refuses.
+    /// A best individual the minimizer refuses.
     #[error(transparent)]
     Minimize(#[from] MinimizeError),
 }

@@ -482,7 +482,7 @@ pub fn state_use(legs: &[LegVisit], trained: &StateSet) -> StateUse {
 }
 
 /// `pla` with the input states it never sensed in training (`trained`) left free, then
-/// minimised exactly (fewest rows, then fewest AND fuses): the compact disjunctive normal form
+/// minimized exactly (fewest rows, then fewest AND fuses): the compact disjunctive normal form
 /// the paper credits with generalisation (§7). It computes what `pla` computes on every state
 /// in `trained`, so it drives every training leg the same way.
 pub fn minimized_beyond(pla: &Pla, trained: &StateSet) -> Result<Pla, MinimizeError> {
@@ -566,7 +566,7 @@ mod tests {
         let mut both = trained.clone();
         both.add(&complex.states_sensed(&hand));
         assert_eq!(other.new_states, both.count() - trained.count());
-        // minimised beyond the states met, the controller keeps its legs in training
+        // minimized beyond the states met, the controller keeps its legs in training
         let min = Controller::from_pla(
             &minimized_beyond(&crate::ehw::handcoded::pla(), &trained).unwrap(),
         )

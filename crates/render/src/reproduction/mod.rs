@@ -465,7 +465,7 @@ fn input_states(doc: &mut Vec<Block>, replays: &Replays) {
     let rows = Spread::of(replays.minimized_rows.iter().map(|&n| n as f64));
     doc.push(Block::Para(format!(
         "Those states are free for any circuit that drives the same training legs. Left free \
-         and minimised exactly (fewest rows, then fewest AND fuses, as `gatebot minimize \
+         and minimized exactly (fewest rows, then fewest AND fuses, as `gatebot minimize \
          --dont-care unseen` does with the states one episode never senses), the same \
          controllers keep every leg in `{TRAINED_ON}` and \
          need a median of {:.0} rows; on the unseen worlds they reach {:.1}% of the targets leg \
@@ -489,7 +489,7 @@ fn input_states(doc: &mut Vec<Block>, replays: &Replays) {
             "failed legs, mean",
             "of which through a new state",
             "reaching legs through a new state, mean",
-            "minimised: legs reached, mean",
+            "minimized: legs reached, mean",
         ],
         replays
             .state_use
