@@ -4,9 +4,9 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use gatebot_core::ehw::states::StateSet;
-use gatebot_core::sim::task::{Controller, Evaluation, LegVisit, Task, Trajectory};
-use serde_json::json;
+use gatebot_core::experiments::assess::WorldAssessment;
+use gatebot_core::sim::task::Trajectory;
+use gatebot_render::text;
 
 use crate::args::RunArgs;
 use crate::figures;
@@ -17,70 +17,24 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     let config = load_config(args.config.as_ref())?;
     let task = load_task(&args.world, config.model)?;
     let (_, _, controller) = load_robot_controller(&args.controller)?;
-    let mut trajectory = Trajectory::default();
-    let eval = task.run(&controller, &mut trajectory);
-    let legs = Legs::of(&task, &controller);
-    let summary = summary(&task, &args.controller, &eval, &legs);
+    let assessment = WorldAssessment::of(&task, &controller);
+    let summary = text::run_json(&args.controller, &assessment);
     if let Some(dir) = &args.out {
+        let mut trajectory = Trajectory::default();
+        task.run(&controller, &mut trajectory);
         create_dir(dir)?;
         write_replay(dir, &summary, &trajectory)?;
         figures::write_trajectory(dir, &task, &trajectory, &args.controller)?;
         let mut report =
             gatebot_render::Report::new(&task, &trajectory, &args.controller, controller.table());
-        report.sensed = Some(&legs.sensed);
+        report.sensed = Some(&assessment.sensed);
         figures::write_report(dir, &report)?;
     }
     if args.json {
-        outln!("{}", serde_json::to_string_pretty(&summary)?)?;
+        outln!("{}", serde_json::to_string_pretty(&summary)?)
     } else {
-        outln!(
-            "{} in {}: {} of 64 targets reached, {} steps, {} (fitness {:.4}); {}/64 legs \
-             driven on their own, {} of 256 input states sensed in them.",
-            args.controller,
-            task.world().name,
-            eval.reaches,
-            eval.steps,
-            eval.outcome.as_str(),
-            eval.fitness,
-            legs.reached,
-            legs.sensed.count()
-        )?;
+        outln!("{}", text::run_line(&args.controller, &assessment))
     }
-    Ok(())
-}
-
-/// The 64 legs driven on their own (as `evolve`'s leg credit and the reproduction's
-/// generalisation count them): how many reach, and the input states sensed in them.
-pub struct Legs {
-    pub reached: u32,
-    pub sensed: StateSet,
-}
-
-impl Legs {
-    pub fn of(task: &Task, controller: &Controller) -> Self {
-        let legs = task.leg_visits(controller);
-        Legs {
-            reached: LegVisit::reached_count(&legs),
-            sensed: LegVisit::sensed(&legs),
-        }
-    }
-}
-
-/// The replay summary of SPEC §4, with the legs driven on their own.
-fn summary(task: &Task, controller: &str, eval: &Evaluation, legs: &Legs) -> serde_json::Value {
-    json!({
-        "world": task.world().name,
-        "controller": controller,
-        "reaches": eval.reaches,
-        "steps": eval.steps,
-        "outcome": eval.outcome.as_str(),
-        "fitness": eval.fitness,
-        "leg_steps": eval.leg_steps,
-        "distance": eval.distance,
-        "legs": legs.reached,
-        "input_states": legs.sensed.count(),
-        "gatebot_version": gatebot_core::VERSION,
-    })
 }
 
 /// `summary.json` and `trajectory.csv` (one line per step) in `dir`.

@@ -7,8 +7,9 @@ use std::path::Path;
 
 use gatebot_core::sim::params::ModelParams;
 use gatebot_core::sim::rules;
-use gatebot_core::sim::world::{self, World};
+use gatebot_core::sim::world;
 use gatebot_core::sim::worldgen;
+use gatebot_render::text;
 use serde_json::json;
 
 use crate::args::WorldsArgs;
@@ -52,48 +53,19 @@ pub fn worlds(args: &WorldsArgs) -> anyhow::Result<()> {
             .iter()
             .zip(&sources)
             .zip(&broken)
-            .map(|((w, s), b)| describe(w, s, b))
+            .map(|((w, s), b)| text::world_json(w, &s.spec, b))
             .collect();
         outln!("{}", serde_json::to_string_pretty(&rows)?)?;
         return Ok(());
     }
     let prefix = if args.check.is_some() { "ok: " } else { "" };
     for ((w, source), broken) in worlds.iter().zip(&sources).zip(&broken) {
-        outln!(
-            "{prefix}{:<11} {} × {} m, {} obstacles, start ({}, {}), target ({}, {}), {} new positions",
-            w.name,
-            w.width,
-            w.height,
-            w.obstacles.len(),
-            w.start.x,
-            w.start.y,
-            w.target.x,
-            w.target.y,
-            if w.restarts.is_some() {
-                "64 listed"
-            } else {
-                "64 generated"
-            },
-        )?;
+        outln!("{prefix}{}", text::world_line(w))?;
         for b in broken {
             eprintln!("gatebot: warning: {}: {b}", source.spec);
         }
     }
     Ok(())
-}
-
-fn describe(w: &World, source: &WorldSource, broken: &[rules::Broken]) -> serde_json::Value {
-    let broken: Vec<String> = broken.iter().map(ToString::to_string).collect();
-    json!({
-        "name": w.name,
-        "source": source.spec,
-        "arena": { "width": w.width, "height": w.height },
-        "obstacles": w.obstacles.len(),
-        "start": { "x": w.start.x, "y": w.start.y, "heading_deg": w.start.heading.to_degrees() },
-        "target": { "x": w.target.x, "y": w.target.y },
-        "restarts": if w.restarts.is_some() { "listed" } else { "generated" },
-        "broken_rules": broken,
-    })
 }
 
 /// `--generate N`: worlds of generator seeds SEED.. written as `gen-SEED.toml` into `--out`.

@@ -46,6 +46,7 @@ pub mod recording;
 pub mod report;
 pub mod reproduction;
 pub mod svg;
+pub mod text;
 pub mod trajectory;
 
 pub use canvas::{Anchor, Canvas, Color, Point, Style, TextStyle};

@@ -6,6 +6,7 @@
 //! It may use every other part of the core; nothing in the core uses it. It does no I/O: the
 //! command line reads and writes the jobs, the render crate writes the findings up.
 
+pub mod assess;
 pub mod jobs;
 pub mod plan;
 pub mod replays;

@@ -1,0 +1,50 @@
+//! How one controller does in one world, as `gatebot run` and `gatebot assess` report it: the
+//! paper's episode, the 64 legs each driven on its own (the generalisation measure), and the
+//! input states sensed in them.
+
+use crate::ehw::states::StateSet;
+use crate::sim::task::{Controller, Evaluation, LegVisit, Task};
+use crate::sim::world::RESTARTS;
+
+/// A controller in one world.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WorldAssessment {
+    /// The world's name.
+    pub world: String,
+    /// The paper's episode.
+    pub episode: Evaluation,
+    /// Legs completed, each of the 64 driven on its own.
+    pub legs: u32,
+    /// The input states sensed in those legs.
+    pub sensed: StateSet,
+}
+
+impl WorldAssessment {
+    /// `controller` in `task`: its episode and its 64 legs.
+    pub fn of(task: &Task, controller: &Controller) -> Self {
+        let legs = task.leg_visits(controller);
+        Self {
+            world: task.world().name.clone(),
+            episode: task.evaluate(controller),
+            legs: LegVisit::reached_count(&legs),
+            sensed: LegVisit::sensed(&legs),
+        }
+    }
+}
+
+/// The means over `rows` of the legs completed and of the episode's reaches (each of 64).
+pub fn means(rows: &[WorldAssessment]) -> (f64, f64) {
+    let n = rows.len().max(1) as f64;
+    let legs = rows.iter().map(|r| f64::from(r.legs)).sum::<f64>() / n;
+    let reaches = rows
+        .iter()
+        .map(|r| f64::from(r.episode.reaches))
+        .sum::<f64>()
+        / n;
+    (legs, reaches)
+}
+
+/// `count` of the 64 targets in percent.
+pub fn percent(count: f64) -> f64 {
+    100.0 * count / RESTARTS as f64
+}

@@ -1,0 +1,187 @@
+//! The terminal's reports and their JSON: what `gatebot run`, `gatebot assess` and
+//! `gatebot worlds` print. Text for people (aligned columns, one summary line) and JSON for
+//! scripts, from the same numbers.
+
+use gatebot_core::experiments::assess::{self, WorldAssessment};
+use gatebot_core::sim::rules::Broken;
+use gatebot_core::sim::world::{RESTARTS, World};
+use serde_json::{Value, json};
+
+/// One line of a replay: the episode, the legs and the states sensed.
+pub fn run_line(controller: &str, a: &WorldAssessment) -> String {
+    let e = &a.episode;
+    format!(
+        "{controller} in {}: {} of 64 targets reached, {} steps, {} (fitness {:.4}); {}/64 legs \
+         driven on their own, {} of 256 input states sensed in them.",
+        a.world,
+        e.reaches,
+        e.steps,
+        e.outcome.as_str(),
+        e.fitness,
+        a.legs,
+        a.sensed.count()
+    )
+}
+
+/// The replay summary of SPEC §4, with the legs driven on their own.
+pub fn run_json(controller: &str, a: &WorldAssessment) -> Value {
+    let e = &a.episode;
+    json!({
+        "world": a.world,
+        "controller": controller,
+        "reaches": e.reaches,
+        "steps": e.steps,
+        "outcome": e.outcome.as_str(),
+        "fitness": e.fitness,
+        "leg_steps": e.leg_steps,
+        "distance": e.distance,
+        "legs": a.legs,
+        "input_states": a.sensed.count(),
+        "gatebot_version": gatebot_core::VERSION,
+    })
+}
+
+/// The assessment of `controller` in many worlds as a table, one world a row, and a line of
+/// the means.
+pub fn assessment_table(controller: &str, rows: &[WorldAssessment]) -> String {
+    let line = |cells: [&dyn std::fmt::Display; 6]| {
+        format!(
+            "{:<24} {:>5} {:>8}  {:<7} {:>7} {:>7}\n",
+            cells[0], cells[1], cells[2], cells[3], cells[4], cells[5]
+        )
+    };
+    let mut text = line([
+        &"world", &"legs", &"reaches", &"outcome", &"steps", &"states",
+    ]);
+    for r in rows {
+        let e = &r.episode;
+        text += &line([
+            &r.world,
+            &r.legs,
+            &e.reaches,
+            &e.outcome.as_str(),
+            &e.steps,
+            &r.sensed.count(),
+        ]);
+    }
+    let (legs, reaches) = assess::means(rows);
+    text += &format!(
+        "{controller} in {} worlds: {:.1}% of the legs driven on their own ({legs:.1} of \
+         {RESTARTS} a world), {:.1}% of the targets in episodes ({reaches:.1} of {RESTARTS}).",
+        rows.len(),
+        assess::percent(legs),
+        assess::percent(reaches),
+    );
+    text
+}
+
+/// The assessment as JSON; `sources` are where the worlds came from, in the rows' order.
+pub fn assessment_json(controller: &str, rows: &[WorldAssessment], sources: &[String]) -> Value {
+    let worlds: Vec<Value> = rows
+        .iter()
+        .zip(sources)
+        .map(|(r, source)| {
+            json!({
+                "world": r.world,
+                "source": source,
+                "legs": r.legs,
+                "reaches": r.episode.reaches,
+                "outcome": r.episode.outcome.as_str(),
+                "steps": r.episode.steps,
+                "input_states": r.sensed.count(),
+            })
+        })
+        .collect();
+    let (legs, reaches) = assess::means(rows);
+    json!({
+        "controller": controller,
+        "worlds": worlds,
+        "mean": {
+            "legs": legs,
+            "legs_percent": assess::percent(legs),
+            "reaches": reaches,
+            "reaches_percent": assess::percent(reaches),
+        },
+        "gatebot_version": gatebot_core::VERSION,
+    })
+}
+
+/// One line describing a world: its arena, obstacles, start, target and new positions.
+pub fn world_line(w: &World) -> String {
+    format!(
+        "{:<11} {} × {} m, {} obstacles, start ({}, {}), target ({}, {}), {} new positions",
+        w.name,
+        w.width,
+        w.height,
+        w.obstacles.len(),
+        w.start.x,
+        w.start.y,
+        w.target.x,
+        w.target.y,
+        if w.restarts.is_some() {
+            "64 listed"
+        } else {
+            "64 generated"
+        },
+    )
+}
+
+/// A world as JSON, with where it came from and the rules it breaks.
+pub fn world_json(w: &World, source: &str, broken: &[Broken]) -> Value {
+    let broken: Vec<String> = broken.iter().map(ToString::to_string).collect();
+    json!({
+        "name": w.name,
+        "source": source,
+        "arena": { "width": w.width, "height": w.height },
+        "obstacles": w.obstacles.len(),
+        "start": { "x": w.start.x, "y": w.start.y, "heading_deg": w.start.heading.to_degrees() },
+        "target": { "x": w.target.x, "y": w.target.y },
+        "restarts": if w.restarts.is_some() { "listed" } else { "generated" },
+        "broken_rules": broken,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use gatebot_core::ehw::handcoded;
+    use gatebot_core::sim::params::ModelParams;
+    use gatebot_core::sim::task::{Controller, Task};
+
+    fn convex() -> WorldAssessment {
+        let model = ModelParams::default();
+        let world = World::builtin("convex", &model).unwrap().unwrap();
+        let task = Task::new(world, model).unwrap();
+        WorldAssessment::of(&task, &Controller::from_pla(&handcoded::pla()).unwrap())
+    }
+
+    #[test]
+    fn the_table_has_a_row_a_world_and_the_means() {
+        let a = convex();
+        let text = assessment_table("handcoded", &[a.clone(), a.clone()]);
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines.len(), 4);
+        assert!(lines[0].starts_with("world "), "{text}");
+        assert!(lines[1].starts_with("convex "), "{text}");
+        assert_eq!(lines[1], lines[2]);
+        assert!(
+            lines[3].starts_with(&format!(
+                "handcoded in 2 worlds: {:.1}% of the legs",
+                100.0 * f64::from(a.legs) / 64.0
+            )),
+            "{text}"
+        );
+    }
+
+    #[test]
+    fn the_json_says_what_the_text_says() {
+        let a = convex();
+        let json = assessment_json("handcoded", std::slice::from_ref(&a), &["convex".into()]);
+        assert_eq!(json["worlds"][0]["legs"], a.legs);
+        assert_eq!(json["worlds"][0]["source"], "convex");
+        assert_eq!(json["mean"]["reaches"], f64::from(a.episode.reaches));
+        let run = run_json("handcoded", &a);
+        assert_eq!(run["input_states"], a.sensed.count());
+        assert!(run_line("handcoded", &a).contains(&format!("{}/64 legs", a.legs)));
+    }
+}
