@@ -2,6 +2,7 @@
 //! 64 legs driven on their own (the generalisation measure), the paper's episode (reaches and
 //! outcome) and the input states sensed; then the means over the worlds.
 
+use gatebot_core::learn::run::WorldSource;
 use gatebot_core::sim::task::{Controller, Task};
 use gatebot_core::sim::world::RESTARTS;
 use rayon::prelude::*;
@@ -9,7 +10,7 @@ use serde_json::json;
 
 use crate::args::AssessArgs;
 use crate::cmd_run::Legs;
-use crate::input::{WorldSource, load_config, load_robot_controller, load_world_list};
+use crate::input::{load_config, load_robot_controller, load_world_list, task_in};
 
 /// One world's assessment.
 struct WorldAssessment {
@@ -28,7 +29,7 @@ pub fn assess(args: &AssessArgs) -> anyhow::Result<()> {
     let sources = load_world_list(&args.worlds)?;
     let tasks = sources
         .iter()
-        .map(|source| source.task(config.model))
+        .map(|source| task_in(source, config.model))
         .collect::<anyhow::Result<Vec<_>>>()?;
     let pool = crate::worker_pool(None)?;
     let rows: Vec<WorldAssessment> = pool.install(|| {

@@ -7,102 +7,26 @@ use std::time::Instant;
 
 use anyhow::Context as _;
 use gatebot_core::ehw::pla::ControllerFile;
-use gatebot_core::learn::evolve::{Checkpoint, Draws, Evolution, State};
-use gatebot_core::learn::params::RunConfig;
+use gatebot_core::learn::evolve::{Evolution, State};
+use gatebot_core::learn::run::{CheckpointFile, RunSpec, Training, kept};
 use gatebot_core::sim::task::{Controller, Trajectory};
 use gatebot_core::sim::world::RESTARTS;
-use gatebot_core::sim::worldgen::{self, Recipe};
+use gatebot_core::sim::worldgen;
 use indicatif::{ProgressBar, ProgressStyle};
-use serde::{Deserialize, Serialize};
 use serde_json::json;
 
 use crate::args::EvolveArgs;
 use crate::figures;
 use crate::files::{create_dir, write_atomic};
 use crate::input::{
-    WorldSource, bad, load_config, load_recipe, load_world_list, read_json, validate_config,
+    BadInput, bad, load_config, load_recipe, load_world, load_world_list, read_json,
+    validate_config,
 };
 
 /// The checkpoint file in a run directory.
 const CHECKPOINT: &str = "checkpoint.json";
 /// The folder of a run directory that holds the generated worlds it trains in.
 const GENERATED_DIR: &str = "worlds";
-
-/// Everything that defines a run; stored in the checkpoint so that `--resume` needs nothing else.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RunSpec {
-    /// The one world of the paper's evolution; none when `training` says where.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    world: Option<WorldSource>,
-    /// Training in many worlds (beyond the paper), instead of `world`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    training: Option<Training>,
-    seed: u64,
-    config: RunConfig,
-}
-
-/// Where a run trains beyond one world.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-enum Training {
-    /// The given worlds, all at once (`--worlds A,B,C`).
-    Worlds(Vec<WorldSource>),
-    /// Worlds drawn by the generator with this recipe (`--worlds generated`).
-    Generated(Recipe),
-}
-
-impl RunSpec {
-    /// The run's name in its default directory: the world's, `generated`, or the listed
-    /// worlds' names joined by `+` (`worlds` when that is long).
-    fn name(&self, evolution: &Evolution) -> String {
-        match &self.training {
-            None => evolution.task().world().name.clone(),
-            Some(Training::Generated(_)) => "generated".into(),
-            Some(Training::Worlds(_)) => {
-                let names: Vec<String> = evolution
-                    .worlds_of_draw(0)
-                    .iter()
-                    .map(|t| t.world().name.clone())
-                    .collect();
-                let joined = names.join("+");
-                if joined.len() <= 48 {
-                    joined
-                } else {
-                    format!("worlds{}", names.len())
-                }
-            }
-        }
-    }
-
-    /// Where the error of a world goes: the checkpoint when resuming, else the world's spec.
-    fn source(&self) -> String {
-        match (&self.world, &self.training) {
-            (Some(w), _) => w.spec.clone(),
-            (None, Some(Training::Generated(_))) => "--worlds generated".into(),
-            (None, _) => "--worlds".into(),
-        }
-    }
-}
-
-#[derive(Debug, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct CheckpointFile {
-    format: String,
-    version: u32,
-    gatebot_version: String,
-    /// The model version that made the state; `None` only in files that lack it.
-    #[serde(default)]
-    model_version: Option<u32>,
-    run: RunSpec,
-    state: Checkpoint,
-}
-
-impl CheckpointFile {
-    const FORMAT: &'static str = "gatebot-checkpoint";
-    /// Version 2 added `model_version`.
-    const VERSION: u32 = 2;
-}
 
 pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
     let (spec, resumed) = match &args.resume {
@@ -121,7 +45,7 @@ pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
                 .map_or("--generations".into(), |p| p.display().to_string());
             validate_config(&config, &source)?;
             let (world, training) = match args.worlds.as_deref() {
-                None => (Some(WorldSource::load(&args.world)?), None),
+                None => (Some(load_world(&args.world)?), None),
                 Some("generated") => (
                     None,
                     Some(Training::Generated(load_recipe(args.recipe.as_ref())?)),
@@ -140,20 +64,22 @@ pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
             (spec, None)
         }
     };
-    let evolution = match (&args.resume, build_evolution(&spec)) {
+    let evolution = match (&args.resume, spec.evolution()) {
+        (_, Ok(evolution)) => evolution,
         (Some(dir), Err(e)) => {
             return bad(dir.join(CHECKPOINT).display(), format!("run.world: {e}"));
         }
-        (_, evolution) => evolution?,
+        (None, Err(e)) => return Err(BadInput(e.to_string()).into()),
     };
+    let name = spec.name(&evolution);
     let out = match (&args.resume, &args.out) {
         (Some(dir), _) | (None, Some(dir)) => dir.clone(),
-        (None, None) => PathBuf::from(format!("runs/{}-seed{}", spec.name(&evolution), spec.seed)),
+        (None, None) => PathBuf::from(format!("runs/{name}-seed{}", spec.seed)),
     };
     let run = Run {
         evolution: &evolution,
         spec: &spec,
-        name: spec.name(&evolution),
+        name,
         out: &out,
     };
     let start = match &resumed {
@@ -180,17 +106,6 @@ pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
         print_summary(&run, &final_state, elapsed, pool.current_num_threads())?;
     }
     Ok(())
-}
-
-/// The state whose best a run keeps: in generated worlds the champion ([`Evolution::champion`],
-/// chosen by the validation worlds among the best of every draw), scored in those worlds.
-fn kept(evolution: &Evolution, mut state: State) -> State {
-    if let Some(champion) = evolution.champion(&state) {
-        state.champion = Some(champion.clone());
-        state.best = champion;
-        state.sample = evolution.validation();
-    }
-    state
 }
 
 /// A run in progress: the evolution, what defines it, its name and directory.
@@ -281,35 +196,6 @@ impl Run<'_> {
     }
 }
 
-/// The evolution `spec` defines: in one world (the paper), in the listed worlds, or in
-/// generated ones.
-fn build_evolution(spec: &RunSpec) -> anyhow::Result<Evolution> {
-    let (model, ga) = (spec.config.model, spec.config.ga);
-    let evolution = match (&spec.world, &spec.training) {
-        (Some(world), None) => Evolution::new(world.task(model)?, ga, spec.seed),
-        (_, Some(Training::Worlds(list))) => {
-            let tasks = list
-                .iter()
-                .map(|w| w.task(model))
-                .collect::<anyhow::Result<Vec<_>>>()?;
-            Evolution::in_worlds(tasks, ga, spec.seed)
-        }
-        (_, Some(Training::Generated(recipe))) => {
-            let draws = Draws {
-                recipe: recipe.clone(),
-                count: spec.config.train.worlds,
-                every: spec.config.train.redraw_every,
-            };
-            Evolution::in_drawn_worlds(draws, model, ga, spec.seed)
-        }
-        (None, None) => return bad("run", "names no world"),
-    };
-    match evolution {
-        Ok(e) => Ok(e),
-        Err(e) => bad(spec.source(), e),
-    }
-}
-
 /// Refuses to overwrite an earlier run unless `force`.
 fn prepare_out_dir(out: &Path, force: bool) -> anyhow::Result<()> {
     let taken = ["run.json", CHECKPOINT, "best.json"]
@@ -330,39 +216,17 @@ fn prepare_out_dir(out: &Path, force: bool) -> anyhow::Result<()> {
     create_dir(out)
 }
 
+/// The checkpoint of the run in `dir`, as bad input when this gatebot cannot resume from it.
 fn read_checkpoint(dir: &Path) -> anyhow::Result<CheckpointFile> {
     let path = dir.join(CHECKPOINT);
     if !path.exists() {
         return bad(dir.display(), format!("no {CHECKPOINT} to resume from"));
     }
     let file: CheckpointFile = read_json(&path)?;
-    if file.format != CheckpointFile::FORMAT || file.version != CheckpointFile::VERSION {
-        return bad(
-            path.display(),
-            format!(
-                "format: expected {} version {}",
-                CheckpointFile::FORMAT,
-                CheckpointFile::VERSION
-            ),
-        );
+    match file.check() {
+        Ok(()) => Ok(file),
+        Err(e) => bad(path.display(), e),
     }
-    // A state scored by another model would go on under this one's worlds and GA: the run's
-    // history would mix two models.
-    let model = gatebot_core::MODEL_VERSION;
-    if file.model_version != Some(model) {
-        let found = file
-            .model_version
-            .map_or("missing".into(), |v| v.to_string());
-        return bad(
-            path.display(),
-            format!(
-                "model_version: {found}, but this gatebot is model version {model}; \
-                 start a new run"
-            ),
-        );
-    }
-    validate_config(&file.run.config, &path.display().to_string())?;
-    Ok(file)
 }
 
 /// Runs to the end from generation 0, or from `start` when resuming, writing a checkpoint
@@ -426,14 +290,7 @@ fn run_with_progress(run: &Run, start: Option<State>) -> anyhow::Result<State> {
 /// The checkpoint, then `generations.csv` and `best.json` as they stand.
 fn write_checkpoint(run: &Run, state: &State, durable: bool) -> anyhow::Result<()> {
     let (evolution, out) = (run.evolution, run.out);
-    let file = CheckpointFile {
-        format: CheckpointFile::FORMAT.into(),
-        version: CheckpointFile::VERSION,
-        gatebot_version: gatebot_core::VERSION.into(),
-        model_version: Some(gatebot_core::MODEL_VERSION),
-        run: run.spec.clone(),
-        state: state.checkpoint(evolution.seed()),
-    };
+    let file = CheckpointFile::new(run.spec.clone(), state.checkpoint(evolution.seed()));
     let mut text = serde_json::to_string(&file)?;
     text.push('\n');
     write_atomic(&out.join(CHECKPOINT), text.as_bytes(), durable)?;
@@ -536,7 +393,6 @@ fn output_files() -> Vec<&'static str> {
     files
 }
 
-/// The best individual's episode replayed and drawn, the curve, the map and the report.
 /// The best individual's episode replayed and drawn, the curve, the map and the report; in
 /// many worlds, the episode in the first world of the last draw.
 fn write_figures(run: &Run, state: &State, summary: &serde_json::Value) -> anyhow::Result<()> {

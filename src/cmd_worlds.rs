@@ -5,6 +5,7 @@
 
 use std::path::Path;
 
+use gatebot_core::learn::run::WorldSource;
 use gatebot_core::sim::params::ModelParams;
 use gatebot_core::sim::rules;
 use gatebot_core::sim::world::{self, World};
@@ -13,7 +14,7 @@ use serde_json::json;
 
 use crate::args::WorldsArgs;
 use crate::files::{create_dir, write_atomic};
-use crate::input::{WorldSource, bad, load_recipe};
+use crate::input::{bad, load_recipe, load_world};
 
 pub fn worlds(args: &WorldsArgs) -> anyhow::Result<()> {
     if let Some(n) = args.generate {
@@ -21,17 +22,17 @@ pub fn worlds(args: &WorldsArgs) -> anyhow::Result<()> {
     }
     let model = ModelParams::default();
     let sources = match &args.check {
-        Some(path) => vec![WorldSource::load(&path.display().to_string())?],
+        Some(path) => vec![load_world(&path.display().to_string())?],
         None => world::BUILTIN
             .iter()
             .chain(&world::TEST)
             .chain(&world::HOLDOUT)
-            .map(|(name, _)| WorldSource::load(name))
+            .map(|(name, _)| load_world(name))
             .collect::<anyhow::Result<_>>()?,
     };
     let mut worlds = Vec::new();
     for source in &sources {
-        let w = source.world(&model)?;
+        let w = source.world(&model).or_else(|e| bad(&source.spec, e))?;
         if let Err(e) = w.restart_positions(&model) {
             return bad(&source.spec, e);
         }

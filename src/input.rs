@@ -7,12 +7,12 @@ use std::path::{Path, PathBuf};
 use gatebot_core::ehw::handcoded;
 use gatebot_core::ehw::pla::{ControllerFile, Pla};
 use gatebot_core::learn::params::RunConfig;
+use gatebot_core::learn::run::WorldSource;
 use gatebot_core::sim::params::ModelParams;
 use gatebot_core::sim::task::{Controller, Task};
-use gatebot_core::sim::world::{self, World};
+use gatebot_core::sim::world;
 use gatebot_core::sim::worldgen::Recipe;
 use serde::de::DeserializeOwned;
-use serde::{Deserialize, Serialize};
 
 /// Bad input from the user: printed as one line, exit code 2.
 #[derive(Debug)]
@@ -65,72 +65,44 @@ pub fn read_text(path: &Path) -> anyhow::Result<String> {
     }
 }
 
-/// Where a world came from, and its TOML text.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct WorldSource {
-    /// `convex` for a built-in world, else the path as given.
-    pub spec: String,
-    /// The TOML text.
-    pub text: String,
-    /// The name used when the file has none.
-    pub default_name: String,
+/// A built-in name, or a path to a TOML file (given with `--world`).
+pub fn load_world(spec: &str) -> anyhow::Result<WorldSource> {
+    load_world_from_flag(spec, "--world")
 }
 
-impl WorldSource {
-    /// A built-in name, or a path to a TOML file (given with `--world`).
-    pub fn load(spec: &str) -> anyhow::Result<Self> {
-        Self::load_from_flag(spec, "--world")
+/// A built-in name, or a path to a TOML file, given with `flag` (named when neither).
+pub fn load_world_from_flag(spec: &str, flag: &str) -> anyhow::Result<WorldSource> {
+    if let Some(source) = WorldSource::builtin(spec) {
+        return Ok(source);
     }
+    let path = Path::new(spec);
+    if !path.exists() && !spec.contains(['/', '.']) {
+        let names: Vec<&str> = world::BUILTIN
+            .iter()
+            .chain(&world::TEST)
+            .chain(&world::HOLDOUT)
+            .map(|(n, _)| *n)
+            .collect();
+        return bad(
+            format!("{flag} {spec}"),
+            format!(
+                "no such file or built-in world (built-in: {})",
+                names.join(", ")
+            ),
+        );
+    }
+    Ok(WorldSource {
+        spec: spec.to_string(),
+        text: read_text(path)?,
+        default_name: path
+            .file_stem()
+            .map_or_else(|| "world".to_string(), |s| s.to_string_lossy().into_owned()),
+    })
+}
 
-    /// A built-in name, or a path to a TOML file, given with `flag` (named when neither).
-    pub fn load_from_flag(spec: &str, flag: &str) -> anyhow::Result<Self> {
-        if let Some(text) = world::builtin(spec) {
-            return Ok(Self {
-                spec: spec.to_string(),
-                text: text.to_string(),
-                default_name: spec.to_string(),
-            });
-        }
-        let path = Path::new(spec);
-        if !path.exists() && !spec.contains(['/', '.']) {
-            let names: Vec<&str> = world::BUILTIN
-                .iter()
-                .chain(&world::TEST)
-                .chain(&world::HOLDOUT)
-                .map(|(n, _)| *n)
-                .collect();
-            return bad(
-                format!("{flag} {spec}"),
-                format!(
-                    "no such file or built-in world (built-in: {})",
-                    names.join(", ")
-                ),
-            );
-        }
-        Ok(Self {
-            spec: spec.to_string(),
-            text: read_text(path)?,
-            default_name: path
-                .file_stem()
-                .map_or_else(|| "world".to_string(), |s| s.to_string_lossy().into_owned()),
-        })
-    }
-
-    /// The validated world.
-    pub fn world(&self, model: &ModelParams) -> anyhow::Result<World> {
-        match World::from_toml(&self.text, &self.default_name, model) {
-            Ok(w) => Ok(w),
-            Err(e) => bad(&self.spec, e),
-        }
-    }
-
-    /// The task in the validated world (its 64 new positions made).
-    pub fn task(&self, model: ModelParams) -> anyhow::Result<Task> {
-        match Task::new(self.world(&model)?, model) {
-            Ok(t) => Ok(t),
-            Err(e) => bad(&self.spec, e),
-        }
-    }
+/// The task in `source`'s world, as bad input naming the world when it is refused.
+pub fn task_in(source: &WorldSource, model: ModelParams) -> anyhow::Result<Task> {
+    source.task(model).or_else(|e| bad(&source.spec, e))
 }
 
 /// A controller file, or `handcoded`: its file record and PLA.
@@ -157,7 +129,7 @@ pub fn load_robot_controller(spec: &str) -> anyhow::Result<(ControllerFile, Pla,
 
 /// The task in the world `spec` (a built-in name or a file) for a robot of `model`.
 pub fn load_task(spec: &str, model: ModelParams) -> anyhow::Result<Task> {
-    WorldSource::load(spec)?.task(model)
+    task_in(&load_world(spec)?, model)
 }
 
 /// The run configuration: the defaults, or the file's values over them; validated.
@@ -193,7 +165,7 @@ pub fn load_world_list(list: &str) -> anyhow::Result<Vec<WorldSource>> {
         }
         let dir = Path::new(item);
         if !dir.is_dir() {
-            worlds.push(WorldSource::load_from_flag(item, "--worlds")?);
+            worlds.push(load_world_from_flag(item, "--worlds")?);
             continue;
         }
         let entries = match std::fs::read_dir(dir) {
@@ -209,7 +181,7 @@ pub fn load_world_list(list: &str) -> anyhow::Result<Vec<WorldSource>> {
         }
         files.sort();
         for f in files {
-            worlds.push(WorldSource::load(&f.display().to_string())?);
+            worlds.push(load_world(&f.display().to_string())?);
         }
     }
     Ok(worlds)

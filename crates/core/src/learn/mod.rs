@@ -1,9 +1,11 @@
 //! Learning (paper §4, §6): the genetic operators on the architecture bits ([`ga`]), the
 //! generational loop with elitism, parallel scoring, checkpoints and training in many worlds
-//! ([`evolve`]), and the GA's parameters with the run configuration file ([`params`]).
+//! ([`evolve`]), the GA's parameters with the run configuration file ([`params`]), and the
+//! definition of a run, stored in its checkpoint, with the controller it keeps ([`run`]).
 //!
 //! It uses the EHW and the simulation (`ehw`, `sim`) and must not use the experiments.
 
 pub mod evolve;
 pub mod ga;
 pub mod params;
+pub mod run;
