@@ -7,7 +7,7 @@ use gatebot_render::text;
 use rayon::prelude::*;
 
 use crate::args::AssessArgs;
-use crate::input::{load_config, load_robot_controller, load_world_list};
+use crate::input::{load_config, load_robot_controller, load_world_list, task_in};
 
 pub fn assess(args: &AssessArgs) -> anyhow::Result<()> {
     let config = load_config(args.config.as_ref())?;
@@ -15,7 +15,7 @@ pub fn assess(args: &AssessArgs) -> anyhow::Result<()> {
     let sources = load_world_list(&args.worlds)?;
     let tasks = sources
         .iter()
-        .map(|source| source.task(config.model))
+        .map(|source| task_in(source, config.model))
         .collect::<anyhow::Result<Vec<_>>>()?;
     let pool = crate::worker_pool(None)?;
     let rows: Vec<WorldAssessment> = pool.install(|| {
