@@ -6,14 +6,15 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::Context as _;
-use gatebot_core::ehw::pla::ControllerFile;
 use gatebot_core::learn::evolve::{Evolution, State};
-use gatebot_core::learn::run::{CheckpointFile, RunSpec, Training, kept};
+use gatebot_core::learn::run::{
+    CHECKPOINT, CheckpointFile, GENERATED_DIR, RunSpec, Training, kept,
+};
 use gatebot_core::sim::task::{Controller, Trajectory};
 use gatebot_core::sim::world::RESTARTS;
 use gatebot_core::sim::worldgen;
+use gatebot_render::text;
 use indicatif::{ProgressBar, ProgressStyle};
-use serde_json::json;
 
 use crate::args::EvolveArgs;
 use crate::figures;
@@ -22,11 +23,6 @@ use crate::input::{
     BadInput, bad, load_config, load_recipe, load_world, load_world_list, read_json,
     validate_config,
 };
-
-/// The checkpoint file in a run directory.
-const CHECKPOINT: &str = "checkpoint.json";
-/// The folder of a run directory that holds the generated worlds it trains in.
-const GENERATED_DIR: &str = "worlds";
 
 pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
     let (spec, resumed) = match &args.resume {
@@ -103,7 +99,10 @@ pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
     if args.json {
         outln!("{}", serde_json::to_string_pretty(&summary)?)?;
     } else {
-        print_summary(&run, &final_state, elapsed, pool.current_num_threads())?;
+        let threads = pool.current_num_threads();
+        let out = run.out.display().to_string();
+        let line = text::evolve_line(&spec, &run.name, &final_state, elapsed, threads, &out);
+        outln!("{line}")?;
     }
     Ok(())
 }
@@ -122,15 +121,10 @@ impl Run<'_> {
         self.out.join(GENERATED_DIR)
     }
 
-    /// Whether the run trains in generated worlds.
-    fn is_generated(&self) -> bool {
-        matches!(self.spec.training, Some(Training::Generated(_)))
-    }
-
     /// Writes the generated worlds of `state`'s draw as world files, when they are new.
     fn write_worlds(&self, state: &State, written: &mut Option<u32>) -> anyhow::Result<()> {
         let draw = self.evolution.draw_of(state.generation);
-        if !self.is_generated() || *written == Some(draw) {
+        if !self.spec.is_generated() || *written == Some(draw) {
             return Ok(());
         }
         let dir = self.worlds_dir();
@@ -169,30 +163,6 @@ impl Run<'_> {
             .iter()
             .map(|s| format!("{GENERATED_DIR}/gen-{s}.toml"))
             .collect())
-    }
-
-    /// What run.json says of the training worlds, beyond one world.
-    fn training(&self, state: &State) -> anyhow::Result<serde_json::Value> {
-        Ok(match &self.spec.training {
-            None => serde_json::Value::Null,
-            Some(Training::Worlds(list)) => json!({
-                "kind": "worlds",
-                "worlds": list.iter().map(|w| &w.spec).collect::<Vec<_>>(),
-            }),
-            Some(Training::Generated(recipe)) => json!({
-                "kind": "generated",
-                "recipe": recipe,
-                "worlds_per_draw": self.spec.config.train.worlds,
-                "redraw_every": self.spec.config.train.redraw_every,
-                "draws": self.evolution.draw_of(state.generation) + 1,
-                "held_out_seeds_from": worldgen::HELD_OUT,
-                "chosen_by": format!(
-                    "the {} validation worlds, among the best of every draw",
-                    gatebot_core::learn::evolve::VALIDATION_WORLDS
-                ),
-                "worlds": self.generated_files()?,
-            }),
-        })
     }
 }
 
@@ -301,85 +271,28 @@ fn write_checkpoint(run: &Run, state: &State, durable: bool) -> anyhow::Result<(
     )?;
     write_atomic(
         &out.join("best.json"),
-        best_file(run, state).to_json().as_bytes(),
+        run.spec.best_file(&run.name, state).to_json().as_bytes(),
         false,
     )?;
     figures::write_curve(out, &state.history, false)
 }
 
-fn best_file(run: &Run, state: &State) -> ControllerFile {
-    let (pla, scored, generation) = &state.best;
-    let eval = &scored.episode;
-    let extra = json!({
-        "world": run.name,
-        "worlds": state.sample.len(),
-        "seed": run.evolution.seed(),
-        "generation": generation,
-        "fitness": eval.fitness,
-        "reaches": eval.reaches,
-        "steps": eval.steps,
-        "outcome": eval.outcome.as_str(),
-        "legs": scored.legs,
-        "gatebot_version": gatebot_core::VERSION,
-    });
-    let serde_json::Value::Object(extra) = extra else {
-        unreachable!("json! of an object")
-    };
-    ControllerFile::new(pla, extra)
-}
-
 /// `best.json` (the kept controller), the figures, the report and `run.json`.
 fn write_outputs(run: &Run, state: &State) -> anyhow::Result<serde_json::Value> {
-    write_atomic(
-        &run.out.join("best.json"),
-        best_file(run, state).to_json().as_bytes(),
-        true,
-    )?;
-    let (spec, out) = (run.spec, run.out);
-    let (_, scored, best_generation) = &state.best;
-    let eval = &scored.episode;
-    let last = state.history.last().expect("at least one generation");
-    let targets = RESTARTS * state.sample.len();
-    let mut summary = json!({
-        "format": "gatebot-run",
-        "gatebot_version": gatebot_core::VERSION,
-        "world": run.name,
-        "world_source": spec.world.as_ref().map(|w| &w.spec),
-        "seed": spec.seed,
-        "config": spec.config,
-        "summary": {
-            "solved": eval.reaches as usize == targets,
-            "generations": state.generation + 1,
-            "best_generation": best_generation,
-            "reaches": eval.reaches,
-            "steps": eval.steps,
-            "outcome": eval.outcome.as_str(),
-            "fitness": eval.fitness,
-            "legs": scored.legs,
-            "score": scored.score,
-            "evaluations": last.evaluations,
-            "robot_steps": last.robot_steps,
-        },
-        "files": output_files(),
-    });
-    if spec.training.is_some() {
-        // many worlds: reaches, legs, fitness and score are summed over the worlds the best
-        // is scored in (the listed ones; for generated worlds, the validation worlds)
-        summary["training"] = run.training(state)?;
-        summary["summary"]["worlds"] = json!(state.sample.len());
-        summary["summary"]["targets"] = json!(targets);
-        summary["summary"]["scored_in"] = json!(
-            state
-                .sample
-                .iter()
-                .map(|t| &t.world().name)
-                .collect::<Vec<_>>()
-        );
-    }
+    let best = run.spec.best_file(&run.name, state);
+    write_atomic(&run.out.join("best.json"), best.to_json().as_bytes(), true)?;
+    let generated = if run.spec.is_generated() {
+        run.generated_files()?
+    } else {
+        Vec::new()
+    };
+    let summary = run
+        .spec
+        .run_json(&run.name, run.evolution, state, &output_files(), &generated);
     write_figures(run, state, &summary)?;
     let mut text = serde_json::to_string_pretty(&summary)?;
     text.push('\n');
-    write_atomic(&out.join("run.json"), text.as_bytes(), true)?;
+    write_atomic(&run.out.join("run.json"), text.as_bytes(), true)?;
     Ok(summary)
 }
 
@@ -413,72 +326,4 @@ fn write_figures(run: &Run, state: &State, summary: &serde_json::Value) -> anyho
     report.seed = Some(run.evolution.seed());
     report.config = gatebot_render::config_pairs(&summary["config"]);
     figures::write_report(out, &report)
-}
-
-fn print_summary(run: &Run, state: &State, seconds: f64, threads: usize) -> anyhow::Result<()> {
-    let (_, scored, generation) = &state.best;
-    let eval = &scored.episode;
-    let last = state.history.last().expect("at least one generation");
-    let worlds = state.sample.len();
-    let targets = RESTARTS * worlds;
-    let result = if worlds > 1 {
-        let scored_in = if run.is_generated() {
-            "validation worlds (never trained in), which chose it among the best of every draw"
-        } else {
-            "training worlds"
-        };
-        format!(
-            "(generation {generation}) completes {} of the {targets} legs of the {worlds} \
-             {scored_in}, driven on their own, and reaches {} of their targets in episodes",
-            scored.legs.map_or("?".into(), |l| l.to_string()),
-            eval.reaches,
-        )
-    } else if eval.reaches as usize == RESTARTS {
-        format!(
-            "reached all {RESTARTS} targets at generation {generation}, in {} steps",
-            eval.steps
-        )
-    } else {
-        format!(
-            "did not reach all targets in {} generations; the best (generation {generation}) \
-             reached {} of {RESTARTS} and then was {} after {} steps",
-            state.generation + 1,
-            eval.reaches,
-            match eval.outcome.as_str() {
-                "hit" => "hit an obstacle",
-                "stuck" => "stuck",
-                other => other,
-            },
-            eval.steps
-        )
-    };
-    let legs = match scored.legs {
-        Some(l) if worlds == 1 => format!("; {l}/{RESTARTS} legs driven on their own"),
-        _ => String::new(),
-    };
-    let place = match &run.spec.training {
-        None => format!("on {}", run.name),
-        Some(Training::Worlds(list)) => format!("in {} worlds at once", list.len()),
-        Some(Training::Generated(_)) => format!(
-            "in generated worlds, {} at a time, drawn afresh every {} generations",
-            run.spec.config.train.worlds, run.spec.config.train.redraw_every
-        ),
-    };
-    let worlds_dir = if run.is_generated() {
-        format!(", the training worlds ({GENERATED_DIR}/)")
-    } else {
-        String::new()
-    };
-    outln!(
-        "Evolved {place} (seed {}): the best controller {result} (fitness {:.4}{legs}). \
-         {} episodes, {} robot steps, {seconds:.1} s on {threads} thread{}. \
-         Wrote {dir}/: run.json, best.json, generations.csv, {CHECKPOINT}, the pictures \
-         (trajectory, fitness, map){worlds_dir} and report.html.",
-        run.evolution.seed(),
-        eval.fitness,
-        last.evaluations,
-        last.robot_steps,
-        if threads == 1 { "" } else { "s" },
-        dir = run.out.display(),
-    )
 }

@@ -3,6 +3,8 @@
 //! scripts, from the same numbers.
 
 use gatebot_core::experiments::assess::{self, WorldAssessment};
+use gatebot_core::learn::evolve::State;
+use gatebot_core::learn::run::{CHECKPOINT, GENERATED_DIR, RunSpec, Training};
 use gatebot_core::sim::rules::Broken;
 use gatebot_core::sim::world::{RESTARTS, World};
 use serde_json::{Value, json};
@@ -139,6 +141,83 @@ pub fn world_json(w: &World, source: &str, broken: &[Broken]) -> Value {
         "restarts": if w.restarts.is_some() { "listed" } else { "generated" },
         "broken_rules": broken,
     })
+}
+
+/// The line `gatebot evolve` ends with: where the run evolved, what its kept controller does,
+/// what it cost, and what it wrote into `out`.
+pub fn evolve_line(
+    spec: &RunSpec,
+    name: &str,
+    state: &State,
+    seconds: f64,
+    threads: usize,
+    out: &str,
+) -> String {
+    let (_, scored, generation) = &state.best;
+    let eval = &scored.episode;
+    let (evaluations, robot_steps) = state
+        .history
+        .last()
+        .map_or((0, 0), |g| (g.evaluations, g.robot_steps));
+    let worlds = state.sample.len();
+    let targets = RESTARTS * worlds;
+    let result = if worlds > 1 {
+        let scored_in = if spec.is_generated() {
+            "validation worlds (never trained in), which chose it among the best of every draw"
+        } else {
+            "training worlds"
+        };
+        format!(
+            "(generation {generation}) completes {} of the {targets} legs of the {worlds} \
+             {scored_in}, driven on their own, and reaches {} of their targets in episodes",
+            scored.legs.map_or("?".into(), |l| l.to_string()),
+            eval.reaches,
+        )
+    } else if eval.reaches as usize == RESTARTS {
+        format!(
+            "reached all {RESTARTS} targets at generation {generation}, in {} steps",
+            eval.steps
+        )
+    } else {
+        format!(
+            "did not reach all targets in {} generations; the best (generation {generation}) \
+             reached {} of {RESTARTS} and then was {} after {} steps",
+            state.generation + 1,
+            eval.reaches,
+            match eval.outcome.as_str() {
+                "hit" => "hit an obstacle",
+                "stuck" => "stuck",
+                other => other,
+            },
+            eval.steps
+        )
+    };
+    let legs = match scored.legs {
+        Some(l) if worlds == 1 => format!("; {l}/{RESTARTS} legs driven on their own"),
+        _ => String::new(),
+    };
+    let place = match &spec.training {
+        None => format!("on {name}"),
+        Some(Training::Worlds(list)) => format!("in {} worlds at once", list.len()),
+        Some(Training::Generated(_)) => format!(
+            "in generated worlds, {} at a time, drawn afresh every {} generations",
+            spec.config.train.worlds, spec.config.train.redraw_every
+        ),
+    };
+    let worlds_dir = if spec.is_generated() {
+        format!(", the training worlds ({GENERATED_DIR}/)")
+    } else {
+        String::new()
+    };
+    format!(
+        "Evolved {place} (seed {}): the best controller {result} (fitness {:.4}{legs}). \
+         {evaluations} episodes, {robot_steps} robot steps, {seconds:.1} s on {threads} thread{}. \
+         Wrote {out}/: run.json, best.json, generations.csv, {CHECKPOINT}, the pictures \
+         (trajectory, fitness, map){worlds_dir} and report.html.",
+        spec.seed,
+        eval.fitness,
+        if threads == 1 { "" } else { "s" },
+    )
 }
 
 #[cfg(test)]

@@ -7,15 +7,18 @@
 //! reading it from a file is the caller's.
 
 use serde::{Deserialize, Serialize};
+use serde_json::{Value, json};
 use thiserror::Error;
 
+use crate::ehw::pla::ControllerFile;
 use crate::error::FieldError;
-use crate::learn::evolve::{Checkpoint, Draws, Evolution, State};
+use crate::learn::evolve::{Checkpoint, Draws, Evolution, State, VALIDATION_WORLDS};
 use crate::learn::params::RunConfig;
 use crate::sim::params::{ModelParams, ParamError};
 use crate::sim::task::Task;
+use crate::sim::world::RESTARTS;
 use crate::sim::world::{self, World, WorldError};
-use crate::sim::worldgen::Recipe;
+use crate::sim::worldgen::{self, Recipe};
 
 /// Longest name of a run in listed worlds that joins their names; longer, it is `worldsN`.
 const MAX_JOINED_NAME: usize = 48;
@@ -248,6 +251,112 @@ pub fn kept(evolution: &Evolution, mut state: State) -> State {
         state.sample = evolution.validation();
     }
     state
+}
+
+/// The checkpoint file in a run directory.
+pub const CHECKPOINT: &str = "checkpoint.json";
+/// The folder of a run directory that holds the generated worlds it trains in.
+pub const GENERATED_DIR: &str = "worlds";
+
+impl RunSpec {
+    /// Whether the run trains in generated worlds.
+    pub fn is_generated(&self) -> bool {
+        matches!(self.training, Some(Training::Generated(_)))
+    }
+
+    /// `best.json`: the best controller of `state`, with what it did and where, for the run
+    /// named `name`.
+    pub fn best_file(&self, name: &str, state: &State) -> ControllerFile {
+        let (pla, scored, generation) = &state.best;
+        let eval = &scored.episode;
+        let extra = json!({
+            "world": name,
+            "worlds": state.sample.len(),
+            "seed": self.seed,
+            "generation": generation,
+            "fitness": eval.fitness,
+            "reaches": eval.reaches,
+            "steps": eval.steps,
+            "outcome": eval.outcome.as_str(),
+            "legs": scored.legs,
+            "gatebot_version": crate::VERSION,
+        });
+        let Value::Object(extra) = extra else {
+            unreachable!("json! of an object")
+        };
+        ControllerFile::new(pla, extra)
+    }
+
+    /// `run.json`: the configuration and the summary of the run named `name` at `state`, which
+    /// writes `files`; `generated` are the world files it trained in, in a generated run.
+    pub fn run_json(
+        &self,
+        name: &str,
+        evolution: &Evolution,
+        state: &State,
+        files: &[&str],
+        generated: &[String],
+    ) -> Value {
+        let (_, scored, best_generation) = &state.best;
+        let eval = &scored.episode;
+        let last = state.history.last();
+        let targets = RESTARTS * state.sample.len();
+        let mut summary = json!({
+            "format": "gatebot-run",
+            "gatebot_version": crate::VERSION,
+            "world": name,
+            "world_source": self.world.as_ref().map(|w| &w.spec),
+            "seed": self.seed,
+            "config": self.config,
+            "summary": {
+                "solved": eval.reaches as usize == targets,
+                "generations": state.generation + 1,
+                "best_generation": best_generation,
+                "reaches": eval.reaches,
+                "steps": eval.steps,
+                "outcome": eval.outcome.as_str(),
+                "fitness": eval.fitness,
+                "legs": scored.legs,
+                "score": scored.score,
+                "evaluations": last.map(|g| g.evaluations),
+                "robot_steps": last.map(|g| g.robot_steps),
+            },
+            "files": files,
+        });
+        if self.training.is_some() {
+            // many worlds: reaches, legs, fitness and score are summed over the worlds the best
+            // is scored in (the listed ones; for generated worlds, the validation worlds)
+            summary["training"] = self.training_json(evolution, state, generated);
+            summary["summary"]["worlds"] = json!(state.sample.len());
+            summary["summary"]["targets"] = json!(targets);
+            let scored_in: Vec<&String> = state.sample.iter().map(|t| &t.world().name).collect();
+            summary["summary"]["scored_in"] = json!(scored_in);
+        }
+        summary
+    }
+
+    /// What `run.json` says of the training worlds, beyond one world.
+    fn training_json(&self, evolution: &Evolution, state: &State, generated: &[String]) -> Value {
+        match &self.training {
+            None => Value::Null,
+            Some(Training::Worlds(list)) => json!({
+                "kind": "worlds",
+                "worlds": list.iter().map(|w| &w.spec).collect::<Vec<_>>(),
+            }),
+            Some(Training::Generated(recipe)) => json!({
+                "kind": "generated",
+                "recipe": recipe,
+                "worlds_per_draw": self.config.train.worlds,
+                "redraw_every": self.config.train.redraw_every,
+                "draws": evolution.draw_of(state.generation) + 1,
+                "held_out_seeds_from": worldgen::HELD_OUT,
+                "chosen_by": format!(
+                    "the {VALIDATION_WORLDS} validation worlds, among the best of every draw"
+                ),
+                "worlds": generated,
+            }),
+        }
+    }
 }
 
 #[cfg(test)]
