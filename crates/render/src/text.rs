@@ -2,7 +2,10 @@
 //! `gatebot worlds` print. Text for people (aligned columns, one summary line) and JSON for
 //! scripts, from the same numbers.
 
+use gatebot_core::ehw::minimize;
+use gatebot_core::ehw::pla::Pla;
 use gatebot_core::experiments::assess::{self, WorldAssessment};
+use gatebot_core::experiments::minimization::Minimization;
 use gatebot_core::learn::evolve::State;
 use gatebot_core::learn::run::{CHECKPOINT, GENERATED_DIR, RunSpec, Training};
 use gatebot_core::sim::rules::Broken;
@@ -218,6 +221,45 @@ pub fn evolve_line(
         eval.fitness,
         if threads == 1 { "" } else { "s" },
     )
+}
+
+/// What `gatebot minimize` says of `original` (named `controller`) and its minimization.
+pub fn minimization_lines(controller: &str, original: &Pla, m: &Minimization) -> String {
+    let min = &m.result.pla;
+    let mut text = format!(
+        "{controller}: {} rows before ({} distinct rows drive an output, {} AND fuses).\n",
+        original.rows(),
+        minimize::live_rows(original),
+        minimize::literals(original)
+    );
+    text += &format!(
+        "Minimized: {} rows after ({} AND fuses); {} ({} prime implicants, {} search nodes).\n",
+        min.rows(),
+        minimize::literals(min),
+        if m.result.exact {
+            "exact: no PLA computing this function has fewer rows, nor, with as many rows, \
+             fewer AND fuses"
+        } else {
+            "the search stopped at its limit: the best cover found, not proved minimum"
+        },
+        m.result.primes,
+        m.result.nodes
+    );
+    if let Some(u) = &m.unseen {
+        let (name, free, e) = (&u.world, 256 - u.sensed.count(), &u.episode);
+        text += &format!(
+            "Don't-cares: {free} of the 256 input states were never visited in {name}; \
+             their outputs were left free.\n\
+             WARNING: the minimized controller may act differently from the original on \
+             those {free} unseen states (in other worlds, or from other positions).\n\
+             In {name} it drives the same path as the original: {} targets reached, {} \
+             steps, {} (checked).\n",
+            e.reaches,
+            e.steps,
+            e.outcome.as_str()
+        );
+    }
+    text
 }
 
 #[cfg(test)]

@@ -8,6 +8,7 @@
 
 pub mod assess;
 pub mod jobs;
+pub mod minimization;
 pub mod plan;
 pub mod replays;
 pub mod reproduce;
