@@ -12,11 +12,12 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use anyhow::Context;
-use gatebot_core::experiments::jobs::{EvolutionDef, EvolutionJob, SearchDef, SearchJob, TRAINING};
+use gatebot_core::experiments::jobs::{
+    self, EvolutionDef, EvolutionJob, SearchDef, SearchJob, TRAINING,
+};
 use gatebot_core::experiments::plan::{Findings, MAX_SEEDS, Plan, curve_worlds};
 use gatebot_core::experiments::replays::{Curve, Replays};
 use gatebot_core::experiments::reproduce::{Experiment, RandomSearch, SeedRun};
-use gatebot_core::learn::params::GaParams;
 use gatebot_core::sim::params::ModelParams;
 use gatebot_core::sim::task::Task;
 use gatebot_core::sim::world::World;
@@ -154,16 +155,23 @@ type Runs = (
 /// Runs every evolution of the plan, then random search in each training world with the
 /// budget the GA spent on the same seed; finished runs found in `jobs/` are kept.
 fn run_plan(plan: &Plan, tasks: &BTreeMap<String, Task>, out: &Path) -> anyhow::Result<Runs> {
-    let experiments = plan.experiments();
-    let evolutions: usize = experiments.iter().map(|e| plan.seeds_of(e).len()).sum();
+    let evolutions = jobs::evolutions(plan);
     let progress = Progress::new(
-        evolutions + TRAINING.len() * plan.seeds.len(),
+        evolutions.len() + TRAINING.len() * plan.seeds.len(),
         plan.generations,
     );
-    let runs = evolve_all(plan, experiments, tasks, out, &progress)?;
-    let random = search_all(plan, &runs, tasks, out, &progress)?;
+    let runs: Vec<SeedRun> = evolutions
+        .into_par_iter()
+        .map(|definition| evolve(definition, tasks, out, &progress))
+        .collect::<anyhow::Result<_>>()?;
+    let runs = jobs::runs_by_experiment(plan, runs);
+    let searches = jobs::searches(&runs);
+    let found: Vec<RandomSearch> = searches
+        .par_iter()
+        .map(|(w, definition)| search(w, definition, &tasks[*w], out, &progress))
+        .collect::<anyhow::Result<_>>()?;
     progress.bar.finish_and_clear();
-    Ok((runs, random))
+    Ok((runs, jobs::searches_by_world(&searches, found)))
 }
 
 /// One bar over the whole plan, counted in generations; a random search counts as one
@@ -203,101 +211,59 @@ impl Progress {
     }
 }
 
-/// Every experiment × seed, in parallel; per experiment, its runs in seed order.
-fn evolve_all(
-    plan: &Plan,
-    experiments: Vec<Experiment>,
+/// One evolution: its finished job from `jobs/` when it has the same definition, else run and
+/// kept there.
+fn evolve(
+    definition: EvolutionDef,
     tasks: &BTreeMap<String, Task>,
     out: &Path,
     progress: &Progress,
-) -> anyhow::Result<Vec<(Experiment, Vec<SeedRun>)>> {
-    let jobs: Vec<(usize, u64)> = (0..experiments.len())
-        .flat_map(|e| plan.seeds_of(&experiments[e]).iter().map(move |&s| (e, s)))
-        .collect();
-    let finished: Vec<SeedRun> = jobs
-        .par_iter()
-        .map(|&(e, seed)| {
-            let experiment = &experiments[e];
-            let path = out
-                .join("jobs")
-                .join(format!("{}-seed{seed}.json", experiment.name));
-            let definition = EvolutionDef::of(experiment, seed);
-            if let Some(job) = read_job::<EvolutionJob>(&path)?
-                && job.definition == definition
-            {
-                if let Err(e) = job.run.best_pla() {
-                    return bad(path.display(), format!("run.best: {e}"));
-                }
-                progress.finished(0);
-                return Ok(job.run);
-            }
-            let mut shown = 0;
-            let after = |_: &_| {
-                progress.bar.inc(1);
-                shown += 1;
-            };
-            let run = definition.run(tasks, after)?;
-            let job = EvolutionJob { definition, run };
-            write_atomic(&path, serde_json::to_string(&job)?.as_bytes(), true)?;
-            progress.finished(shown);
-            Ok(job.run)
-        })
-        .collect::<anyhow::Result<_>>()?;
-    let mut finished = finished.into_iter();
-    Ok(experiments
-        .into_iter()
-        .map(|e| {
-            let n = plan.seeds_of(&e).len();
-            (e, finished.by_ref().take(n).collect())
-        })
-        .collect())
+) -> anyhow::Result<SeedRun> {
+    let path = out.join("jobs").join(definition.file_name());
+    if let Some(job) = read_job::<EvolutionJob>(&path)?
+        && job.definition == definition
+    {
+        if let Err(e) = job.run.best_pla() {
+            return bad(path.display(), format!("run.best: {e}"));
+        }
+        progress.finished(0);
+        return Ok(job.run);
+    }
+    let mut shown = 0;
+    let after = |_: &_| {
+        progress.bar.inc(1);
+        shown += 1;
+    };
+    let run = definition.run(tasks, after)?;
+    let job = EvolutionJob { definition, run };
+    write_atomic(&path, serde_json::to_string(&job)?.as_bytes(), true)?;
+    progress.finished(shown);
+    Ok(job.run)
 }
 
-/// Random search in each training world for every seed, in parallel, on the budget of robot
-/// steps the GA spent on that seed.
-fn search_all(
-    plan: &Plan,
-    runs: &[(Experiment, Vec<SeedRun>)],
-    tasks: &BTreeMap<String, Task>,
+/// One random search in `world`, kept in `jobs/` as an evolution is.
+fn search(
+    world: &str,
+    definition: &SearchDef,
+    task: &Task,
     out: &Path,
     progress: &Progress,
-) -> anyhow::Result<Vec<(String, Vec<RandomSearch>)>> {
-    let searches: Vec<(&str, u64, u64)> = TRAINING
-        .iter()
-        .flat_map(|&w| {
-            let (_, seed_runs) = runs.iter().find(|(e, _)| e.name == w).expect("planned");
-            seed_runs.iter().map(move |r| (w, r.seed, r.training_steps))
-        })
-        .collect();
-    let ga = GaParams::default();
-    let found: Vec<RandomSearch> = searches
-        .par_iter()
-        .map(|&(w, seed, budget)| {
-            let path = out.join("jobs").join(format!("random-{w}-seed{seed}.json"));
-            let definition = SearchDef::of(w, &ga, seed, budget);
-            if let Some(job) = read_job::<SearchJob>(&path)?
-                && job.definition == definition
-            {
-                progress.finished(0);
-                return Ok(job.search);
-            }
-            let search = definition.run(&tasks[w])?;
-            let job = SearchJob { definition, search };
-            write_atomic(&path, serde_json::to_string(&job)?.as_bytes(), true)?;
-            progress.finished(0);
-            Ok(job.search)
-        })
-        .collect::<anyhow::Result<_>>()?;
-    let mut found = found.into_iter();
-    Ok(TRAINING
-        .iter()
-        .map(|w| {
-            (
-                w.to_string(),
-                found.by_ref().take(plan.seeds.len()).collect(),
-            )
-        })
-        .collect())
+) -> anyhow::Result<RandomSearch> {
+    let path = out.join("jobs").join(definition.file_name(world));
+    if let Some(job) = read_job::<SearchJob>(&path)?
+        && job.definition == *definition
+    {
+        progress.finished(0);
+        return Ok(job.search);
+    }
+    let search = definition.run(task)?;
+    let job = SearchJob {
+        definition: definition.clone(),
+        search,
+    };
+    write_atomic(&path, serde_json::to_string(&job)?.as_bytes(), true)?;
+    progress.finished(0);
+    Ok(job.search)
 }
 
 /// A job file if there is one; a file that does not parse is bad input.

@@ -8,6 +8,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+use crate::experiments::plan::Plan;
 use crate::experiments::reproduce::{self, Experiment, RandomSearch, SeedRun};
 use crate::learn::evolve::State;
 use crate::learn::params::GaParams;
@@ -126,4 +127,70 @@ pub struct SearchJob {
     pub definition: SearchDef,
     /// What it found.
     pub search: RandomSearch,
+}
+
+/// Every evolution of `plan`: each experiment with each of its seeds, in order.
+pub fn evolutions(plan: &Plan) -> Vec<EvolutionDef> {
+    plan.experiments()
+        .iter()
+        .flat_map(|e| plan.seeds_of(e).iter().map(|&s| EvolutionDef::of(e, s)))
+        .collect()
+}
+
+/// The finished `runs` of [`evolutions`], in its order, grouped by experiment.
+pub fn runs_by_experiment(plan: &Plan, runs: Vec<SeedRun>) -> Vec<(Experiment, Vec<SeedRun>)> {
+    let mut runs = runs.into_iter();
+    plan.experiments()
+        .into_iter()
+        .map(|e| {
+            let n = plan.seeds_of(&e).len();
+            (e, runs.by_ref().take(n).collect())
+        })
+        .collect()
+}
+
+/// Every random search of `plan`, after its evolutions `runs`: in each [`TRAINING`] world,
+/// one a seed, on the budget of robot steps the GA spent on that seed there; with the world's
+/// name.
+pub fn searches(runs: &[(Experiment, Vec<SeedRun>)]) -> Vec<(&'static str, SearchDef)> {
+    let ga = GaParams::default();
+    TRAINING
+        .iter()
+        .flat_map(|&w| {
+            let seed_runs = runs.iter().find(|(e, _)| e.name == w).map(|(_, r)| r);
+            seed_runs
+                .into_iter()
+                .flatten()
+                .map(move |r| (w, SearchDef::of(w, &ga, r.seed, r.training_steps)))
+        })
+        .collect()
+}
+
+/// The finished `found` of [`searches`], in its order, grouped by world.
+pub fn searches_by_world(
+    searches: &[(&'static str, SearchDef)],
+    found: Vec<RandomSearch>,
+) -> Vec<(String, Vec<RandomSearch>)> {
+    let mut grouped: Vec<(String, Vec<RandomSearch>)> = Vec::new();
+    for ((w, _), search) in searches.iter().zip(found) {
+        match grouped.last_mut() {
+            Some((last, list)) if last == w => list.push(search),
+            _ => grouped.push((w.to_string(), vec![search])),
+        }
+    }
+    grouped
+}
+
+impl EvolutionDef {
+    /// Its job file's name in `jobs/`.
+    pub fn file_name(&self) -> String {
+        format!("{}-seed{}.json", self.experiment.name, self.seed)
+    }
+}
+
+impl SearchDef {
+    /// Its job file's name in `jobs/`, for the search in `world`.
+    pub fn file_name(&self, world: &str) -> String {
+        format!("random-{world}-seed{}.json", self.seed)
+    }
 }
