@@ -1,6 +1,6 @@
 //! # gatebot-render
 //!
-//! The pictures and the report of gatebot, after the figures of Keymeulen et al., *Robot
+//! The pictures and the reports of gatebot, after the figures of Keymeulen et al., *Robot
 //! Learning using Gate-Level Evolvable Hardware* (EWLR-6, 1998):
 //!
 //! | figure | paper | module |
@@ -9,6 +9,12 @@
 //! | [`EvolutionFigure`] | Fig. 8: fitness and steps of the best individual per generation | [`evolution`] |
 //! | [`MapFigure`], [`TableFigure`] | Fig. 7: the sensor→motion map, 48 states and all 256 | [`map`] |
 //! | [`report_html`] | all of them in one self-contained HTML page with an animation | [`report`] |
+//! | [`CurveFigure`] | beyond the paper: the generalisation curve | [`curve`] |
+//!
+//! Beside the figures it prints every report: [`document`] is a document of blocks printed as
+//! Markdown and as HTML, [`reproduction`] writes a reproduction up with it (and as JSON), and
+//! [`text`] holds what the commands print on a terminal, as text and as JSON. HTML is written
+//! with maud, which escapes every value by default.
 //!
 //! A figure implements [`Figure`]: it knows its size and draws itself on any [`Canvas`], in
 //! pixels. [`svg()`] writes SVG text, [`png()`] a PNG file (plotters with the shipped DejaVu Sans

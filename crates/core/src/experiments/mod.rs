@@ -1,7 +1,9 @@
-//! The experiments (paper §7 and beyond): what a reproduction runs ([`plan`]), one seed's
-//! evolution reduced to its numbers, random search on a budget of robot steps and the
-//! statistics that summarise seeds ([`reproduce`]), and the replays of the evolved controllers
-//! in worlds they never saw ([`replays`]).
+//! The experiments (paper §7 and beyond): what a reproduction runs ([`plan`]) and its jobs
+//! ([`jobs`]), one seed's evolution reduced to its numbers, random search on a budget of robot
+//! steps and the statistics that summarise seeds ([`reproduce`]), the replays of the evolved
+//! controllers in worlds they never saw ([`replays`]), and the experiments of single commands:
+//! a controller in one world ([`assess`], for `run` and `assess`) and a controller minimized,
+//! with the states a world never shows it left free ([`minimization`]).
 //!
 //! It may use every other part of the core; nothing in the core uses it. It does no I/O: the
 //! command line reads and writes the jobs, the render crate writes the findings up.
