@@ -13,8 +13,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::ehw::minimize::{self, Function, MinimizeError};
-use crate::ehw::pla::ControllerError;
-use crate::ehw::pla::Pla;
+use crate::ehw::pla::{ControllerError, Pla};
 use crate::ehw::states::StateSet;
 use crate::learn::evolve::{Draws, Evolution, GenerationStats, State};
 use crate::learn::ga;

@@ -16,8 +16,7 @@ use crate::learn::evolve::{Checkpoint, Draws, Evolution, State, VALIDATION_WORLD
 use crate::learn::params::RunConfig;
 use crate::sim::params::{ModelParams, ParamError};
 use crate::sim::task::Task;
-use crate::sim::world::RESTARTS;
-use crate::sim::world::{self, World, WorldError};
+use crate::sim::world::{self, RESTARTS, World, WorldError};
 use crate::sim::worldgen::{self, Recipe};
 
 /// Longest name of a run in listed worlds that joins their names; longer, it is `worldsN`.

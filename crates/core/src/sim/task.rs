@@ -11,14 +11,12 @@
 //! [`Task::leg_visits`] drives each of the 64 legs on its own and records, with [`StateSet`],
 //! which of the 256 input states it senses.
 
-use crate::ehw::pla::ControllerError;
-use crate::ehw::pla::Pla;
+use crate::ehw::pla::{ControllerError, Pla};
 use crate::ehw::states::StateSet;
 use crate::sim::params::ModelParams;
 use crate::sim::robot::{Motion, Pose, Scene};
 use crate::sim::simulator::Simulator;
-use crate::sim::world::WorldError;
-use crate::sim::world::{RESTARTS, World};
+use crate::sim::world::{RESTARTS, World, WorldError};
 
 /// The reactive controller as the robot runs it: the motion code for each of the 256 input
 /// states, computed once from the EHW's truth table.
