@@ -27,12 +27,13 @@ pub enum Purpose {
 }
 
 /// The generator keyed by (seed, generation, individual, purpose): a ChaCha8 stream, so results
-/// do not depend on the order in which individuals are made, nor on the thread count.
+/// do not depend on the order in which individuals are made, nor on the thread count. The key
+/// is `generation · 2^24 + individual · 2^4 + purpose`: a generation has fewer than 2^20
+/// individuals (a population is at most 10,000), and random search, which draws far more,
+/// draws them all in generation 0, so no two streams of one purpose share a key.
 pub fn stream(seed: u64, generation: u32, individual: usize, purpose: Purpose) -> Prng {
     let mut rng = Prng::seed_from_u64(seed);
-    rng.set_stream(
-        (generation as u64) << 24 | (individual as u64 & 0xF_FFFF) << 4 | purpose as u64,
-    );
+    rng.set_stream((generation as u64) << 24 | (individual as u64) << 4 | purpose as u64);
     rng
 }
 
@@ -445,5 +446,22 @@ mod tests {
         assert_ne!(base, draw(stream(1, 3, 3, Purpose::Breed)));
         assert_ne!(base, draw(stream(1, 2, 4, Purpose::Breed)));
         assert_ne!(base, draw(stream(1, 2, 3, Purpose::Init)));
+        // the key as every run so far has drawn it
+        let mut keyed = Prng::seed_from_u64(1);
+        keyed.set_stream(2 << 24 | 3 << 4 | Purpose::Breed as u64);
+        assert_eq!(base, draw(keyed));
+    }
+
+    #[test]
+    fn random_search_never_repeats_its_samples() {
+        let ga = GaParams::default();
+        let i = 5;
+        for far in [i + (1 << 20), i + (1 << 24), i + (1 << 40)] {
+            assert_ne!(
+                sample(7, i, &ga).unwrap(),
+                sample(7, far, &ga).unwrap(),
+                "{far}"
+            );
+        }
     }
 }
