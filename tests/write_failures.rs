@@ -55,7 +55,7 @@ fn assert_one_line_failure(out: &Output, names: &str) {
     assert_one_line_error(out, 1, &[names]);
 }
 
-/// Asserts that no temporary file of `write_atomic` (`.NAME.tmp`) is left in `dir`.
+/// Asserts that no temporary file of `write_atomic` (`.gatebot-*.tmp`) is left in `dir`.
 fn assert_no_temp_files(dir: &Path) {
     for (name, _) in files(dir) {
         assert!(!name.ends_with(".tmp"), "temporary file left: {name}");
