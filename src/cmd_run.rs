@@ -17,11 +17,11 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     let config = load_config(args.config.as_ref())?;
     let task = load_task(&args.world, config.model)?;
     let (_, _, controller) = load_robot_controller(&args.controller)?;
-    let assessment = WorldAssessment::of(&task, &controller);
+    let mut trajectory = Trajectory::default();
+    let episode = task.run(&controller, &mut trajectory);
+    let assessment = WorldAssessment::with_episode(&task, &controller, episode);
     let summary = text::run_json(&args.controller, &assessment);
     if let Some(dir) = &args.out {
-        let mut trajectory = Trajectory::default();
-        task.run(&controller, &mut trajectory);
         create_dir(dir)?;
         write_replay(dir, &summary, &trajectory)?;
         figures::write_trajectory(dir, &task, &trajectory, &args.controller)?;

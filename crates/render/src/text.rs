@@ -6,6 +6,7 @@ use gatebot_core::ehw::minimize;
 use gatebot_core::ehw::pla::Pla;
 use gatebot_core::experiments::assess::{self, WorldAssessment};
 use gatebot_core::experiments::minimization::Minimization;
+use gatebot_core::experiments::reproduce::target_percent;
 use gatebot_core::learn::evolve::State;
 use gatebot_core::learn::run::{CHECKPOINT, GENERATED_DIR, RunSpec, Training};
 use gatebot_core::sim::rules::Broken;
@@ -74,8 +75,8 @@ pub fn assessment_table(controller: &str, rows: &[WorldAssessment]) -> String {
         "{controller} in {} worlds: {:.1}% of the legs driven on their own ({legs:.1} of \
          {RESTARTS} a world), {:.1}% of the targets in episodes ({reaches:.1} of {RESTARTS}).",
         rows.len(),
-        assess::percent(legs),
-        assess::percent(reaches),
+        target_percent(legs),
+        target_percent(reaches),
     );
     text
 }
@@ -103,9 +104,9 @@ pub fn assessment_json(controller: &str, rows: &[WorldAssessment], sources: &[St
         "worlds": worlds,
         "mean": {
             "legs": legs,
-            "legs_percent": assess::percent(legs),
+            "legs_percent": target_percent(legs),
             "reaches": reaches,
-            "reaches_percent": assess::percent(reaches),
+            "reaches_percent": target_percent(reaches),
         },
         "gatebot_version": gatebot_core::VERSION,
     })

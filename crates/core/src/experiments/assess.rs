@@ -4,7 +4,6 @@
 
 use crate::ehw::states::StateSet;
 use crate::sim::task::{Controller, Evaluation, LegVisit, Task};
-use crate::sim::world::RESTARTS;
 
 /// A controller in one world.
 #[derive(Debug, Clone, PartialEq)]
@@ -22,10 +21,15 @@ pub struct WorldAssessment {
 impl WorldAssessment {
     /// `controller` in `task`: its episode and its 64 legs.
     pub fn of(task: &Task, controller: &Controller) -> Self {
+        Self::with_episode(task, controller, task.evaluate(controller))
+    }
+
+    /// `controller` in `task`, whose `episode` there was already run: its 64 legs beside it.
+    pub fn with_episode(task: &Task, controller: &Controller, episode: Evaluation) -> Self {
         let legs = task.leg_visits(controller);
         Self {
             world: task.world().name.clone(),
-            episode: task.evaluate(controller),
+            episode,
             legs: LegVisit::reached_count(&legs),
             sensed: LegVisit::sensed(&legs),
         }
@@ -42,9 +46,4 @@ pub fn means(rows: &[WorldAssessment]) -> (f64, f64) {
         .sum::<f64>()
         / n;
     (legs, reaches)
-}
-
-/// `count` of the 64 targets in percent.
-pub fn percent(count: f64) -> f64 {
-    100.0 * count / RESTARTS as f64
 }

@@ -492,7 +492,12 @@ pub fn minimized_beyond(pla: &Pla, trained: &StateSet) -> Result<Pla, MinimizeEr
 
 /// The mean of counts of targets reached, as a share of the 64, in percent (0 for none).
 pub fn percent_of_targets(reached: impl IntoIterator<Item = f64>) -> f64 {
-    Spread::of(reached).map_or(0.0, |s| 100.0 * s.mean / RESTARTS as f64)
+    Spread::of(reached).map_or(0.0, |s| target_percent(s.mean))
+}
+
+/// `count` of the 64 targets, in percent.
+pub fn target_percent(count: f64) -> f64 {
+    100.0 * count / RESTARTS as f64
 }
 
 /// The index of the median run of `runs` for the figures: among the solved ones the one with
