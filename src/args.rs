@@ -61,8 +61,9 @@ pub struct EvolveArgs {
     /// Seed of every random draw of the run.
     #[arg(long, default_value_t = 1, conflicts_with = "resume")]
     pub seed: u64,
-    /// Most generations (overrides the config's `ga.generations`; default 500).
-    #[arg(long, conflicts_with = "resume")]
+    /// Most generations (overrides the config's `ga.generations`; default 500). With
+    /// --resume, a new limit for the run: it ends as a run started with that limit would.
+    #[arg(long)]
     pub generations: Option<u32>,
     /// Worker threads for evaluation (default: all cores). Results do not depend on it.
     #[arg(long)]
@@ -100,6 +101,9 @@ pub struct RunArgs {
     /// Also write summary.json, trajectory.csv, trajectory.svg/png and report.html into DIR.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Replace those files when DIR holds them already.
+    #[arg(long, requires = "out")]
+    pub force: bool,
     /// Print the summary as one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -174,9 +178,12 @@ pub struct MapArgs {
     /// A TOML file whose `[model]` table overrides the robot model (with --world).
     #[arg(long, requires = "world")]
     pub config: Option<PathBuf>,
-    /// Directory to write the map into.
-    #[arg(long, value_name = "DIR", default_value = ".")]
-    pub out: std::path::PathBuf,
+    /// Directory to write the map into (default: runs/map-NAME/, NAME the controller's).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Replace the map files when DIR holds them already.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// What `gatebot export` writes.
@@ -202,8 +209,11 @@ pub struct ExportArgs {
     #[arg(long, value_enum)]
     pub format: ExportFormat,
     /// Write to FILE (atomically) instead of stdout.
-    #[arg(long, value_name = "FILE")]
-    pub out: Option<PathBuf>,
+    #[arg(short, long, value_name = "FILE", alias = "out")]
+    pub output: Option<PathBuf>,
+    /// Replace FILE when it exists.
+    #[arg(long, requires = "output")]
+    pub force: bool,
 }
 
 /// Which input states `gatebot minimize` may treat as don't-cares.
@@ -227,9 +237,13 @@ pub struct MinimizeArgs {
     /// A TOML file whose `[model]` table overrides the robot model (with --dont-care).
     #[arg(long, requires = "dont_care")]
     pub config: Option<PathBuf>,
-    /// Directory to write minimized.json and minimized.pla into.
-    #[arg(long, value_name = "DIR", default_value = ".")]
-    pub out: PathBuf,
+    /// Directory to write minimized.json and minimized.pla into (default:
+    /// runs/minimize-NAME/, NAME the controller's).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Replace those files when DIR holds them already.
+    #[arg(long)]
+    pub force: bool,
 }
 
 #[derive(Debug, Args)]
@@ -238,8 +252,11 @@ pub struct ImportArgs {
     #[arg(long, value_name = "FILE")]
     pub pla: PathBuf,
     /// Controller file to write.
-    #[arg(long, value_name = "FILE")]
-    pub out: PathBuf,
+    #[arg(short, long, value_name = "FILE", alias = "out")]
+    pub output: PathBuf,
+    /// Replace FILE when it exists.
+    #[arg(long)]
+    pub force: bool,
 }
 
 #[derive(Debug, Args)]

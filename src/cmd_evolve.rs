@@ -18,7 +18,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::args::EvolveArgs;
 use crate::figures;
-use crate::files::{create_dir, write_atomic};
+use crate::files::{OutDir, create_dir, write_atomic};
 use crate::input::{
     BadInput, bad, load_config, load_recipe, load_world, load_world_list, read_json,
     validate_config,
@@ -27,7 +27,10 @@ use crate::input::{
 pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
     let (spec, resumed) = match &args.resume {
         Some(dir) => {
-            let file = read_checkpoint(dir)?;
+            let mut file = read_checkpoint(dir)?;
+            if let Some(g) = args.generations {
+                extend(&mut file, g)?;
+            }
             (file.run, Some(file.state))
         }
         None => {
@@ -72,11 +75,15 @@ pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
         (Some(dir), _) | (None, Some(dir)) => dir.clone(),
         (None, None) => PathBuf::from(format!("runs/{name}-seed{}", spec.seed)),
     };
+    let held = match &resumed {
+        Some(_) => OutDir::lock(&out)?,
+        None => claim_out_dir(&out, args.force)?,
+    };
     let run = Run {
         evolution: &evolution,
         spec: &spec,
         name,
-        out: &out,
+        out: held.path(),
     };
     let start = match &resumed {
         Some(checkpoint) => match evolution.resume(checkpoint) {
@@ -85,9 +92,6 @@ pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
         },
         None => None,
     };
-    if start.is_none() {
-        prepare_out_dir(&out, args.force)?;
-    }
     let pool = crate::worker_pool(args.threads)?;
     let started = Instant::now();
     let final_state = pool.install(|| run_with_progress(&run, start))?;
@@ -166,8 +170,8 @@ impl Run<'_> {
     }
 }
 
-/// Refuses to overwrite an earlier run unless `force`.
-fn prepare_out_dir(out: &Path, force: bool) -> anyhow::Result<()> {
+/// Claims the run directory: refuses an earlier run, or any file a run writes, unless `force`.
+fn claim_out_dir(out: &Path, force: bool) -> anyhow::Result<OutDir> {
     let taken = ["run.json", CHECKPOINT, "best.json"]
         .iter()
         .any(|f| out.join(f).exists());
@@ -177,13 +181,29 @@ fn prepare_out_dir(out: &Path, force: bool) -> anyhow::Result<()> {
             "holds a run already; use --resume to continue it or --force to replace it",
         );
     }
+    let held = OutDir::claim(out, &output_files(), force)?;
     // the generated worlds of a replaced run are not this run's
     let worlds = out.join(GENERATED_DIR);
     if worlds.is_dir() {
         std::fs::remove_dir_all(&worlds)
             .with_context(|| format!("cannot remove {}", worlds.display()))?;
     }
-    create_dir(out)
+    Ok(held)
+}
+
+/// Gives the checkpointed run a new generation limit (`--resume DIR --generations N`): the run
+/// then ends as one started with that limit would, so the limit must be past the generations
+/// done.
+fn extend(file: &mut CheckpointFile, generations: u32) -> anyhow::Result<()> {
+    let done = file.state.generation + 1;
+    if generations <= file.state.generation {
+        return bad(
+            format!("--generations {generations}"),
+            format!("the run has done {done} generations already; give more to extend it"),
+        );
+    }
+    file.run.config.ga.generations = generations;
+    validate_config(&file.run.config, "--generations")
 }
 
 /// The checkpoint of the run in `dir`, as bad input when this gatebot cannot resume from it.

@@ -8,7 +8,7 @@ use anyhow::Context as _;
 use gatebot_core::ehw::export::{self, Provenance};
 
 use crate::args::{ExportArgs, ExportFormat};
-use crate::files::write_atomic;
+use crate::files::{refuse_existing, write_atomic};
 use crate::input::load_controller;
 
 pub fn export(args: &ExportArgs) -> anyhow::Result<()> {
@@ -20,8 +20,9 @@ pub fn export(args: &ExportArgs) -> anyhow::Result<()> {
         ExportFormat::Bitstream => (export::bitstream(&pla), "bitstream"),
         ExportFormat::Pla => (export::berkeley_pla(&pla, &provenance), "Berkeley PLA"),
     };
-    match &args.out {
+    match &args.output {
         Some(path) => {
+            refuse_existing(path, args.force)?;
             write_atomic(path, text.as_bytes(), false)?;
             outln!(
                 "Wrote {} ({what}; {} rows, {} inputs, {} outputs, {} architecture bits).",

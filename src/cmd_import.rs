@@ -6,10 +6,11 @@ use gatebot_core::ehw::pla::{ControllerFile, Pla};
 use serde_json::json;
 
 use crate::args::ImportArgs;
-use crate::files::write_atomic;
+use crate::files::{refuse_existing, write_atomic};
 use crate::input::{bad, read_text};
 
 pub fn import(args: &ImportArgs) -> anyhow::Result<()> {
+    refuse_existing(&args.output, args.force)?;
     let text = read_text(&args.pla)?;
     let parsed = match export::parse_berkeley_pla(&text) {
         Ok(p) => p,
@@ -28,14 +29,14 @@ pub fn import(args: &ImportArgs) -> anyhow::Result<()> {
     extra.insert("pla_outputs".into(), json!(parsed.output_names));
     extra.insert("gatebot_version".into(), json!(gatebot_core::VERSION));
     let file = ControllerFile::new(&pla, extra);
-    write_atomic(&args.out, file.to_json().as_bytes(), false)?;
+    write_atomic(&args.output, file.to_json().as_bytes(), false)?;
     outln!(
         "{}: {} cubes, {} inputs, {} outputs. Wrote {} ({} rows).",
         args.pla.display(),
         parsed.cubes.len(),
         parsed.inputs,
         parsed.outputs,
-        args.out.display(),
+        args.output.display(),
         pla.rows()
     )?;
     let dc = parsed.dont_care_cubes();

@@ -3,8 +3,8 @@
 
 use crate::args::MapArgs;
 use crate::figures;
-use crate::files::create_dir;
-use crate::input::{load_config, load_robot_controller, load_task};
+use crate::files::OutDir;
+use crate::input::{controller_label, load_config, load_robot_controller, load_task};
 
 pub fn map(args: &MapArgs) -> anyhow::Result<()> {
     let (_, _, controller) = load_robot_controller(&args.controller)?;
@@ -15,13 +15,13 @@ pub fn map(args: &MapArgs) -> anyhow::Result<()> {
         }
         None => None,
     };
-    create_dir(&args.out)?;
+    let dir = match &args.out {
+        Some(dir) => dir.clone(),
+        None => format!("runs/map-{}", controller_label(&args.controller)).into(),
+    };
+    let held = OutDir::claim(&dir, &figures::MAP, args.force)?;
     let sensed_ref = sensed.as_ref().map(|(v, w)| (v, w.as_str()));
-    figures::write_map(&args.out, controller.table(), sensed_ref)?;
-    outln!(
-        "Wrote {} in {}.",
-        figures::MAP.join(", "),
-        args.out.display()
-    )?;
+    figures::write_map(held.path(), controller.table(), sensed_ref)?;
+    outln!("Wrote {} into {}/.", figures::MAP.join(", "), dir.display())?;
     Ok(())
 }

@@ -8,8 +8,11 @@ use gatebot_core::experiments::minimization::{Minimization, MinimizationError};
 use gatebot_render::text;
 
 use crate::args::{DontCare, MinimizeArgs};
-use crate::files::{create_dir, write_atomic};
-use crate::input::{bad, load_config, load_controller, load_task};
+use crate::files::{OutDir, write_atomic};
+use crate::input::{bad, controller_label, load_config, load_controller, load_task};
+
+/// The files `minimize` writes.
+const FILES: [&str; 2] = ["minimized.json", "minimized.pla"];
 
 pub fn minimize(args: &MinimizeArgs) -> anyhow::Result<()> {
     let (file, pla) = load_controller(&args.controller)?;
@@ -29,9 +32,13 @@ pub fn minimize(args: &MinimizeArgs) -> anyhow::Result<()> {
     let lines = text::minimization_lines(&args.controller, &pla, &minimization);
     outln!("{}", lines.trim_end())?;
     let out_file = minimization.file(&file, &args.controller);
-    create_dir(&args.out)?;
-    let json_path = args.out.join("minimized.json");
-    let pla_path = args.out.join("minimized.pla");
+    let dir = match &args.out {
+        Some(dir) => dir.clone(),
+        None => format!("runs/minimize-{}", controller_label(&args.controller)).into(),
+    };
+    let held = OutDir::claim(&dir, &FILES, args.force)?;
+    let json_path = held.path().join(FILES[0]);
+    let pla_path = held.path().join(FILES[1]);
     write_atomic(&json_path, out_file.to_json().as_bytes(), false)?;
     let provenance = Provenance::from_file(json_path.display().to_string(), &out_file);
     let pla_text = export::berkeley_pla(&minimization.result.pla, &provenance);

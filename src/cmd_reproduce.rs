@@ -27,15 +27,18 @@ use rayon::prelude::*;
 use serde::de::DeserializeOwned;
 
 use crate::args::ReproduceArgs;
-use crate::files::{create_dir, write_atomic};
+use crate::files::{OutDir, create_dir, write_atomic};
 use crate::input::{bad, read_json};
 
 /// The plan file in a reproduction directory.
 const PLAN: &str = "plan.json";
 
 pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
-    let (plan, out) = match &args.resume {
-        Some(dir) => (read_plan(dir)?, dir.clone()),
+    let (plan, held) = match &args.resume {
+        Some(dir) => {
+            let held = OutDir::lock(dir)?;
+            (read_plan(dir)?, held)
+        }
         None => {
             if !(1..=MAX_SEEDS).contains(&args.seeds) {
                 return bad("--seeds", format!("must be 1 to {MAX_SEEDS}"));
@@ -45,10 +48,11 @@ pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
             if let Err(e) = plan.check() {
                 return bad("--generations", e);
             }
-            prepare_out_dir(&out, &plan, args.force)?;
-            (plan, out)
+            let held = prepare_out_dir(&out, &plan, args.force)?;
+            (plan, held)
         }
     };
+    let out = held.path();
     let pool = crate::worker_pool(args.threads)?;
     let started = Instant::now();
     let model = ModelParams::default();
@@ -57,7 +61,7 @@ pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
         let world = World::builtin(name, &model).expect("listed")?;
         tasks.insert(name.to_string(), Task::new(world, model)?);
     }
-    let (runs, random) = pool.install(|| run_plan(&plan, &tasks, &out))?;
+    let (runs, random) = pool.install(|| run_plan(&plan, &tasks, out))?;
     let findings = Findings {
         plan,
         runs,
@@ -68,7 +72,7 @@ pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
         threads: pool.current_num_threads(),
         machine: machine(),
     };
-    let headline = write_up(&findings, &out)?;
+    let headline = write_up(&findings, out)?;
     outln!(
         "{headline}\nWrote {}/: reproduction.json, reproduction.md, reproduction.html, \
          figures/ and jobs/.",
@@ -105,9 +109,10 @@ fn write_up(findings: &Findings, out: &Path) -> anyhow::Result<String> {
     Ok(write_up.headline)
 }
 
-/// Refuses to overwrite an earlier reproduction unless `force`, which clears its runs;
-/// writes the plan.
-fn prepare_out_dir(out: &Path, plan: &Plan, force: bool) -> anyhow::Result<()> {
+/// Claims the output directory: refuses an earlier reproduction unless `force`, which clears
+/// its runs; writes the plan.
+fn prepare_out_dir(out: &Path, plan: &Plan, force: bool) -> anyhow::Result<OutDir> {
+    let held = OutDir::lock(out)?;
     if out.join(PLAN).exists() {
         if !force {
             return bad(
@@ -125,7 +130,8 @@ fn prepare_out_dir(out: &Path, plan: &Plan, force: bool) -> anyhow::Result<()> {
     create_dir(&out.join("jobs"))?;
     let mut text = serde_json::to_string_pretty(plan)?;
     text.push('\n');
-    write_atomic(&out.join(PLAN), text.as_bytes(), true)
+    write_atomic(&out.join(PLAN), text.as_bytes(), true)?;
+    Ok(held)
 }
 
 fn read_plan(dir: &Path) -> anyhow::Result<Plan> {

@@ -10,7 +10,7 @@ use gatebot_render::text;
 
 use crate::args::RunArgs;
 use crate::figures;
-use crate::files::{create_dir, write_atomic};
+use crate::files::{OutDir, write_atomic};
 use crate::input::{load_config, load_robot_controller, load_task};
 
 pub fn run(args: &RunArgs) -> anyhow::Result<()> {
@@ -22,7 +22,8 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     let assessment = WorldAssessment::with_episode(&task, &controller, episode);
     let summary = text::run_json(&args.controller, &assessment);
     if let Some(dir) = &args.out {
-        create_dir(dir)?;
+        let held = OutDir::claim(dir, &files(), args.force)?;
+        let dir = held.path();
         write_replay(dir, &summary, &trajectory)?;
         figures::write_trajectory(dir, &task, &trajectory, &args.controller)?;
         let mut report =
@@ -35,6 +36,14 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     } else {
         outln!("{}", text::run_line(&args.controller, &assessment))
     }
+}
+
+/// Every file `run --out` writes.
+fn files() -> Vec<&'static str> {
+    let mut files = vec!["summary.json", "trajectory.csv"];
+    files.extend(figures::TRAJECTORY);
+    files.push(figures::REPORT);
+    files
 }
 
 /// `summary.json` and `trajectory.csv` (one line per step) in `dir`.

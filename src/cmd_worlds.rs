@@ -13,7 +13,7 @@ use gatebot_render::text;
 use serde_json::json;
 
 use crate::args::WorldsArgs;
-use crate::files::{create_dir, write_atomic};
+use crate::files::{OutDir, write_atomic};
 use crate::input::{bad, load_recipe, load_world};
 
 pub fn worlds(args: &WorldsArgs) -> anyhow::Result<()> {
@@ -79,6 +79,7 @@ fn generate(args: &WorldsArgs, n: u32) -> anyhow::Result<()> {
     };
     let seeds: Vec<u64> = (first..last).collect();
     let path = |seed: u64| out.join(format!("gen-{seed}.toml"));
+    let _held = OutDir::lock(out)?;
     if !args.force
         && let Some(taken) = seeds.iter().map(|&s| path(s)).find(|p| p.exists())
     {
@@ -92,7 +93,6 @@ fn generate(args: &WorldsArgs, n: u32) -> anyhow::Result<()> {
         };
         written.push((seed, world));
     }
-    create_dir(out)?;
     for (seed, world) in &written {
         let text = world.to_toml(&worldgen::header(*seed));
         write_atomic(&path(*seed), text.as_bytes(), false)?;

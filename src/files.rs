@@ -1,13 +1,89 @@
 //! Writing outputs safely: every file is written to a temporary file of its own in the same
 //! directory and renamed over the old one, so a reader (or a run killed mid-write) never sees a
-//! half-written file. Standard output is written through [`write_stdout`], so a full disk or a
-//! closed pipe there is an error, not a panic.
+//! half-written file. A command claims its output directory first ([`OutDir`]): locked against
+//! a second writer, and never replacing a file unasked. Standard output is written through
+//! [`write_stdout`], so a full disk or a closed pipe there is an error, not a panic.
 
-use std::fs::{self, File};
+use std::fs::{self, File, TryLockError};
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use anyhow::Context;
+
+use crate::input::bad;
+
+/// The lock file of an output directory.
+pub const LOCK: &str = ".gatebot.lock";
+
+/// An output directory held by one command for its whole life: created if missing, locked
+/// against any other gatebot writing there (an advisory lock on [`LOCK`], released when the
+/// process ends, killed or not), and checked so that no file is replaced without `--force`.
+#[derive(Debug)]
+pub struct OutDir {
+    path: PathBuf,
+    _lock: File,
+}
+
+impl OutDir {
+    /// Claims `dir` to write `files` (names in it): refused as bad input when another gatebot
+    /// holds it, or, unless `force`, when one of `files` is there already.
+    pub fn claim(dir: &Path, files: &[&str], force: bool) -> anyhow::Result<Self> {
+        let held = Self::lock(dir)?;
+        if !force && let Some(taken) = files.iter().find(|f| dir.join(f).exists()) {
+            return bad(
+                dir.display(),
+                format!("holds {taken} already; use --force to replace it, or another --out"),
+            );
+        }
+        Ok(held)
+    }
+
+    /// Locks `dir` (created if missing) for a command that goes on with the files there (a
+    /// resumed run): refused as bad input when another gatebot holds it. Where the file
+    /// system cannot lock, the command goes on with a warning.
+    pub fn lock(dir: &Path) -> anyhow::Result<Self> {
+        create_dir(dir)?;
+        let path = dir.join(LOCK);
+        let file = File::options()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(&path)
+            .with_context(|| format!("cannot open {}", path.display()))?;
+        match file.try_lock() {
+            Ok(()) => {}
+            Err(TryLockError::WouldBlock) => {
+                return bad(
+                    dir.display(),
+                    "another gatebot command is writing here; wait for it to end, or use \
+                     another --out",
+                );
+            }
+            Err(TryLockError::Error(e)) => eprintln!(
+                "gatebot: warning: cannot lock {} ({e}); nothing stops a second writer",
+                dir.display()
+            ),
+        }
+        Ok(Self {
+            path: dir.to_path_buf(),
+            _lock: file,
+        })
+    }
+
+    /// The directory.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+}
+
+/// Refuses, unless `force`, to replace the file at `path` (a single-file output such as
+/// `export -o`), as bad input naming it.
+pub fn refuse_existing(path: &Path, force: bool) -> anyhow::Result<()> {
+    if !force && path.exists() {
+        return bad(path.display(), "exists already; use --force to replace it");
+    }
+    Ok(())
+}
 
 /// Writes `contents` to `path` atomically: to a new temporary file of its own in the same
 /// directory (`tempfile`, so two writers never share one, and a planted link is not followed),
@@ -76,6 +152,28 @@ pub fn write_stdout(line: std::fmt::Arguments<'_>) -> anyhow::Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_held_directory_refuses_a_second_claim_until_released() {
+        let dir = tempfile::tempdir().unwrap();
+        let first = OutDir::lock(dir.path()).unwrap();
+        let second = OutDir::claim(dir.path(), &[], false).unwrap_err();
+        assert!(second.to_string().contains("another gatebot"), "{second}");
+        drop(first);
+        OutDir::claim(dir.path(), &[], false).unwrap();
+    }
+
+    #[test]
+    fn a_claim_refuses_an_existing_file_unless_forced() {
+        let dir = tempfile::tempdir().unwrap();
+        fs::write(dir.path().join("map.svg"), "<svg/>").unwrap();
+        let refused = OutDir::claim(dir.path(), &["map.png", "map.svg"], false).unwrap_err();
+        assert!(
+            refused.to_string().contains("holds map.svg already"),
+            "{refused}"
+        );
+        OutDir::claim(dir.path(), &["map.png", "map.svg"], true).unwrap();
+    }
 
     #[test]
     fn a_write_replaces_the_file_and_leaves_no_temporary_file() {

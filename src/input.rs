@@ -197,3 +197,17 @@ pub fn load_recipe(path: Option<&PathBuf>) -> anyhow::Result<Recipe> {
         Err(e) => bad(path.display(), e),
     }
 }
+
+/// A short name for the controller `spec` names, for default output directories:
+/// `handcoded`, or the file's stem after its directory's name (`runs/convex-seed1/best.json`
+/// is `convex-seed1-best`).
+pub fn controller_label(spec: &str) -> String {
+    let path = Path::new(spec);
+    let stem = path
+        .file_stem()
+        .map_or_else(|| "controller".into(), |s| s.to_string_lossy().into_owned());
+    match path.parent().and_then(Path::file_name) {
+        Some(dir) => format!("{}-{stem}", dir.to_string_lossy()),
+        None => stem,
+    }
+}

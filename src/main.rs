@@ -30,7 +30,7 @@ use std::io::Write as _;
 use std::process::ExitCode;
 
 use anyhow::Context as _;
-use clap::Parser;
+use clap::{CommandFactory as _, Parser};
 
 use crate::args::{Cli, Command};
 use crate::input::BadInput;
@@ -63,7 +63,10 @@ fn worker_pool(threads: Option<usize>) -> anyhow::Result<rayon::ThreadPool> {
 }
 
 fn run() -> anyhow::Result<ExitCode> {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return usage_error(&e),
+    };
     match cli.command {
         Command::Evolve(a) => cmd_evolve::evolve(&a),
         Command::Run(a) => cmd_run::run(&a),
@@ -77,6 +80,58 @@ fn run() -> anyhow::Result<ExitCode> {
         Command::Reproduce(a) => cmd_reproduce::reproduce(&a),
     }?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// What the flag parser refused: help and the version as clap prints them, every other
+/// error as one line (the message, clap's tips, where to read more), exit 2.
+fn usage_error(err: &clap::Error) -> anyhow::Result<ExitCode> {
+    use clap::error::ErrorKind;
+    match err.kind() {
+        ErrorKind::DisplayHelp
+        | ErrorKind::DisplayVersion
+        | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            err.print().context("cannot write the help")?;
+            Ok(ExitCode::from(u8::try_from(err.exit_code()).unwrap_or(2)))
+        }
+        _ => Err(BadInput(one_line(&err.render().to_string())).into()),
+    }
+}
+
+/// clap's rendered error (`error: ...`, indented details, `tip: ...` lines, the usage and a
+/// pointer to `--help`) as one line: `MESSAGE DETAILS (TIPS); see `gatebot CMD --help``.
+fn one_line(rendered: &str) -> String {
+    let mut lines = rendered.lines().map(str::trim).filter(|l| !l.is_empty());
+    let mut message = lines
+        .next()
+        .unwrap_or_default()
+        .trim_start_matches("error: ")
+        .to_string();
+    let mut tips = Vec::new();
+    for line in lines {
+        if let Some(tip) = line.strip_prefix("tip: ") {
+            tips.push(tip);
+        } else if !line.starts_with("Usage: ") && !line.starts_with("For more information") {
+            message.push(' ');
+            message.push_str(line);
+        }
+    }
+    if !tips.is_empty() {
+        message.push_str(&format!(" ({})", tips.join("; ")));
+    }
+    format!("{message}; see `{} --help`", command_path())
+}
+
+/// `gatebot SUBCOMMAND` when the first argument names one, else `gatebot`.
+fn command_path() -> String {
+    let first = std::env::args().nth(1).unwrap_or_default();
+    let known = Cli::command()
+        .get_subcommands()
+        .any(|c| c.get_name() == first);
+    if known {
+        format!("gatebot {first}")
+    } else {
+        "gatebot".into()
+    }
 }
 
 fn is_broken_pipe(err: &anyhow::Error) -> bool {

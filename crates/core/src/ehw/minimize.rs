@@ -482,12 +482,11 @@ impl CoverProblem {
             let mut any = false;
             for x in cube_states(p, f.inputs) {
                 for j in 0..f.outputs {
-                    if p.or >> j & 1 == 1 {
-                        if let Some(&e) = element.get(&(x, j)) {
+                    if p.or >> j & 1 == 1
+                        && let Some(&e) = element.get(&(x, j)) {
                             set[e / 64] |= 1 << (e % 64);
                             any = true;
                         }
-                    }
                 }
             }
             if !any {
