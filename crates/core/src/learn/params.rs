@@ -5,7 +5,7 @@
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::error::line_column;
+use crate::error::{line_column, misplaced_key};
 use crate::sim::params::{ModelParams, ParamError, probability};
 
 /// Relative weights of the five mutation kinds of paper §6.1.
@@ -275,11 +275,23 @@ impl RunConfig {
     }
 }
 
-/// A TOML error on one line, with its line and column when the parser gives a place.
+/// The tables of a run configuration, which a table written inline (`train = { .. }`) names
+/// as a key of the top level: below `[ga]` it would land in `[ga]`.
+const TOP_LEVEL: [&str; 3] = ["model", "ga", "train"];
+
+/// A TOML error on one line, with its line and column when the parser gives a place, and the
+/// hint of [`misplaced_key`] when a table's key was written below another table's header.
 fn toml_error(text: &str, e: &toml::de::Error) -> ConfigError {
+    let mut message = e.message().trim().replace('\n', " ");
+    let hint = e
+        .span()
+        .and_then(|span| misplaced_key(text, span.start, &message, &TOP_LEVEL));
+    if let Some(hint) = hint {
+        message = format!("{message}; {hint}");
+    }
     ConfigError::Toml {
         place: e.span().map(|span| line_column(text, span.start)),
-        message: e.message().trim().replace('\n', " "),
+        message,
     }
 }
 
@@ -295,7 +307,8 @@ pub enum ConfigError {
     Toml {
         /// The 1-based line and column where the parser stopped, when it says.
         place: Option<(usize, usize)>,
-        /// The parser's message on one line; it names the key when one is unknown.
+        /// The parser's message on one line; it names the key when one is unknown, and
+        /// where a table's key was written below another table's header it says so.
         message: String,
     },
     /// A parameter is out of its range.
@@ -358,6 +371,21 @@ mod tests {
         assert!(
             err.to_string()
                 .starts_with("line 2, column 1: unknown field")
+        );
+    }
+
+    #[test]
+    fn a_table_written_inline_below_another_gets_the_hint() {
+        let err = RunConfig::from_toml("[ga]\npopulation = 20\ntrain = { worlds = 2 }\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.starts_with("line 3, column 1: unknown field `train`"),
+            "{err}"
+        );
+        assert!(
+            err.ends_with("; `train` must come before the first `[ga]` (TOML puts the keys after a table header inside that table)"),
+            "{err}"
         );
     }
 

@@ -1,4 +1,4 @@
-//! The worlds' rules (docs/model.md, "The worlds' rules"): three properties that make a world fair to a
+//! The worlds' rules (docs/model.md, "The worlds' rules"): four properties that make a world fair to a
 //! reactive robot with ten IR rays, beyond what a world file must be to load at all.
 //!
 //! - **No corner sharper than 80°.** The rays are 36° apart; a sharper tip that points between
@@ -10,9 +10,13 @@
 //!   edges) deeper than the IR range; a reactive robot that turns towards a target behind its
 //!   floor is trapped in it (the paper's worlds have "no overly complex shapes such as
 //!   horseshoes"). Shallower pockets and two-walled corners (L, V, T) may face any way.
+//! - **The target can be reached from the start**, through the free space the new positions
+//!   are drawn from ([`World::target_reachable`]); where walls cut it off, every leg is stuck.
 //!
-//! [`check`] lists every broken rule of a world; the generator ([`crate::sim::worldgen`]) keeps
-//! only worlds with none, and `gatebot worlds --check` prints them. The angle test compares
+//! [`check`] lists every broken rule of a world and `gatebot worlds --check` prints them; the
+//! generator ([`crate::sim::worldgen`]) keeps only obstacles that break none
+//! ([`check_obstacle`]), and its gaps between obstacles leave the default robot a way to the
+//! target. The angle test compares
 //! cosines, so it needs no trigonometry and gives the same answer on every platform.
 
 use crate::sim::geom::{Segment, Vec2, convex_hull, polygon_area2};
@@ -52,6 +56,8 @@ pub enum Broken {
         /// The pocket's depth, metres.
         depth: f64,
     },
+    /// No way a robot fits through leads from the start to within reach of the target.
+    TargetUnreachable,
 }
 
 impl std::fmt::Display for Broken {
@@ -76,30 +82,47 @@ impl std::fmt::Display for Broken {
                 "obstacle[{obstacle}]: a pocket {depth:.2} m deep, deeper than the IR range, \
                  opens away from the target: a reactive robot is trapped in it"
             ),
+            Broken::TargetUnreachable => write!(
+                f,
+                "target: walled off from the start: no gap the robot fits through leads \
+                 there, so every leg ends stuck"
+            ),
         }
     }
 }
 
-/// Every rule `world` breaks, obstacle by obstacle.
+/// Every rule `world` breaks: obstacle by obstacle, then whether the target can be reached.
 pub fn check(world: &World, model: &ModelParams) -> Vec<Broken> {
-    let mut broken = Vec::new();
-    for (k, poly) in world.obstacles.iter().enumerate() {
-        broken.extend(sharp_corners(k, poly));
-        if is_convex(poly) {
-            let width = convex_width(poly);
-            if width < MIN_WIDTH {
-                broken.push(Broken::ThinObstacle { obstacle: k, width });
-            }
-        }
-        broken.extend(
-            horseshoes(poly, model.sensor_range)
-                .filter(|h| !h.opens_towards(world.target))
-                .map(|h| Broken::HorseshoeAway {
-                    obstacle: k,
-                    depth: h.depth,
-                }),
-        );
+    let mut broken: Vec<Broken> = world
+        .obstacles
+        .iter()
+        .enumerate()
+        .flat_map(|(k, poly)| check_obstacle(k, poly, world.target, model))
+        .collect();
+    if !world.target_reachable(model) {
+        broken.push(Broken::TargetUnreachable);
     }
+    broken
+}
+
+/// The rules obstacle `k`, `poly`, breaks in a world whose target is at `target`: its corners,
+/// its width, and where its horseshoes open.
+pub fn check_obstacle(k: usize, poly: &[Vec2], target: Vec2, model: &ModelParams) -> Vec<Broken> {
+    let mut broken: Vec<Broken> = sharp_corners(k, poly).collect();
+    if is_convex(poly) {
+        let width = convex_width(poly);
+        if width < MIN_WIDTH {
+            broken.push(Broken::ThinObstacle { obstacle: k, width });
+        }
+    }
+    broken.extend(
+        horseshoes(poly, model.sensor_range)
+            .filter(|h| !h.opens_towards(target))
+            .map(|h| Broken::HorseshoeAway {
+                obstacle: k,
+                depth: h.depth,
+            }),
+    );
     broken
 }
 
@@ -251,6 +274,25 @@ mod tests {
                 .to_string()
                 .starts_with("obstacle[0]: 0.100 m wide")
         );
+    }
+
+    #[test]
+    fn a_target_walled_off_from_the_start_is_named() {
+        let m = ModelParams::default();
+        // a wall across the arena from side to side, start below it, target above
+        let wall = "[[obstacle]]\npoints = [[0.0, 2.0], [4.0, 2.0], [4.0, 2.3], [0.0, 2.3]]\n";
+        assert_eq!(
+            check(&world(wall, (2.0, 3.5)), &m),
+            vec![Broken::TargetUnreachable]
+        );
+        assert!(
+            Broken::TargetUnreachable
+                .to_string()
+                .starts_with("target: walled off from the start")
+        );
+        // a gap of 0.5 m at its end lets the robot through
+        let gap = "[[obstacle]]\npoints = [[0.0, 2.0], [3.5, 2.0], [3.5, 2.3], [0.0, 2.3]]\n";
+        assert_eq!(check(&world(gap, (2.0, 3.5)), &m), vec![]);
     }
 
     #[test]

@@ -8,7 +8,7 @@
 
 use serde::Deserialize;
 
-use crate::error::{FieldError, line_column};
+use crate::error::{FieldError, line_column, misplaced_key};
 use crate::sim::geom::{Segment, Vec2, convex_hull, point_in_polygon, polygon_area2};
 use crate::sim::params::ModelParams;
 use crate::sim::robot::Pose;
@@ -90,6 +90,44 @@ pub const HOLDOUT: [(&str, &str); 8] = [
     ),
 ];
 
+/// A group of the worlds gatebot ships, each a built-in world by its name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Group {
+    /// Its key in JSON: `paper`, `test` or `holdout`.
+    pub key: &'static str,
+    /// Its title in what gatebot prints: `the paper's worlds`.
+    pub title: &'static str,
+    /// Its worlds: name and TOML text.
+    pub worlds: &'static [(&'static str, &'static str)],
+}
+
+/// The worlds gatebot ships, in groups, as `gatebot worlds` lists them: the paper's, the
+/// test worlds, the hand-made held-out worlds.
+pub const GROUPS: [Group; 3] = [
+    Group {
+        key: "paper",
+        title: "the paper's worlds",
+        worlds: &BUILTIN,
+    },
+    Group {
+        key: "test",
+        title: "test worlds",
+        worlds: &TEST,
+    },
+    Group {
+        key: "holdout",
+        title: "held-out worlds",
+        worlds: &HOLDOUT,
+    },
+];
+
+/// The group of [`GROUPS`] that holds the built-in world `name`.
+pub fn group(name: &str) -> Option<&'static Group> {
+    GROUPS
+        .iter()
+        .find(|g| g.worlds.iter().any(|(n, _)| *n == name))
+}
+
 /// Whether `name` is safe as part of a file name: it can never lead out of a directory.
 fn is_plain_name(name: &str) -> bool {
     (1..=64).contains(&name.len())
@@ -101,10 +139,9 @@ fn is_plain_name(name: &str) -> bool {
 
 /// The TOML text of a built-in world, test world or hand-made held-out world.
 pub fn builtin(name: &str) -> Option<&'static str> {
-    BUILTIN
+    GROUPS
         .iter()
-        .chain(&TEST)
-        .chain(&HOLDOUT)
+        .flat_map(|g| g.worlds)
         .find(|(n, _)| *n == name)
         .map(|(_, t)| *t)
 }
@@ -127,6 +164,12 @@ pub struct World {
     /// The 64 new positions when the file lists them; otherwise they are generated.
     pub restarts: Option<Vec<Pose>>,
 }
+
+/// The keys of a world file's top level, which must come before its first `[[obstacle]]`.
+const TOP_LEVEL: [&str; 6] = ["name", "arena", "start", "target", "restarts", "obstacle"];
+
+/// The largest start or restart heading a file may give, degrees either way.
+pub const MAX_HEADING_DEG: f64 = 360.0;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -177,7 +220,7 @@ impl World {
         default_name: &str,
         model: &ModelParams,
     ) -> Result<Self, WorldError> {
-        let raw: WorldToml = toml::from_str(text).map_err(|e| toml_error(text, &e))?;
+        let raw: WorldToml = toml::from_str(text).map_err(|e| toml_error(text, &e, &TOP_LEVEL))?;
         for (i, o) in raw.obstacles.iter().enumerate() {
             for (k, p) in o.points.iter().enumerate() {
                 tuple(&format!("obstacle[{i}].points[{k}]"), p, "[x, y]")?;
@@ -185,6 +228,11 @@ impl World {
         }
         for (k, p) in raw.restarts.iter().flatten().enumerate() {
             tuple(&format!("restarts[{k}]"), p, "[x, y, heading_deg]")?;
+        }
+        // degrees are checked before conversion so that the message names the file's value
+        heading("start.heading_deg", raw.start.heading_deg)?;
+        for (k, p) in raw.restarts.iter().flatten().enumerate() {
+            heading(&format!("restarts[{k}].heading_deg"), p[2])?;
         }
         let name = match raw.name {
             Some(name) if !is_plain_name(&name) => {
@@ -215,8 +263,6 @@ impl World {
                     .collect()
             }),
         };
-        // degrees are checked before conversion so that the message names the file's value
-        finite("start.heading_deg", raw.start.heading_deg)?;
         world.validate(model)?;
         Ok(world)
     }
@@ -469,6 +515,19 @@ impl World {
 }
 
 impl World {
+    /// Whether a robot of `model` can drive from the start to within reach of the target
+    /// through the free space that the new positions are drawn from (grid cells with a robot
+    /// radius of clearance, neighbour to neighbour). A cell reaches when its centre lies within
+    /// the reach radius of the target widened by half a cell's diagonal, so that the coarse
+    /// grid of a huge arena never calls a reachable target unreachable.
+    pub fn target_reachable(&self, model: &ModelParams) -> bool {
+        let grid = FreeGrid::new(self);
+        let within = model.reach_radius + grid.step * std::f64::consts::FRAC_1_SQRT_2;
+        grid.reachable_from(self.start.position(), model.robot_radius())
+            .into_iter()
+            .any(|cell| grid.center(cell).dist(self.target) <= within)
+    }
+
     /// The 64 new positions of the task: the file's `restarts` when it lists them, otherwise
     /// generated by [`generate_restarts`].
     pub fn restart_positions(&self, model: &ModelParams) -> Result<Vec<Pose>, WorldError> {
@@ -661,6 +720,18 @@ fn tuple(field: &str, values: &[f64], shape: &str) -> Result<(), WorldError> {
     }
 }
 
+/// A heading in degrees: finite and within ±[`MAX_HEADING_DEG`].
+fn heading(field: &str, degrees: f64) -> Result<(), WorldError> {
+    finite(field, degrees)?;
+    if degrees.abs() > MAX_HEADING_DEG {
+        return Err(WorldError::new(
+            field,
+            format!("must be within ±{MAX_HEADING_DEG}°, found {degrees:?}"),
+        ));
+    }
+    Ok(())
+}
+
 fn finite(field: &str, v: f64) -> Result<(), WorldError> {
     if v.is_finite() {
         Ok(())
@@ -674,8 +745,9 @@ fn finite(field: &str, v: f64) -> Result<(), WorldError> {
 
 /// A TOML error as a one-line [`WorldError`]: the field is the key the message names (with
 /// the table it sits in, when the error points at an inline table), else the key at the error's
-/// place; the reason carries the line and column.
-pub(crate) fn toml_error(text: &str, e: &toml::de::Error) -> WorldError {
+/// place; the reason carries the line and column, and the hint of [`misplaced_key`] when one
+/// of the `top_level` keys was written below a table header.
+pub(crate) fn toml_error(text: &str, e: &toml::de::Error, top_level: &[&str]) -> WorldError {
     let message = e.message().trim().replace('\n', " ");
     let Some(span) = e.span() else {
         return WorldError::new("file", message);
@@ -693,7 +765,12 @@ pub(crate) fn toml_error(text: &str, e: &toml::de::Error) -> WorldError {
         (None, None) if is_key(snippet) => snippet.to_string(),
         (None, None) => format!("line {line}"),
     };
-    WorldError::new(field, format!("{message} (line {line}, column {column})"))
+    let hint = misplaced_key(text, span.start, &message, top_level)
+        .map_or_else(String::new, |h| format!("; {h}"));
+    WorldError::new(
+        field,
+        format!("{message} (line {line}, column {column}){hint}"),
+    )
 }
 
 fn is_key(s: &str) -> bool {
@@ -771,6 +848,69 @@ points = [[1.0, 1.0], [1.5, 1.0], [1.5, 1.5], [1.0, 1.5]]
             }
         }
         assert_eq!(r, w.restart_positions(&model).unwrap(), "deterministic");
+    }
+
+    #[test]
+    fn a_top_level_key_below_an_obstacle_says_where_it_belongs() {
+        let text = format!("{GOOD}restarts = []\n");
+        let err = parse(&text).unwrap_err();
+        assert_eq!(err.field, "restarts");
+        assert!(
+            err.reason.ends_with(
+                "; `restarts` must come before the first `[[obstacle]]` (TOML puts the keys \
+                 after a table header inside that table)"
+            ),
+            "{err}"
+        );
+        let err = parse(&format!("{GOOD}colour = 1\n")).unwrap_err();
+        assert!(!err.reason.contains("must come before"), "{err}");
+    }
+
+    #[test]
+    fn headings_beyond_a_full_turn_either_way_are_refused() {
+        let start = "heading_deg = 0.0";
+        for ok in ["360.0", "-360.0", "-90.5"] {
+            parse(&GOOD.replace(start, &format!("heading_deg = {ok}"))).unwrap();
+        }
+        let err = parse(&GOOD.replace(start, "heading_deg = 1e300")).unwrap_err();
+        assert_eq!(
+            err,
+            WorldError::new("start.heading_deg", "must be within ±360°, found 1e300")
+        );
+        let err = parse(&GOOD.replace(start, "heading_deg = -360.5")).unwrap_err();
+        assert_eq!(err.field, "start.heading_deg");
+        let rows: Vec<String> = (0..RESTARTS)
+            .map(|k| {
+                format!(
+                    "[{}, 3.5, {}]",
+                    0.3 + 0.05 * k as f64,
+                    if k == 9 { 720 } else { 0 }
+                )
+            })
+            .collect();
+        let listed = GOOD.replace(
+            "[[obstacle]]",
+            &format!("restarts = [{}]\n[[obstacle]]", rows.join(", ")),
+        );
+        let err = parse(&listed).unwrap_err();
+        assert_eq!(
+            err,
+            WorldError::new(
+                "restarts[9].heading_deg",
+                "must be within ±360°, found 720.0"
+            )
+        );
+    }
+
+    #[test]
+    fn every_shipped_world_has_a_group() {
+        let key = |name| group(name).map(|g| g.key);
+        assert_eq!(key("convex"), Some("paper"));
+        assert_eq!(key("cross5"), Some("test"));
+        assert_eq!(key("wide8x6"), Some("holdout"));
+        assert_eq!(key("nope"), None);
+        let listed: usize = GROUPS.iter().map(|g| g.worlds.len()).sum();
+        assert_eq!(listed, BUILTIN.len() + TEST.len() + HOLDOUT.len());
     }
 
     #[test]

@@ -122,7 +122,8 @@ impl Recipe {
     /// Parses a recipe's TOML text and validates it.
     pub fn from_toml(text: &str) -> Result<Self, RecipeError> {
         let recipe: Self = toml::from_str(text).map_err(|e| {
-            let e = crate::sim::world::toml_error(text, &e);
+            // a recipe has no tables, so no key can land in one
+            let e = crate::sim::world::toml_error(text, &e, &[]);
             RecipeError::new(e.field, e.reason)
         })?;
         recipe.validate()?;
@@ -390,16 +391,7 @@ impl<'a> Draw<'a> {
     }
 
     fn keeps_rules(&self, poly: &[Vec2], target: Vec2) -> bool {
-        let alone = World {
-            name: String::new(),
-            width: self.width,
-            height: self.height,
-            start: Default::default(),
-            target,
-            obstacles: vec![poly.to_vec()],
-            restarts: None,
-        };
-        rules::check(&alone, self.model).is_empty()
+        rules::check_obstacle(0, poly, target, self.model).is_empty()
     }
 
     /// A start pose anywhere free: a robot radius plus the restart clearance from every wall
