@@ -42,7 +42,7 @@ pub enum Command {
 
 #[derive(Debug, Args)]
 pub struct EvolveArgs {
-    /// World: a built-in name (convex, concave, complex) or a TOML file.
+    /// World: a built-in name (`gatebot worlds` lists them) or a TOML file.
     #[arg(long, default_value = "convex", conflicts_with = "resume")]
     pub world: String,
     /// Train in many worlds at once instead: `generated` (worlds drawn by the generator,

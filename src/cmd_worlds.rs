@@ -1,4 +1,5 @@
-//! `gatebot worlds`: lists the built-in worlds (`worlds/test/` included), checks a world file
+//! `gatebot worlds`: lists the built-in worlds by group (the paper's, the test worlds, the
+//! hand-made held-out worlds), checks a world file
 //! (`--check`: it must load and make its 64 new positions, and each of the worlds' rules it
 //! breaks is a warning, or an error with `--strict`), or writes generated worlds
 //! (`--generate N --out DIR`).
@@ -14,7 +15,7 @@ use serde_json::json;
 
 use crate::args::WorldsArgs;
 use crate::files::{create_dir, write_atomic};
-use crate::input::{bad, load_recipe, load_world};
+use crate::input::{bad, load_recipe, load_world, load_world_from_flag};
 
 pub fn worlds(args: &WorldsArgs) -> anyhow::Result<()> {
     if let Some(n) = args.generate {
@@ -22,11 +23,13 @@ pub fn worlds(args: &WorldsArgs) -> anyhow::Result<()> {
     }
     let model = ModelParams::default();
     let sources = match &args.check {
-        Some(path) => vec![load_world(&path.display().to_string())?],
-        None => world::BUILTIN
+        Some(path) => vec![load_world_from_flag(
+            &path.display().to_string(),
+            "--check",
+        )?],
+        None => world::GROUPS
             .iter()
-            .chain(&world::TEST)
-            .chain(&world::HOLDOUT)
+            .flat_map(|g| g.worlds)
             .map(|(name, _)| load_world(name))
             .collect::<anyhow::Result<_>>()?,
     };
@@ -58,9 +61,18 @@ pub fn worlds(args: &WorldsArgs) -> anyhow::Result<()> {
         outln!("{}", serde_json::to_string_pretty(&rows)?)?;
         return Ok(());
     }
-    let prefix = if args.check.is_some() { "ok: " } else { "" };
+    let mut heading = None;
     for ((w, source), broken) in worlds.iter().zip(&sources).zip(&broken) {
-        outln!("{prefix}{}", text::world_line(w))?;
+        if args.check.is_some() {
+            outln!("ok: {}", text::world_line(w))?;
+        } else {
+            let group = world::group(&source.spec);
+            if let Some(g) = group.filter(|g| heading != Some(g.key)) {
+                outln!("{}", text::group_heading(g))?;
+                heading = Some(g.key);
+            }
+            outln!("  {}", text::world_line(w))?;
+        }
         for b in broken {
             eprintln!("gatebot: warning: {}: {b}", source.spec);
         }

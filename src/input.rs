@@ -14,6 +14,8 @@ use gatebot_core::sim::world;
 use gatebot_core::sim::worldgen::Recipe;
 use serde::de::DeserializeOwned;
 
+use crate::kinds;
+
 /// Bad input from the user: printed as one line, exit code 2.
 #[derive(Debug)]
 pub struct BadInput(pub String);
@@ -77,18 +79,9 @@ pub fn load_world_from_flag(spec: &str, flag: &str) -> anyhow::Result<WorldSourc
     }
     let path = Path::new(spec);
     if !path.exists() && !spec.contains(['/', '.']) {
-        let names: Vec<&str> = world::BUILTIN
-            .iter()
-            .chain(&world::TEST)
-            .chain(&world::HOLDOUT)
-            .map(|(n, _)| *n)
-            .collect();
         return bad(
             format!("{flag} {spec}"),
-            format!(
-                "no such file or built-in world (built-in: {})",
-                names.join(", ")
-            ),
+            format!("no such file or built-in world ({})", builtin_names()),
         );
     }
     Ok(WorldSource {
@@ -100,21 +93,37 @@ pub fn load_world_from_flag(spec: &str, flag: &str) -> anyhow::Result<WorldSourc
     })
 }
 
+/// Every built-in world's name, group by group: `the paper's worlds: convex, …; test worlds: …`.
+fn builtin_names() -> String {
+    let groups: Vec<String> = world::GROUPS
+        .iter()
+        .map(|g| {
+            let names: Vec<&str> = g.worlds.iter().map(|(n, _)| *n).collect();
+            format!("{}: {}", g.title, names.join(", "))
+        })
+        .collect();
+    groups.join("; ")
+}
+
 /// The task in `source`'s world, as bad input naming the world when it is refused.
 pub fn task_in(source: &WorldSource, model: ModelParams) -> anyhow::Result<Task> {
     source.task(model).or_else(|e| bad(&source.spec, e))
 }
 
-/// A controller file, or `handcoded`: its file record and PLA.
+/// A controller file, or `handcoded`: its file record and PLA. A file of another kind that
+/// gatebot knows is named as that kind, with what to give instead.
 pub fn load_controller(spec: &str) -> anyhow::Result<(ControllerFile, Pla)> {
-    let (name, text) = if spec == "handcoded" {
-        (spec.to_string(), handcoded::FILE.to_string())
-    } else {
-        (spec.to_string(), read_text(Path::new(spec))?)
-    };
+    if spec == "handcoded" {
+        return Ok(ControllerFile::parse(handcoded::FILE)?);
+    }
+    let path = Path::new(spec);
+    let text = read_text(path)?;
     match ControllerFile::parse(&text) {
         Ok(c) => Ok(c),
-        Err(e) => bad(name, e),
+        Err(e) => match kinds::not_a_controller(path, &text) {
+            Some(kind) => bad(spec, kind),
+            None => bad(spec, e),
+        },
     }
 }
 

@@ -25,6 +25,7 @@ mod cmd_worlds;
 mod figures;
 mod files;
 mod input;
+mod kinds;
 
 use std::io::Write as _;
 use std::process::ExitCode;

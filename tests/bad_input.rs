@@ -105,12 +105,179 @@ fn controller_of_wrong_size_is_refused() {
     );
 }
 
-/// A `--world` that is neither a built-in name nor a file.
+/// A `--world` that is neither a built-in name nor a file: the message lists every built-in
+/// world, group by group.
 #[test]
 fn unknown_world_name_is_refused() {
     let tmp = tempfile::tempdir().unwrap();
     let args = ["run", "--controller", "handcoded", "--world", "nosuchworld"];
-    assert_bad(tmp.path(), &args, "nosuchworld", "convex");
+    let out = gatebot(tmp.path(), &args);
+    assert_one_line_error(&out, 2, &["nosuchworld"]);
+    assert_eq!(
+        crate::common::stderr(&out).trim_end(),
+        "gatebot: --world nosuchworld: no such file or built-in world (the paper's worlds: \
+         convex, concave, complex; test worlds: open4, corridor, centre6, tall, cross5; \
+         held-out worlds: small3, open4x5, wall5, tees6x4, clutter6x5, zigzag3.5x6, \
+         pockets7x5, wide8x6)"
+    );
+}
+
+/// A start heading beyond a full turn is refused by every command that loads the world.
+#[test]
+fn heading_beyond_a_full_turn_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let good = std::fs::read_to_string(repo_file("worlds/convex.toml")).unwrap();
+    let turned = good.replace("heading_deg = 0.0", "heading_deg = 1e300");
+    assert_ne!(turned, good, "convex.toml gives its heading");
+    let world = write(tmp.path(), "turned.toml", &turned);
+    for command in ["run", "assess"] {
+        let flag = if command == "run" {
+            "--world"
+        } else {
+            "--worlds"
+        };
+        let args = [command, "--controller", "handcoded", flag, &world];
+        assert_bad(
+            tmp.path(),
+            &args,
+            &world,
+            "start.heading_deg: must be within ±360°",
+        );
+    }
+}
+
+/// Runs `gatebot run --controller FILE` on the file `path` and asserts exit 2 with one line
+/// naming the file and saying what it is: `not a controller file but {kind}`.
+fn assert_not_a_controller(dir: &Path, path: &Path, kind: &str) {
+    let file = path.display().to_string();
+    let out = gatebot(dir, &["run", "--controller", &file, "--world", "convex"]);
+    assert_one_line_error(&out, 2, &[]);
+    let want = format!("gatebot: {file}: not a controller file but {kind}");
+    assert_eq!(crate::common::stderr(&out).trim_end(), want);
+}
+
+/// The files of an evolution given as a controller say what they are and where its
+/// controller is.
+#[test]
+fn a_run_file_as_controller_names_best_json() {
+    let tmp = tempfile::tempdir().unwrap();
+    let config = write(
+        tmp.path(),
+        "small.toml",
+        "[ga]\npopulation = 4\ntournament = 2\n",
+    );
+    let run = tmp.path().join("run");
+    let run_s = run.display().to_string();
+    let args = [
+        "evolve",
+        "--config",
+        &config,
+        "--generations",
+        "1",
+        "--out",
+        &run_s,
+    ];
+    crate::common::assert_ok(&gatebot(tmp.path(), &args));
+    let best = run.join("best.json").display().to_string();
+    assert_not_a_controller(
+        tmp.path(),
+        &run.join("run.json"),
+        &format!("the summary of a `gatebot evolve` run (run.json); its controller is {best}"),
+    );
+    assert_not_a_controller(
+        tmp.path(),
+        &run.join("checkpoint.json"),
+        &format!(
+            "a checkpoint of `gatebot evolve`; the run's controller is {best} (to go on \
+             evolving: `gatebot evolve --resume {run_s}`)"
+        ),
+    );
+    assert_not_a_controller(
+        tmp.path(),
+        &run.join("generations.csv"),
+        &format!(
+            "the generations of a `gatebot evolve` run (generations.csv); its controller is {best}"
+        ),
+    );
+}
+
+/// What `run --out`, `export` and `reproduce` write, given as a controller, says what it is.
+#[test]
+fn other_gatebot_files_as_controller_say_what_they_are() {
+    let tmp = tempfile::tempdir().unwrap();
+    let replay = tmp.path().join("replay");
+    let args = [
+        "run",
+        "--controller",
+        "handcoded",
+        "--world",
+        "convex",
+        "--out",
+        replay.to_str().unwrap(),
+    ];
+    crate::common::assert_ok(&gatebot(tmp.path(), &args));
+    assert_not_a_controller(
+        tmp.path(),
+        &replay.join("summary.json"),
+        "the summary of a `gatebot run --out` replay (summary.json); the controller it \
+         replayed is handcoded",
+    );
+    let exported = "which gatebot cannot read back: give the controller file it was exported from";
+    for (format, kind) in [
+        ("verilog", format!("Verilog, {exported}")),
+        ("fabric", format!("Verilog, {exported}")),
+        ("bitstream", format!("a bitstream, {exported}")),
+    ] {
+        let file = tmp.path().join(format!("c.{format}"));
+        let args = [
+            "export",
+            "--controller",
+            "handcoded",
+            "--format",
+            format,
+            "--out",
+            file.to_str().unwrap(),
+        ];
+        crate::common::assert_ok(&gatebot(tmp.path(), &args));
+        assert_not_a_controller(tmp.path(), &file, &kind);
+    }
+    let pla = tmp.path().join("c.pla");
+    let args = [
+        "export",
+        "--controller",
+        "handcoded",
+        "--format",
+        "pla",
+        "--out",
+    ];
+    let mut args = args.to_vec();
+    args.push(pla.to_str().unwrap());
+    crate::common::assert_ok(&gatebot(tmp.path(), &args));
+    assert_not_a_controller(
+        tmp.path(),
+        &pla,
+        &format!(
+            "a Berkeley PLA: make it one with `gatebot import --pla {} --out FILE.json`",
+            pla.display()
+        ),
+    );
+    let dir = tmp.path().join("repro");
+    std::fs::create_dir(&dir).unwrap();
+    let plan = dir.join("plan.json");
+    std::fs::write(
+        &plan,
+        r#"{"format": "gatebot-reproduction-plan", "version": 1, "seeds": [1, 2], "generations": 60, "quick": true}"#,
+    )
+    .unwrap();
+    assert_not_a_controller(
+        tmp.path(),
+        &plan,
+        &format!(
+            "the plan of `gatebot reproduce`, which holds seeds, not controllers (to go on: \
+             `gatebot reproduce --resume {}`)",
+            dir.display()
+        ),
+    );
 }
 
 /// A config file with an unknown key.

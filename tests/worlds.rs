@@ -2,19 +2,78 @@
 
 use crate::common::{assert_ok, gatebot, repo_file, stdout, write};
 
-/// `worlds` lists convex, concave and complex.
+/// `worlds` lists every world a user can name, under its group's heading: the paper's, the
+/// test worlds, the hand-made held-out worlds.
 #[test]
-fn lists_builtin_worlds() {
+fn lists_every_world_by_group() {
     let tmp = tempfile::tempdir().unwrap();
     let o = gatebot(tmp.path(), &["worlds"]);
     assert_ok(&o);
-    let text = stdout(&o);
-    for name in ["convex", "concave", "complex"] {
-        assert!(
-            text.lines().any(|l| l.starts_with(name)),
-            "lists {name}: {text}"
-        );
+    let listed: Vec<String> = stdout(&o)
+        .lines()
+        .map(|l| match l.strip_prefix("  ") {
+            Some(world) => world.split_whitespace().next().unwrap().to_string(),
+            None => l.to_string(),
+        })
+        .collect();
+    let expected = [
+        "the paper's worlds:",
+        "convex",
+        "concave",
+        "complex",
+        "test worlds:",
+        "open4",
+        "corridor",
+        "centre6",
+        "tall",
+        "cross5",
+        "held-out worlds:",
+        "small3",
+        "open4x5",
+        "wall5",
+        "tees6x4",
+        "clutter6x5",
+        "zigzag3.5x6",
+        "pockets7x5",
+        "wide8x6",
+    ];
+    assert_eq!(listed, expected);
+}
+
+/// `worlds --json` gives every world its group, beside the fields it always had; a checked
+/// file has none.
+#[test]
+fn json_lists_every_world_with_its_group() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = gatebot(tmp.path(), &["worlds", "--json"]);
+    assert_ok(&o);
+    let rows: Vec<serde_json::Value> = serde_json::from_str(&stdout(&o)).unwrap();
+    let groups: Vec<(&str, &str)> = rows
+        .iter()
+        .map(|r| (r["name"].as_str().unwrap(), r["group"].as_str().unwrap()))
+        .collect();
+    assert_eq!(groups.len(), 16);
+    assert_eq!(groups[0], ("convex", "paper"));
+    assert_eq!(groups[3], ("open4", "test"));
+    assert_eq!(groups[15], ("wide8x6", "holdout"));
+    for field in [
+        "source",
+        "arena",
+        "obstacles",
+        "start",
+        "target",
+        "restarts",
+    ] {
+        assert!(rows.iter().all(|r| r.get(field).is_some()), "{field}");
     }
+    let file = repo_file("worlds/convex.toml");
+    let o = gatebot(
+        tmp.path(),
+        &["worlds", "--check", file.to_str().unwrap(), "--json"],
+    );
+    assert_ok(&o);
+    let rows: Vec<serde_json::Value> = serde_json::from_str(&stdout(&o)).unwrap();
+    assert!(rows[0]["group"].is_null(), "{}", rows[0]);
 }
 
 /// `worlds --check worlds/convex.toml` accepts the shipped file.
@@ -29,18 +88,30 @@ fn check_accepts_shipped_world() {
     }
 }
 
-/// `worlds` lists the test worlds of `worlds/test/` too.
+/// A world whose start is walled off from its target loads with a warning (every leg would
+/// be stuck), and is refused with `--strict`.
 #[test]
-fn lists_test_worlds() {
+fn check_warns_of_a_target_walled_off_from_the_start() {
     let tmp = tempfile::tempdir().unwrap();
-    let o = gatebot(tmp.path(), &["worlds"]);
-    let text = stdout(&o);
-    for name in ["open4", "corridor", "centre6", "tall", "cross5"] {
-        assert!(
-            text.lines().any(|l| l.starts_with(name)),
-            "lists {name}: {text}"
-        );
-    }
+    let text = "arena = { width = 4.0, height = 4.0 }\nstart = { x = 0.4, y = 0.4 }\n\
+                target = { x = 2.0, y = 3.5 }\n[[obstacle]]\npoints = [[0.0, 2.0], [4.0, 2.0], \
+                [4.0, 2.3], [0.0, 2.3]]\n";
+    let world = write(tmp.path(), "walled.toml", text);
+    let o = gatebot(tmp.path(), &["worlds", "--check", &world]);
+    assert_ok(&o);
+    let err = crate::common::stderr(&o);
+    assert_eq!(
+        err.trim_end(),
+        format!(
+            "gatebot: warning: {world}: target: walled off from the start: no gap the robot \
+             fits through leads there, so every leg ends stuck"
+        )
+    );
+    crate::common::assert_one_line_error(
+        &gatebot(tmp.path(), &["worlds", "--check", &world, "--strict"]),
+        2,
+        &[&world, "target: walled off from the start"],
+    );
 }
 
 /// A world that breaks a rule loads with one warning per broken rule (exit 0), and is refused

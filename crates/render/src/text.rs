@@ -10,7 +10,7 @@ use gatebot_core::experiments::reproduce::target_percent;
 use gatebot_core::learn::evolve::State;
 use gatebot_core::learn::run::{CHECKPOINT, GENERATED_DIR, RunSpec, Training};
 use gatebot_core::sim::rules::Broken;
-use gatebot_core::sim::world::{RESTARTS, World};
+use gatebot_core::sim::world::{self, Group, RESTARTS, World};
 use serde_json::{Value, json};
 
 /// One line of a replay: the episode, the legs and the states sensed.
@@ -132,12 +132,19 @@ pub fn world_line(w: &World) -> String {
     )
 }
 
-/// A world as JSON, with where it came from and the rules it breaks.
+/// The line `gatebot worlds` prints above a group's worlds.
+pub fn group_heading(group: &Group) -> String {
+    format!("{}:", group.title)
+}
+
+/// A world as JSON, with where it came from (its group's key when it is a built-in world,
+/// else null) and the rules it breaks.
 pub fn world_json(w: &World, source: &str, broken: &[Broken]) -> Value {
     let broken: Vec<String> = broken.iter().map(ToString::to_string).collect();
     json!({
         "name": w.name,
         "source": source,
+        "group": world::group(source).map(|g| g.key),
         "arena": { "width": w.width, "height": w.height },
         "obstacles": w.obstacles.len(),
         "start": { "x": w.start.x, "y": w.start.y, "heading_deg": w.start.heading.to_degrees() },
