@@ -199,21 +199,10 @@ pub trait Canvas {
     fn text(&mut self, at: Point, text: &str, style: &TextStyle);
 }
 
-/// The width of `text` at `size` pixels, estimated from average DejaVu Sans advances (used to
-/// size legend boxes; exact enough for layout).
+/// The width of `text` at `size` pixels, measured with the shipped font's advances and
+/// kerning (see [`crate::font`]).
 pub fn text_width(text: &str, size: f64) -> f64 {
-    text.chars()
-        .map(|c| match c {
-            'i' | 'l' | 'j' | '.' | ',' | ':' | ';' | '\'' | '|' | '!' => 0.30,
-            'f' | 't' | 'r' | 'I' | ' ' | '(' | ')' | '[' | ']' | '-' => 0.38,
-            'm' | 'w' | 'M' | 'W' => 0.88,
-            'A'..='Z' => 0.70,
-            '0'..='9' => 0.64,
-            '→' | '×' | '=' | '+' | '<' | '>' => 0.84,
-            _ => 0.60,
-        })
-        .sum::<f64>()
-        * size
+    crate::font::text_width(text, size)
 }
 
 /// Removes consecutive duplicate points (a rotation in place leaves the centre where it was).

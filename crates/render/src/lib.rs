@@ -17,7 +17,7 @@
 //! with maud, which escapes every value by default.
 //!
 //! A figure implements [`Figure`]: it knows its size and draws itself on any [`Canvas`], in
-//! pixels. [`svg()`] writes SVG text, [`png()`] a PNG file (plotters with the shipped DejaVu Sans
+//! pixels. [`svg()`] writes SVG text, [`png()`] a PNG file (tiny-skia, with the shipped DejaVu Sans
 //! font), and [`record()`] keeps the primitives for tests. The crate does no file I/O: it returns
 //! `String`s and bytes, and the caller writes them.
 //!
@@ -46,6 +46,7 @@ pub mod canvas;
 pub mod curve;
 pub mod document;
 pub mod evolution;
+pub mod font;
 pub mod map;
 pub mod raster;
 pub mod recording;
@@ -77,9 +78,6 @@ pub enum RenderError {
     /// The requested size is not drawable.
     #[error("bad picture size: {0}")]
     Size(String),
-    /// The bitmap backend failed.
-    #[error("drawing failed: {0}")]
-    Draw(String),
     /// The PNG encoder failed.
     #[error("PNG encoding failed: {0}")]
     Encode(String),

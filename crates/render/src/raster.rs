@@ -1,55 +1,30 @@
-//! The PNG backend of every figure (paper Figs. 6–11): a [`Canvas`] over the `plotters` bitmap
-//! backend, with text set by `ab_glyph` in the DejaVu Sans font shipped in `assets/` (no system
-//! fonts, no fontconfig).
+//! The PNG backend of every figure (paper Figs. 6–11): a [`Canvas`] over a `tiny-skia` pixmap,
+//! which draws anti-aliased fills and strokes with round joins and caps, and text filled from
+//! the outlines of the DejaVu Sans font shipped in the crate ([`crate::font`]; no system
+//! fonts, no fontconfig). A path that crosses itself is filled by the non-zero rule, so a
+//! stroke is painted everywhere it passes. The pixels are then written as an RGB PNG.
 //!
-//! A figure is drawn at [`SUPERSAMPLE`] times its size and averaged down, which smooths the
-//! edges that the bitmap rasteriser leaves hard. Thick lines are drawn segment by segment as
-//! quadrilaterals with round joins, so a path that crosses itself is painted everywhere it
-//! passes (a single stroke polygon would leave even-odd holes).
+//! The same drawing gives the same bytes: tiny-skia's arithmetic is its own, deterministic,
+//! and nothing depends on the time or the system.
 
-use std::sync::OnceLock;
-
-use plotters::prelude::{BitMapBackend, DrawingBackend};
-use plotters::style::text_anchor::{HPos, Pos, VPos};
-use plotters::style::{FontDesc, FontFamily, FontStyle, RGBAColor, ShapeStyle};
+use tiny_skia::{FillRule, LineCap, LineJoin, Paint, Path, PathBuilder, Pixmap, Stroke, Transform};
 
 use crate::RenderError;
 use crate::canvas::{Anchor, Canvas, Color, Point, Style, TextStyle};
+use crate::font::{self, Pen};
 
-/// DejaVu Sans (Bitstream Vera licence, `assets/DejaVuSans-LICENSE.txt`).
-pub const FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
-
-/// The family name the font is registered under.
-const FAMILY: &str = "DejaVu Sans";
-
-/// `ab_glyph` scales a font by its height (ascent − descent); DejaVu Sans's is 2384/2048 em.
-/// Multiplying an em size by this gives the same letters as an SVG `font-size`.
-const EM_TO_HEIGHT: f64 = 2384.0 / 2048.0;
-
-/// A pixel of the bitmap backend.
-type BackendCoord = (i32, i32);
-
-/// Each pixel of the PNG is the mean of `SUPERSAMPLE` × `SUPERSAMPLE` drawn pixels.
-pub const SUPERSAMPLE: u32 = 2;
-
-/// Registers the shipped font with plotters, once per process.
-fn font_ready() -> Result<(), RenderError> {
-    static READY: OnceLock<bool> = OnceLock::new();
-    let ok = *READY
-        .get_or_init(|| plotters::style::register_font(FAMILY, FontStyle::Normal, FONT).is_ok());
-    if ok { Ok(()) } else { Err(RenderError::Font) }
+/// A bitmap being drawn: `k` pixels per unit.
+pub struct PngCanvas {
+    pixmap: Pixmap,
+    transform: Transform,
 }
 
-/// A bitmap being drawn: the plotters backend over an RGB buffer, `k` buffer pixels per unit.
-pub struct PngCanvas<'a> {
-    backend: BitMapBackend<'a>,
-    k: f64,
-    error: Option<String>,
-}
-
-impl std::fmt::Debug for PngCanvas<'_> {
+impl std::fmt::Debug for PngCanvas {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("PngCanvas").field("k", &self.k).finish()
+        f.debug_struct("PngCanvas")
+            .field("width", &self.pixmap.width())
+            .field("height", &self.pixmap.height())
+            .finish()
     }
 }
 
@@ -73,46 +48,24 @@ pub fn render_png(
     if w as u64 * h as u64 > 100_000_000 {
         return Err(RenderError::Size(format!("{w} × {h} pixels is too large")));
     }
-    font_ready()?;
-    let (bw, bh) = (w * SUPERSAMPLE, h * SUPERSAMPLE);
-    let mut buffer = vec![255u8; bw as usize * bh as usize * 3];
-    {
-        let mut canvas = PngCanvas {
-            backend: BitMapBackend::with_buffer(&mut buffer, (bw, bh)),
-            k: scale * SUPERSAMPLE as f64,
-            error: None,
-        };
-        draw(&mut canvas);
-        if let Err(e) = canvas.backend.present() {
-            canvas.error.get_or_insert(e.to_string());
-        }
-        if let Some(e) = canvas.error {
-            return Err(RenderError::Draw(e));
-        }
-    }
-    encode(&downsample(&buffer, bw, bh, SUPERSAMPLE), w, h)
-}
-
-/// The mean of each `s` × `s` block of an RGB image.
-fn downsample(rgb: &[u8], w: u32, h: u32, s: u32) -> Vec<u8> {
-    let (ow, oh) = ((w / s) as usize, (h / s) as usize);
-    let (w, s) = (w as usize, s as usize);
-    let mut out = vec![0u8; ow * oh * 3];
-    for y in 0..oh {
-        for x in 0..ow {
-            for c in 0..3 {
-                let mut sum = 0u32;
-                for dy in 0..s {
-                    let row = (y * s + dy) * w;
-                    for dx in 0..s {
-                        sum += rgb[(row + x * s + dx) * 3 + c] as u32;
-                    }
-                }
-                out[(y * ow + x) * 3 + c] = ((sum + (s * s / 2) as u32) / (s * s) as u32) as u8;
-            }
-        }
-    }
-    out
+    font::face().ok_or(RenderError::Font)?;
+    let mut pixmap =
+        Pixmap::new(w, h).ok_or_else(|| RenderError::Size(format!("{w} × {h} pixels")))?;
+    pixmap.fill(tiny_skia::Color::WHITE);
+    let mut canvas = PngCanvas {
+        pixmap,
+        transform: Transform::from_scale(scale as f32, scale as f32),
+    };
+    draw(&mut canvas);
+    // on the opaque white background every pixel stays opaque, so the premultiplied RGBA
+    // pixels are the colours themselves
+    let rgb: Vec<u8> = canvas
+        .pixmap
+        .data()
+        .chunks_exact(4)
+        .flat_map(|p| [p[0], p[1], p[2]])
+        .collect();
+    encode(&rgb, w, h)
 }
 
 /// An RGB image as a PNG file.
@@ -133,143 +86,142 @@ fn encode(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>, RenderError> {
     Ok(out)
 }
 
-fn rgba(c: Color) -> RGBAColor {
-    RGBAColor(c.r, c.g, c.b, c.a.clamp(0.0, 1.0))
+/// The paint of colour `c`, anti-aliased.
+fn paint(c: Color) -> Paint<'static> {
+    let mut paint = Paint::default();
+    let a = (c.a.clamp(0.0, 1.0) * 255.0).round() as u8;
+    paint.set_color_rgba8(c.r, c.g, c.b, a);
+    paint.anti_alias = true;
+    paint
 }
 
-impl PngCanvas<'_> {
-    fn px(&self, p: Point) -> BackendCoord {
-        (clamp_i32(p.0 * self.k), clamp_i32(p.1 * self.k))
+/// A path through `points`, closed when `closed`; `None` when it has no length to draw.
+fn path(points: &[Point], closed: bool) -> Option<Path> {
+    let mut pb = PathBuilder::new();
+    let mut finite = points.iter().filter(|p| p.0.is_finite() && p.1.is_finite());
+    let first = finite.next()?;
+    pb.move_to(first.0 as f32, first.1 as f32);
+    for p in finite {
+        pb.line_to(p.0 as f32, p.1 as f32);
+    }
+    if closed {
+        pb.close();
+    }
+    pb.finish()
+}
+
+/// A glyph outline collected into a path.
+struct PathPen(PathBuilder);
+
+impl Pen for PathPen {
+    fn move_to(&mut self, p: Point) {
+        self.0.move_to(p.0 as f32, p.1 as f32);
+    }
+    fn line_to(&mut self, p: Point) {
+        self.0.line_to(p.0 as f32, p.1 as f32);
+    }
+    fn quad_to(&mut self, c: Point, p: Point) {
+        self.0
+            .quad_to(c.0 as f32, c.1 as f32, p.0 as f32, p.1 as f32);
+    }
+    fn cubic_to(&mut self, c1: Point, c2: Point, p: Point) {
+        self.0.cubic_to(
+            c1.0 as f32,
+            c1.1 as f32,
+            c2.0 as f32,
+            c2.1 as f32,
+            p.0 as f32,
+            p.1 as f32,
+        );
+    }
+}
+
+impl PngCanvas {
+    fn fill(&mut self, path: &Path, color: Color) {
+        self.pixmap
+            .fill_path(path, &paint(color), FillRule::Winding, self.transform, None);
     }
 
-    fn keep<E: std::fmt::Display>(&mut self, r: Result<(), E>) {
-        if let Err(e) = r {
-            self.error.get_or_insert(e.to_string());
-        }
-    }
-
-    /// A stroke along `points` (closed when `closed`) of `style`'s outline.
-    fn stroke(&mut self, points: &[Point], closed: bool, style: &Style) {
+    /// `path` outlined in `style`'s stroke, with round joins and caps.
+    fn stroke(&mut self, path: &Path, style: &Style) {
         let Some(color) = style.stroke else { return };
-        let mut pts: Vec<(f64, f64)> = crate::canvas::dedup(points)
-            .into_iter()
-            .map(|p| (p.0 * self.k, p.1 * self.k))
-            .collect();
-        if closed && pts.len() > 2 {
-            pts.push(pts[0]);
-        }
-        let width = style.width * self.k;
-        let c = rgba(color);
-        if pts.len() == 1 {
-            let r = (width / 2.0).round().max(1.0) as u32;
-            let p = (clamp_i32(pts[0].0), clamp_i32(pts[0].1));
-            let r = self.backend.draw_circle(p, r, &c, true);
-            self.keep(r);
-            return;
-        }
-        if width < 1.5 {
-            let path: Vec<BackendCoord> = pts
-                .iter()
-                .map(|p| (clamp_i32(p.0), clamp_i32(p.1)))
-                .collect();
-            let r = self.backend.draw_path(path, &ShapeStyle::from(c));
-            self.keep(r);
-            return;
-        }
-        let half = width / 2.0;
-        for pair in pts.windows(2) {
-            let (a, b) = (pair[0], pair[1]);
-            let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-            let len = (dx * dx + dy * dy).sqrt();
-            if len == 0.0 {
-                continue;
+        let stroke = Stroke {
+            width: style.width.max(0.0) as f32,
+            line_cap: LineCap::Round,
+            line_join: LineJoin::Round,
+            ..Stroke::default()
+        };
+        self.pixmap
+            .stroke_path(path, &paint(color), &stroke, self.transform, None);
+    }
+
+    /// An open path through `points`; a single point (a rotation in place) is a dot as wide
+    /// as the stroke, as SVG's round caps draw it.
+    fn open(&mut self, points: &[Point], style: &Style) {
+        let points = crate::canvas::dedup(points);
+        match (points.as_slice(), style.stroke) {
+            ([p], Some(color)) => {
+                if let Some(dot) =
+                    PathBuilder::from_circle(p.0 as f32, p.1 as f32, (style.width / 2.0) as f32)
+                {
+                    self.fill(&dot, color);
+                }
             }
-            let (nx, ny) = (-dy / len * half, dx / len * half);
-            let quad = [
-                (a.0 + nx, a.1 + ny),
-                (b.0 + nx, b.1 + ny),
-                (b.0 - nx, b.1 - ny),
-                (a.0 - nx, a.1 - ny),
-            ]
-            .map(|p| (clamp_i32(p.0), clamp_i32(p.1)));
-            let r = self.backend.fill_polygon(quad, &c);
-            self.keep(r);
-        }
-        if width >= 3.0 {
-            let r = half.round() as u32;
-            let ends = if closed { &pts[1..] } else { &pts[..] };
-            for p in ends {
-                let res = self
-                    .backend
-                    .draw_circle((clamp_i32(p.0), clamp_i32(p.1)), r, &c, true);
-                self.keep(res);
+            _ => {
+                if let Some(path) = path(&points, false) {
+                    self.stroke(&path, style);
+                }
             }
         }
     }
 }
 
-fn clamp_i32(v: f64) -> i32 {
-    if v.is_finite() {
-        v.round().clamp(-1e8, 1e8) as i32
-    } else {
-        0
-    }
-}
-
-impl Canvas for PngCanvas<'_> {
+impl Canvas for PngCanvas {
     fn line(&mut self, a: Point, b: Point, style: &Style) {
-        self.stroke(&[a, b], false, style);
+        self.open(&[a, b], style);
     }
 
     fn polyline(&mut self, points: &[Point], style: &Style) {
-        self.stroke(points, false, style);
+        self.open(points, style);
     }
 
     fn polygon(&mut self, points: &[Point], style: &Style) {
         if points.len() < 3 {
             return;
         }
+        let Some(path) = path(points, true) else {
+            return;
+        };
         if let Some(fill) = style.fill {
-            let v: Vec<BackendCoord> = points.iter().map(|&p| self.px(p)).collect();
-            let r = self.backend.fill_polygon(v, &rgba(fill));
-            self.keep(r);
+            self.fill(&path, fill);
         }
-        self.stroke(points, true, style);
+        self.stroke(&path, style);
     }
 
     fn circle(&mut self, center: Point, r: f64, style: &Style) {
-        let c = self.px(center);
-        let radius = (r * self.k).round().max(1.0) as u32;
+        let Some(path) = PathBuilder::from_circle(center.0 as f32, center.1 as f32, r as f32)
+        else {
+            return;
+        };
         if let Some(fill) = style.fill {
-            let res = self.backend.draw_circle(c, radius, &rgba(fill), true);
-            self.keep(res);
+            self.fill(&path, fill);
         }
-        if let Some(stroke) = style.stroke {
-            let shape = ShapeStyle {
-                color: rgba(stroke),
-                filled: false,
-                stroke_width: (style.width * self.k).round().max(1.0) as u32,
-            };
-            let res = self.backend.draw_circle(c, radius, &shape, false);
-            self.keep(res);
-        }
+        self.stroke(&path, style);
     }
 
     fn text(&mut self, at: Point, text: &str, style: &TextStyle) {
-        let height = style.size * self.k * EM_TO_HEIGHT;
-        let h_pos = match style.anchor {
-            Anchor::Start => HPos::Left,
-            Anchor::Middle => HPos::Center,
-            Anchor::End => HPos::Right,
+        let Some(face) = font::face() else { return };
+        let width = font::text_width(text, style.size);
+        let x = match style.anchor {
+            Anchor::Start => at.0,
+            Anchor::Middle => at.0 - width / 2.0,
+            Anchor::End => at.0 - width,
         };
-        let text_style = FontDesc::new(FontFamily::Name(FAMILY), height, FontStyle::Normal)
-            .color(&rgba(style.color))
-            .pos(Pos::new(h_pos, VPos::Top));
-        // the ab_glyph font of plotters puts the baseline half a height below the top
-        let top = (at.0, at.1 - height / 2.0 / self.k);
-        let p = self.px(top);
-        let r = self.backend.draw_text(text, &text_style, p);
-        self.keep(r);
+        let mut pen = PathPen(PathBuilder::new());
+        font::outline(face, text, style.size, (x, at.1), &mut pen);
+        if let Some(path) = pen.0.finish() {
+            self.fill(&path, style.color);
+        }
     }
 }
 
@@ -284,13 +236,21 @@ mod tests {
     }
 
     #[test]
-    fn downsample_averages() {
-        let img = [0u8, 0, 0, 255, 255, 255, 255, 255, 255, 0, 0, 0];
-        assert_eq!(downsample(&img, 2, 2, 2), vec![128, 128, 128]);
-    }
-
-    #[test]
     fn bad_scale_is_refused() {
         assert!(render_png(8.0, 4.0, 0.0, |_| {}).is_err());
+    }
+
+    /// A drawing made twice is the same file.
+    #[test]
+    fn the_same_drawing_is_the_same_bytes() {
+        let draw = |c: &mut dyn Canvas| {
+            c.polyline(
+                &[(2.0, 2.0), (30.0, 20.0), (2.0, 20.0), (30.0, 2.0)],
+                &Style::stroke(Color::hex(0x1a73e8), 3.0),
+            );
+            c.text((4.0, 30.0), "gatebot", &TextStyle::new(11.0, Color::BLACK));
+        };
+        let a = render_png(40.0, 40.0, 2.0, draw).unwrap();
+        assert_eq!(a, render_png(40.0, 40.0, 2.0, draw).unwrap());
     }
 }
