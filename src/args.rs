@@ -84,6 +84,10 @@ pub struct EvolveArgs {
     /// Print the run summary (run.json) on stdout instead of the text summary.
     #[arg(long)]
     pub json: bool,
+    /// Draw only these legs in the trajectory figure and the report's (e.g. `1-8,55`; legs are
+    /// numbered 1 to 64, leg 1 from the start, leg n from new position n − 1; default all).
+    #[arg(long, value_name = "SPEC")]
+    pub legs: Option<String>,
 }
 
 #[derive(Debug, Args)]
@@ -103,6 +107,10 @@ pub struct RunArgs {
     /// Print the summary as one JSON object.
     #[arg(long)]
     pub json: bool,
+    /// Draw only these legs in the trajectory figure and the report's (e.g. `1-8,55`; legs are
+    /// numbered 1 to 64, leg 1 from the start, leg n from new position n − 1; default all).
+    #[arg(long, value_name = "SPEC")]
+    pub legs: Option<String>,
 }
 
 #[derive(Debug, Args)]

@@ -20,11 +20,12 @@ use crate::args::EvolveArgs;
 use crate::figures;
 use crate::files::{create_dir, write_atomic};
 use crate::input::{
-    BadInput, bad, load_config, load_recipe, load_world, load_world_list, read_json,
+    BadInput, bad, load_config, load_recipe, load_world, load_world_list, parse_legs, read_json,
     validate_config,
 };
 
 pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
+    let legs = parse_legs(args.legs.as_deref())?;
     let (spec, resumed) = match &args.resume {
         Some(dir) => {
             let file = read_checkpoint(dir)?;
@@ -77,6 +78,7 @@ pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
         spec: &spec,
         name,
         out: &out,
+        legs,
     };
     let start = match &resumed {
         Some(checkpoint) => match evolution.resume(checkpoint) {
@@ -107,12 +109,14 @@ pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// A run in progress: the evolution, what defines it, its name and directory.
+/// A run in progress: the evolution, what defines it, its name and directory, and the legs
+/// its trajectory figure draws.
 struct Run<'a> {
     evolution: &'a Evolution,
     spec: &'a RunSpec,
     name: String,
     out: &'a Path,
+    legs: gatebot_render::LegSet,
 }
 
 impl Run<'_> {
@@ -315,7 +319,7 @@ fn write_figures(run: &Run, state: &State, summary: &serde_json::Value) -> anyho
     let mut trajectory = Trajectory::default();
     task.run(&controller, &mut trajectory);
     let name = format!("best of generation {}", state.best.2);
-    figures::write_trajectory(out, task, &trajectory, &name)?;
+    figures::write_trajectory(out, task, &trajectory, &name, run.legs)?;
     figures::write_curve(out, &state.history, true)?;
     let sensed = task.states_sensed(&controller);
     let world = &task.world().name;
@@ -325,5 +329,6 @@ fn write_figures(run: &Run, state: &State, summary: &serde_json::Value) -> anyho
     report.history = &state.history;
     report.seed = Some(run.evolution.seed());
     report.config = gatebot_render::config_pairs(&summary["config"]);
+    report.legs = run.legs;
     figures::write_report(out, &report)
 }

@@ -11,9 +11,10 @@ use gatebot_render::text;
 use crate::args::RunArgs;
 use crate::figures;
 use crate::files::{create_dir, write_atomic};
-use crate::input::{load_config, load_robot_controller, load_task};
+use crate::input::{load_config, load_robot_controller, load_task, parse_legs};
 
 pub fn run(args: &RunArgs) -> anyhow::Result<()> {
+    let legs = parse_legs(args.legs.as_deref())?;
     let config = load_config(args.config.as_ref())?;
     let task = load_task(&args.world, config.model)?;
     let (_, _, controller) = load_robot_controller(&args.controller)?;
@@ -24,10 +25,11 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     if let Some(dir) = &args.out {
         create_dir(dir)?;
         write_replay(dir, &summary, &trajectory)?;
-        figures::write_trajectory(dir, &task, &trajectory, &args.controller)?;
+        figures::write_trajectory(dir, &task, &trajectory, &args.controller, legs)?;
         let mut report =
             gatebot_render::Report::new(&task, &trajectory, &args.controller, controller.table());
         report.sensed = Some(&assessment.sensed);
+        report.legs = legs;
         figures::write_report(dir, &report)?;
     }
     if args.json {

@@ -19,17 +19,22 @@ pub const CURVE: [&str; 2] = ["fitness.svg", "fitness.png"];
 /// The report.
 pub const REPORT: &str = "report.html";
 
-/// `trajectory.svg` and `trajectory.png` (paper Figs. 6, 9, 10, 11).
+/// `trajectory.svg` and `trajectory.png` (paper Figs. 6, 9, 10, 11), drawing the legs in
+/// `legs`.
 pub fn write_trajectory(
     dir: &Path,
     task: &Task,
     trajectory: &Trajectory,
     controller: &str,
+    legs: render::LegSet,
 ) -> anyhow::Result<()> {
-    let svg = render::trajectory_svg(task, trajectory, controller);
-    write_atomic(&dir.join(TRAJECTORY[0]), svg.as_bytes(), false)?;
-    let png = render::trajectory_png(task, trajectory, controller)?;
-    write_atomic(&dir.join(TRAJECTORY[1]), &png, false)
+    let figure = render::TrajectoryFigure::new(task, trajectory, controller).legs(legs);
+    write_atomic(
+        &dir.join(TRAJECTORY[0]),
+        render::svg(&figure).as_bytes(),
+        false,
+    )?;
+    write_atomic(&dir.join(TRAJECTORY[1]), &render::png(&figure)?, false)
 }
 
 /// `map.svg`/`.png` (the 48 states of Fig. 7) and `map-full.svg`/`.png` (all 256 states;

@@ -10,8 +10,9 @@ use gatebot_core::learn::params::RunConfig;
 use gatebot_core::learn::run::WorldSource;
 use gatebot_core::sim::params::ModelParams;
 use gatebot_core::sim::task::{Controller, Task};
-use gatebot_core::sim::world;
+use gatebot_core::sim::world::{self, RESTARTS};
 use gatebot_core::sim::worldgen::Recipe;
+use gatebot_render::LegSet;
 use serde::de::DeserializeOwned;
 
 /// Bad input from the user: printed as one line, exit code 2.
@@ -195,5 +196,63 @@ pub fn load_recipe(path: Option<&PathBuf>) -> anyhow::Result<Recipe> {
     match Recipe::from_toml(&read_text(path)?) {
         Ok(recipe) => Ok(recipe),
         Err(e) => bad(path.display(), e),
+    }
+}
+
+/// The legs of `--legs SPEC`: comma-separated leg numbers and ranges `A-B`, each in 1..=64
+/// (as the trajectory figure numbers them); no flag, every leg.
+pub fn parse_legs(spec: Option<&str>) -> anyhow::Result<LegSet> {
+    let Some(spec) = spec else {
+        return Ok(LegSet::ALL);
+    };
+    let flag = format!("--legs {spec}");
+    let number = |s: &str| match s.trim().parse::<u32>() {
+        Ok(n) if (1..=RESTARTS as u32).contains(&n) => Ok(n),
+        Ok(n) => bad(&flag, format!("leg {n} is not in 1-{RESTARTS}")),
+        Err(_) => bad(
+            &flag,
+            format!(
+                "`{}` is not a leg number (legs are 1 to {RESTARTS})",
+                s.trim()
+            ),
+        ),
+    };
+    let mut legs = LegSet::NONE;
+    for item in spec.split(',') {
+        if item.trim().is_empty() {
+            return bad(&flag, "an empty item in the list (write e.g. 1-8,55)");
+        }
+        let (first, last) = match item.split_once('-') {
+            Some((a, b)) => (number(a)?, number(b)?),
+            None => {
+                let n = number(item)?;
+                (n, n)
+            }
+        };
+        if first > last {
+            return bad(&flag, format!("the range {} runs backwards", item.trim()));
+        }
+        for n in first..=last {
+            legs = legs.with(n).expect("checked to be in 1..=64");
+        }
+    }
+    Ok(legs)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn leg_specs_parse_to_their_legs() {
+        let legs = parse_legs(Some("1-8, 55")).unwrap();
+        assert_eq!(legs.to_string(), "1–8, 55");
+        assert_eq!(parse_legs(None).unwrap(), LegSet::ALL);
+        assert_eq!(parse_legs(Some("64")).unwrap().to_string(), "64");
+        for bad in ["", "0", "65", "1,,2", "8-1", "a", "1-", "-3", "1-2-3"] {
+            let e = parse_legs(Some(bad)).unwrap_err();
+            let text = e.downcast_ref::<BadInput>().expect("bad input").0.clone();
+            assert!(text.starts_with(&format!("--legs {bad}: ")), "{text}");
+        }
     }
 }

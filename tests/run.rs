@@ -132,3 +132,77 @@ fn run_counts_the_legs_driven_on_their_own() {
         "{v}"
     );
 }
+
+/// `run --legs 1-3,5 --out DIR` draws only those legs, in both figures and the report, and
+/// names them in the legend; without `--legs`, every leg driven is drawn.
+#[test]
+fn run_legs_draws_only_the_chosen_legs() {
+    let tmp = tempfile::tempdir().unwrap();
+    let paths = |legs: Option<&str>| {
+        let dir = tmp.path().join(legs.unwrap_or("all"));
+        let out = dir.to_str().unwrap();
+        let mut args = vec!["run", "--controller", "handcoded", "--world", "convex"];
+        args.extend(["--out", out]);
+        if let Some(spec) = legs {
+            args.extend(["--legs", spec]);
+        }
+        assert_ok(&gatebot(tmp.path(), &args));
+        let svg = std::fs::read_to_string(dir.join("trajectory.svg")).unwrap();
+        let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+        assert!(dir.join("trajectory.png").is_file());
+        let count = |s: &str| s.matches("class=\"path\"").count();
+        assert_eq!(count(&svg), count(&html), "the report draws the same legs");
+        let labels: Vec<String> = svg
+            .lines()
+            .filter(|l| l.contains("class=\"leg-label\""))
+            .filter_map(|l| l.split('>').nth(1)?.split('<').next().map(String::from))
+            .collect();
+        (count(&svg), labels, svg)
+    };
+    let (n, labels, _) = paths(Some("1-3,5"));
+    assert_eq!(n, 4);
+    assert_eq!(labels, ["1", "2", "3", "5"]);
+    let (all, labels, svg) = paths(None);
+    assert_eq!(
+        all, 64,
+        "the hand-coded controller drives all 64 legs in convex"
+    );
+    assert_eq!(labels.len(), 64);
+    assert!(
+        svg.contains(">all 64<"),
+        "the legend says all legs are drawn"
+    );
+}
+
+/// A bad `--legs` is bad input: one line naming the flag and the reason, exit 2, before any
+/// file is written.
+#[test]
+fn run_refuses_a_bad_legs_spec() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    for (spec, reason) in [
+        ("0-8", "not in 1-64"),
+        ("3-1", "backwards"),
+        ("x", "not a leg number"),
+    ] {
+        let o = gatebot(
+            tmp.path(),
+            &[
+                "run",
+                "--controller",
+                "handcoded",
+                "--legs",
+                spec,
+                "--out",
+                out.to_str().unwrap(),
+            ],
+        );
+        crate::common::assert_one_line_error(&o, 2, &[&format!("--legs {spec}: "), reason]);
+    }
+    assert!(!out.exists());
+    let o = gatebot(
+        tmp.path(),
+        &["evolve", "--generations", "1", "--legs", "1,,2"],
+    );
+    crate::common::assert_one_line_error(&o, 2, &["--legs 1,,2: ", "empty item"]);
+}

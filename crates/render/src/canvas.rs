@@ -205,6 +205,66 @@ pub fn text_width(text: &str, size: f64) -> f64 {
     crate::font::text_width(text, size)
 }
 
+/// `s`, cut with an ellipsis to fit `width` pixels at `size`.
+pub fn shorten(s: &str, width: f64, size: f64) -> String {
+    if text_width(s, size) <= width {
+        return s.to_string();
+    }
+    let mut out: String = s.to_string();
+    while !out.is_empty() && text_width(&out, size) + text_width("…", size) > width {
+        out.pop();
+    }
+    out.push('…');
+    out
+}
+
+/// `s` broken into at most `lines` lines of at most `width` pixels at `size`, measured: after
+/// a space, `/`, `-` or `_` where it can, inside a word that is wider than a line; the last
+/// line ends with an ellipsis if the text does not fit.
+pub fn wrap(s: &str, width: f64, size: f64, lines: usize) -> Vec<String> {
+    // the pieces a line may end after, each with the break character it ends in
+    let mut pieces: Vec<String> = Vec::new();
+    let mut piece = String::new();
+    for ch in s.chars() {
+        piece.push(ch);
+        if matches!(ch, ' ' | '/' | '-' | '_') {
+            pieces.push(std::mem::take(&mut piece));
+        }
+    }
+    if !piece.is_empty() {
+        pieces.push(piece);
+    }
+    let mut out: Vec<String> = Vec::new();
+    let mut line = String::new();
+    for piece in pieces {
+        let joined = format!("{line}{piece}");
+        if text_width(joined.trim_end(), size) <= width {
+            line = joined;
+            continue;
+        }
+        if !line.is_empty() {
+            out.push(line.trim_end().to_string());
+            line = String::new();
+        }
+        // a piece wider than a line is cut where it must be
+        for ch in piece.chars() {
+            if !line.is_empty() && text_width(format!("{line}{ch}").trim_end(), size) > width {
+                out.push(std::mem::take(&mut line));
+            }
+            line.push(ch);
+        }
+    }
+    if !line.trim_end().is_empty() || out.is_empty() {
+        out.push(line.trim_end().to_string());
+    }
+    if out.len() > lines {
+        let tail = out[lines - 1..].join(" ");
+        out.truncate(lines - 1);
+        out.push(shorten(&tail, width, size));
+    }
+    out
+}
+
 /// Removes consecutive duplicate points (a rotation in place leaves the centre where it was).
 pub fn dedup(points: &[Point]) -> Vec<Point> {
     let mut out: Vec<Point> = Vec::with_capacity(points.len());
@@ -233,6 +293,32 @@ mod tests {
     fn ink_contrasts() {
         assert_eq!(Color::hex(0xf0e442).ink(), Color::hex(0x202124));
         assert_eq!(Color::hex(0x333333).ink(), Color::WHITE);
+    }
+
+    #[test]
+    fn shorten_fits() {
+        assert_eq!(shorten("abc", 100.0, 10.0), "abc");
+        let s = shorten(&"x".repeat(100), 60.0, 10.0);
+        assert!(s.ends_with('…') && text_width(&s, 10.0) <= 60.0);
+    }
+
+    /// A long name is wrapped where it breaks, never wider than the line, and every
+    /// character is kept when the lines suffice.
+    #[test]
+    fn wrap_breaks_at_measured_widths() {
+        let name = "runs/concave-seed12/best.json of generation 412";
+        let lines = wrap(name, 120.0, 13.0, 4);
+        assert!(lines.len() > 1, "{lines:?}");
+        assert!(
+            lines.iter().all(|l| text_width(l, 13.0) <= 120.0),
+            "{lines:?}"
+        );
+        assert_eq!(lines.concat().replace(' ', ""), name.replace(' ', ""));
+        assert_eq!(wrap("short", 120.0, 13.0, 3), vec!["short"]);
+        let long = "x".repeat(200);
+        let two = wrap(&long, 120.0, 13.0, 2);
+        assert_eq!(two.len(), 2);
+        assert!(two[1].ends_with('…') && text_width(&two[1], 13.0) <= 120.0);
     }
 
     #[test]

@@ -1,11 +1,17 @@
-//! The evolution curve of paper Fig. 8: the fitness of the best individual normalised to the
-//! 64 new positions (`best_fitness / 64`), the mean fitness likewise, and the best individual's
-//! robot steps normalised to the largest over the run (the legend says what 1 is, as the
-//! paper's "1 = 3015 motions"), against the generation.
+//! The evolution curve of paper Fig. 8, against the generation, in two panels that share the
+//! generation axis: above, the fitness of the best individual and the population's mean, in
+//! the fitness's own unit (reaches + Φ, SPEC §2: one per target reached plus Φ ≤ 1 for the
+//! last leg, so a run that reaches all 64 targets scores between 64 and 65); below, the best
+//! individual's robot steps, in motions.
+//!
+//! The paper normalised both to 1 on one axis (fitness / 64, steps / 3015); drawn so, fitness
+//! rises above the "1" of its axis when every target is reached, and the steps, normalised to
+//! their own maximum, hide under the fitness line. Each axis here holds its values in their
+//! unit, from 0 to a round number at or above the largest.
 //!
 //! The data is the run's history (`State::history`), or `generations.csv` read back by
-//! [`parse_generations_csv`]. Pixels: the plot area spans the generations left to right and
-//! 0..=1 (more when a run reached every target: fitness then exceeds 64) bottom to top.
+//! [`parse_generations_csv`]. Pixels: each panel spans the generations left to right and its
+//! axis's range bottom to top.
 
 use gatebot_core::learn::evolve::GenerationStats;
 use gatebot_core::sim::world::RESTARTS;
@@ -14,12 +20,13 @@ use crate::Figure;
 use crate::canvas::{Canvas, Color, Point, Style, TextStyle};
 use crate::trajectory::nice_step;
 
-const WIDTH: f64 = 860.0;
-const HEIGHT: f64 = 490.0;
-const LEFT: f64 = 64.0;
-const TOP: f64 = 78.0;
-const RIGHT: f64 = 270.0;
-const BOTTOM: f64 = 58.0;
+const WIDTH: f64 = 880.0;
+const HEIGHT: f64 = 600.0;
+const LEFT: f64 = 76.0;
+const RIGHT: f64 = 280.0;
+/// The fitness panel's top and bottom, and the steps panel's.
+const FITNESS_PANEL: (f64, f64) = (84.0, 344.0);
+const STEPS_PANEL: (f64, f64) = (404.0, 534.0);
 
 const INK: Color = Color::hex(0x202124);
 const MUTED: Color = Color::hex(0x5f6368);
@@ -98,12 +105,51 @@ pub fn parse_generations_csv(text: &str) -> Result<Vec<GenerationStats>, CsvErro
     Ok(out)
 }
 
-/// One curve: its class, colour, width, and the normalised value of a generation.
+/// One curve: its class, colour, width, and its value in a generation.
 struct Curve {
     class: &'static str,
     color: Color,
     width: f64,
-    value: Box<dyn Fn(&GenerationStats) -> f64>,
+    value: fn(&GenerationStats) -> f64,
+}
+
+/// The fitness curves, the mean first so that the best is drawn on top.
+const FITNESS_CURVES: [Curve; 2] = [
+    Curve {
+        class: "mean-fitness",
+        color: MEAN,
+        width: 1.6,
+        value: |h| h.mean_fitness,
+    },
+    Curve {
+        class: "best-fitness",
+        color: BEST,
+        width: 2.4,
+        value: |h| h.best_fitness,
+    },
+];
+
+/// The steps curve.
+const STEPS_CURVE: Curve = Curve {
+    class: "best-steps",
+    color: STEPS,
+    width: 2.0,
+    value: |h| h.best_steps as f64,
+};
+
+/// A panel: its class, top and bottom in pixels, and its axis's top value.
+#[derive(Debug, Clone, Copy)]
+struct Panel {
+    class: &'static str,
+    top: f64,
+    bottom: f64,
+    max: f64,
+}
+
+impl Panel {
+    fn y(&self, v: f64) -> f64 {
+        self.bottom - v / self.max * (self.bottom - self.top)
+    }
 }
 
 /// Fig. 8: the evolution curve of a run.
@@ -113,15 +159,32 @@ pub struct EvolutionFigure<'a> {
     pub history: &'a [GenerationStats],
 }
 
+/// A round number (a multiple of a 1, 2 or 5 × 10^k step) at or above `v`, and at least 1.
+fn round_up(v: f64) -> f64 {
+    let v = v.max(1.0);
+    let step = nice_step(v, 10);
+    (v / step - 1e-9).ceil() * step
+}
+
 impl<'a> EvolutionFigure<'a> {
     /// The curve of `history`.
     pub fn new(history: &'a [GenerationStats]) -> Self {
         Self { history }
     }
 
-    /// The largest best-individual steps of the run: what 1 on the steps curve means.
-    pub fn steps_unit(&self) -> u64 {
-        self.history.iter().map(|h| h.best_steps).max().unwrap_or(0)
+    /// The top of the fitness axis: a round number at or above every best and mean fitness.
+    pub fn fitness_max(&self) -> f64 {
+        round_up(
+            self.history
+                .iter()
+                .map(|h| h.best_fitness.max(h.mean_fitness))
+                .fold(0.0, f64::max),
+        )
+    }
+
+    /// The top of the steps axis: a round number at or above every best individual's steps.
+    pub fn steps_max(&self) -> f64 {
+        round_up(self.history.iter().map(|h| h.best_steps).max().unwrap_or(0) as f64)
     }
 
     /// The generation range on the x axis.
@@ -135,16 +198,100 @@ impl<'a> EvolutionFigure<'a> {
         }
     }
 
-    /// The top of the y axis: 1, or a tenth above the highest normalised fitness.
-    fn y_max(&self) -> f64 {
-        let top = self
-            .history
-            .iter()
-            .map(|h| h.best_fitness.max(h.mean_fitness) / RESTARTS as f64)
-            .fold(1.0, f64::max);
-        (top * 10.0 - 1e-9).ceil() / 10.0
+    fn panels(&self) -> [Panel; 2] {
+        [
+            Panel {
+                class: "fitness-panel",
+                top: FITNESS_PANEL.0,
+                bottom: FITNESS_PANEL.1,
+                max: self.fitness_max(),
+            },
+            Panel {
+                class: "steps-panel",
+                top: STEPS_PANEL.0,
+                bottom: STEPS_PANEL.1,
+                max: self.steps_max(),
+            },
+        ]
+    }
+
+    /// One panel: its frame, grid, value axis titled `title`, and `curves`.
+    fn panel(&self, c: &mut dyn Canvas, panel: &Panel, title: &str, curves: &[Curve]) {
+        let (x0, x1) = (LEFT, WIDTH - RIGHT);
+        let (g0, g1) = self.x_range();
+        let x = |g: f64| x0 + (g - g0) / (g1 - g0) * (x1 - x0);
+        c.polygon(
+            &[
+                (x0, panel.top),
+                (x1, panel.top),
+                (x1, panel.bottom),
+                (x0, panel.bottom),
+            ],
+            &Style::fill(Color::WHITE).class(panel.class),
+        );
+        let small = TextStyle::new(TICK_SIZE, MUTED);
+        let step = nice_step(
+            panel.max,
+            if panel.bottom - panel.top > 200.0 {
+                8
+            } else {
+                4
+            },
+        );
+        let mut v = 0.0;
+        while v <= panel.max + 1e-9 {
+            let y = panel.y(v);
+            c.line((x0, y), (x1, y), &Style::stroke(GRID, 1.0).class("grid"));
+            c.line((x0 - 5.0, y), (x0, y), &Style::stroke(MUTED, 1.0));
+            c.text((x0 - 8.0, y + 4.5), &number(v, step), &small.end());
+            v += step;
+        }
+        let gstep = nice_step(g1 - g0, 10).max(1.0);
+        let mut g = (g0 / gstep).ceil() * gstep;
+        while g <= g1 + 1e-9 {
+            let gx = x(g);
+            c.line(
+                (gx, panel.top),
+                (gx, panel.bottom),
+                &Style::stroke(GRID, 1.0).class("grid"),
+            );
+            g += gstep;
+        }
+        let axis = Style::stroke(INK, 1.2).class("axis");
+        c.line((x0, panel.bottom), (x1, panel.bottom), &axis);
+        c.line((x0, panel.bottom), (x0, panel.top), &axis);
+        c.text(
+            (x0 - 8.0, panel.top - 12.0),
+            title,
+            &TextStyle::new(13.0, INK).class("axis-label"),
+        );
+        for curve in curves {
+            let pts: Vec<Point> = self
+                .history
+                .iter()
+                .map(|h| (x(h.generation as f64), panel.y((curve.value)(h))))
+                .collect();
+            let style = Style::stroke(curve.color, curve.width).class(curve.class);
+            c.polyline(&pts, &style);
+            if pts.len() <= 40 {
+                for p in &pts {
+                    c.circle(*p, 2.8, &Style::fill(curve.color).class("point"));
+                }
+            }
+        }
     }
 }
+
+/// `v` with as many decimals as `step` needs.
+fn number(v: f64, step: f64) -> String {
+    if step >= 1.0 {
+        format!("{v:.0}")
+    } else {
+        format!("{v:.1}")
+    }
+}
+
+const TICK_SIZE: f64 = 13.0;
 
 impl Figure for EvolutionFigure<'_> {
     fn size(&self) -> (f64, f64) {
@@ -153,159 +300,103 @@ impl Figure for EvolutionFigure<'_> {
 
     fn draw(&self, c: &mut dyn Canvas) {
         let (x0, x1) = (LEFT, WIDTH - RIGHT);
-        let (y0, y1) = (HEIGHT - BOTTOM, TOP);
         let (g0, g1) = self.x_range();
-        let ymax = self.y_max();
-        let px = |g: f64, v: f64| -> Point {
-            (
-                x0 + (g - g0) / (g1 - g0) * (x1 - x0),
-                y0 - v / ymax * (y0 - y1),
-            )
-        };
         c.text(
-            (LEFT, 30.0),
+            (20.0, 32.0),
             "Fitness and robot steps of the best individual",
-            &TextStyle::new(17.0, INK).class("title"),
+            &TextStyle::new(18.0, INK).class("title"),
         );
-        // grid, ticks and labels
-        let small = TextStyle::new(11.0, MUTED);
-        let ystep = nice_step(ymax, 10);
-        let mut v = 0.0;
-        while v <= ymax + 1e-9 {
-            let (a, b) = (px(g0, v), px(g1, v));
-            c.line(a, b, &Style::stroke(GRID, 1.0).class("grid"));
-            c.line((a.0 - 5.0, a.1), a, &Style::stroke(MUTED, 1.0));
-            c.text((a.0 - 8.0, a.1 + 4.0), &format!("{v:.1}"), &small.end());
-            v += ystep;
+        let [fitness, steps] = self.panels();
+        self.panel(c, &fitness, "fitness (reaches + Φ)", &FITNESS_CURVES);
+        // every target reached: the fitness is 64 and more
+        let all = RESTARTS as f64;
+        if all <= fitness.max {
+            let y = fitness.y(all);
+            c.line(
+                (x0, y),
+                (x1, y),
+                &Style::stroke(MUTED, 1.0).class("all-reached"),
+            );
+            c.text(
+                (x1 - 4.0, y - 5.0),
+                "all 64 targets reached",
+                &TextStyle::new(11.5, MUTED).end(),
+            );
         }
+        self.panel(
+            c,
+            &steps,
+            "best individual's robot steps (motions)",
+            std::slice::from_ref(&STEPS_CURVE),
+        );
+        // the generations, under the lower panel
+        let small = TextStyle::new(TICK_SIZE, MUTED);
         let gstep = nice_step(g1 - g0, 10).max(1.0);
         let mut g = (g0 / gstep).ceil() * gstep;
         while g <= g1 + 1e-9 {
-            let (a, b) = (px(g, 0.0), px(g, ymax));
-            c.line(a, b, &Style::stroke(GRID, 1.0).class("grid"));
-            c.line(a, (a.0, a.1 + 5.0), &Style::stroke(MUTED, 1.0));
-            c.text((a.0, a.1 + 18.0), &format!("{g:.0}"), &small.middle());
+            let gx = x0 + (g - g0) / (g1 - g0) * (x1 - x0);
+            let y = steps.bottom;
+            c.line((gx, y), (gx, y + 5.0), &Style::stroke(MUTED, 1.0));
+            c.text((gx, y + 20.0), &format!("{g:.0}"), &small.middle());
             g += gstep;
         }
-        c.line(
-            px(g0, 0.0),
-            px(g1, 0.0),
-            &Style::stroke(INK, 1.2).class("axis"),
-        );
-        c.line(
-            px(g0, 0.0),
-            px(g0, ymax),
-            &Style::stroke(INK, 1.2).class("axis"),
-        );
         c.text(
-            ((x0 + x1) / 2.0, y0 + 40.0),
+            ((x0 + x1) / 2.0, steps.bottom + 44.0),
             "generation",
-            &TextStyle::new(13.0, INK).middle(),
-        );
-        c.text(
-            (x0 - 8.0, y1 - 12.0),
-            "normalised (0 to 1)",
-            &TextStyle::new(12.0, MUTED),
+            &TextStyle::new(14.0, INK).middle(),
         );
         if self.history.is_empty() {
             c.text(
-                ((x0 + x1) / 2.0, (y0 + y1) / 2.0),
+                ((x0 + x1) / 2.0, (fitness.top + fitness.bottom) / 2.0),
                 "no generations yet",
                 &TextStyle::new(14.0, MUTED).middle(),
             );
         }
-        // the curves
-        let unit = self.steps_unit().max(1) as f64;
-        let n = RESTARTS as f64;
-        let series = [
-            Curve {
-                class: "mean-fitness",
-                color: MEAN,
-                width: 1.4,
-                value: Box::new(move |h| h.mean_fitness / n),
-            },
-            Curve {
-                class: "best-steps",
-                color: STEPS,
-                width: 1.8,
-                value: Box::new(move |h| h.best_steps as f64 / unit),
-            },
-            Curve {
-                class: "best-fitness",
-                color: BEST,
-                width: 2.4,
-                value: Box::new(move |h| h.best_fitness / n),
-            },
-        ];
-        for curve in &series {
-            let (color, width) = (&curve.color, &curve.width);
-            let pts: Vec<Point> = self
-                .history
-                .iter()
-                .map(|h| px(h.generation as f64, (curve.value)(h)))
-                .collect();
-            c.polyline(&pts, &Style::stroke(*color, *width).class(curve.class));
-            if pts.len() <= 40 {
-                for p in &pts {
-                    c.circle(*p, 2.6, &Style::fill(*color).class("point"));
-                }
-            }
-        }
-        self.legend(c, x1 + 24.0, TOP);
+        self.legend(c, x1 + 24.0, FITNESS_PANEL.0);
     }
 }
 
 impl EvolutionFigure<'_> {
     fn legend(&self, c: &mut dyn Canvas, x: f64, y: f64) {
-        let w = RIGHT - 40.0;
-        let h = 214.0;
+        let w = RIGHT - 36.0;
+        let h = 236.0;
         c.polygon(
             &[(x, y), (x + w, y), (x + w, y + h), (x, y + h)],
             &Style::fill(Color::hex(0xf8f9fa))
                 .outlined(Color::hex(0xdadce0), 1.0)
                 .class("legend"),
         );
-        let text = TextStyle::new(13.0, INK);
-        let note = TextStyle::new(11.5, MUTED);
+        let text = TextStyle::new(14.0, INK);
+        let note = TextStyle::new(12.0, MUTED);
         let entries = [
-            (
-                BEST,
-                2.4,
-                "best fitness",
-                "1 = 64 new positions".to_string(),
-            ),
+            (BEST, 2.4, "best fitness", "reaches + Φ, upper panel"),
+            (MEAN, 1.6, "mean fitness", "of the population"),
             (
                 STEPS,
-                1.8,
+                2.0,
                 "best individual's steps",
-                format!("1 = {} motions", self.steps_unit()),
-            ),
-            (
-                MEAN,
-                1.4,
-                "mean fitness",
-                "of the population, / 64".to_string(),
+                "motions, lower panel",
             ),
         ];
         for (i, (color, width, name, unit)) in entries.iter().enumerate() {
-            let ly = y + 26.0 + i as f64 * 44.0;
+            let ly = y + 28.0 + i as f64 * 44.0;
             c.line(
-                (x + 12.0, ly - 4.0),
-                (x + 40.0, ly - 4.0),
+                (x + 12.0, ly - 4.5),
+                (x + 40.0, ly - 4.5),
                 &Style::stroke(*color, *width + 0.6),
             );
             c.text((x + 50.0, ly), name, &text);
-            c.text((x + 50.0, ly + 16.0), unit, &note.class("legend-unit"));
+            c.text((x + 50.0, ly + 17.0), unit, &note.class("legend-unit"));
         }
         if let Some(last) = self.history.last() {
-            let ly = y + 26.0 + 3.0 * 44.0;
+            let ly = y + 28.0 + 3.0 * 44.0;
             c.line(
                 (x + 10.0, ly - 16.0),
                 (x + w - 10.0, ly - 16.0),
                 &Style::stroke(Color::hex(0xdadce0), 1.0),
             );
             c.text(
-                (x + 12.0, ly + 2.0),
+                (x + 12.0, ly + 4.0),
                 &format!(
                     "generation {}: best {:.3}",
                     last.generation, last.best_fitness
@@ -313,12 +404,12 @@ impl EvolutionFigure<'_> {
                 &note,
             );
             c.text(
-                (x + 12.0, ly + 20.0),
+                (x + 12.0, ly + 23.0),
                 &format!("{} reaches, {} steps", last.best_reaches, last.best_steps),
                 &note,
             );
             c.text(
-                (x + 12.0, ly + 38.0),
+                (x + 12.0, ly + 42.0),
                 &format!("{} episodes simulated", last.evaluations),
                 &note,
             );
@@ -373,12 +464,19 @@ mod tests {
         );
     }
 
+    /// Every target reached puts the best fitness above 64: the axis holds it, and the steps
+    /// get an axis of their own in motions.
     #[test]
-    fn axis_grows_past_one_when_all_targets_are_reached() {
+    fn the_axes_hold_every_value() {
         let h = [stats(0, 10.0, 10), stats(1, 64.9, 3015)];
         let f = EvolutionFigure::new(&h);
-        assert!((f.y_max() - 1.1).abs() < 1e-12);
-        assert_eq!(f.steps_unit(), 3015);
-        assert!((EvolutionFigure::new(&h[..1]).y_max() - 1.0).abs() < 1e-12);
+        assert_eq!(f.fitness_max(), 70.0);
+        assert_eq!(f.steps_max(), 3500.0);
+        let few = EvolutionFigure::new(&h[..1]);
+        assert_eq!(few.fitness_max(), 10.0);
+        assert_eq!(EvolutionFigure::new(&[]).fitness_max(), 1.0);
+        assert_eq!(round_up(0.4), 1.0);
+        assert_eq!(round_up(3.0), 3.0);
+        assert_eq!(round_up(3.2), 3.5);
     }
 }

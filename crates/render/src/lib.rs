@@ -62,7 +62,7 @@ pub use evolution::{CsvError, EvolutionFigure, parse_generations_csv};
 pub use map::{MapFigure, TableFigure};
 pub use recording::Recording;
 pub use report::{Report, config_pairs, report_html};
-pub use trajectory::TrajectoryFigure;
+pub use trajectory::{LegSet, TrajectoryFigure};
 
 use gatebot_core::ehw::states::StateSet;
 use gatebot_core::learn::evolve::GenerationStats;

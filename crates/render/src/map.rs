@@ -17,8 +17,12 @@
 //!
 //! Every cell has the motion's colour ([`MOTION_COLORS`]) and its glyph ([`glyph`]): the path of
 //! the robot's centre with the robot's front up — a straight arrow for Forward and Backward,
-//! arcs about the standing wheel for the four turning motions, a near-full circle for the
-//! rotations. A legend names the motions with the codes of `Motion::name()`.
+//! arcs about the standing wheel for the four turning motions. A rotation in place is the
+//! robot's front (a spoke up from the centre) and the half turn it sweeps, arrowed and lightly
+//! filled, on the right for Rotation-Right (clockwise) and on the left for Rotation-Left: two
+//! near-full circles told apart only by their arrowheads looked alike at the map's size, a
+//! half disc on one side or the other does not. A legend names the motions with the codes of
+//! `Motion::name()`.
 
 use gatebot_core::ehw::states::StateSet;
 use gatebot_core::sim::robot::Motion;
@@ -96,14 +100,22 @@ pub fn glyph(c: &mut dyn Canvas, center: Point, size: f64, motion: Motion, color
         Motion::BackwardRight => arc(0.0, 100f64.to_radians(), &|t| {
             (r - r * t.cos(), r * t.sin())
         }),
-        // turning in place, the gap at the top: clockwise on the screen is to the right
-        Motion::RotationRight => arc(60f64.to_radians(), -235f64.to_radians(), &|t| {
-            (t.cos(), -t.sin())
-        }),
-        Motion::RotationLeft => arc(120f64.to_radians(), 415f64.to_radians(), &|t| {
-            (t.cos(), -t.sin())
-        }),
+        // turning in place: the robot's front (a spoke up from the centre), then the half
+        // turn it sweeps, clockwise on the screen (to the right) or counter-clockwise
+        Motion::RotationRight | Motion::RotationLeft => {
+            let side = if motion == Motion::RotationRight {
+                1.0
+            } else {
+                -1.0
+            };
+            let mut p = vec![(0.0, 0.0)];
+            p.extend(arc(0.0, std::f64::consts::PI, &|t| {
+                (side * t.sin(), -t.cos())
+            }));
+            p
+        }
     };
+    let rotation = matches!(motion, Motion::RotationRight | Motion::RotationLeft);
     // fit the path's bounding box into the middle 70 % of the glyph
     let (mut lo, mut hi) = ((f64::MAX, f64::MAX), (f64::MIN, f64::MIN));
     for p in &path {
@@ -112,9 +124,18 @@ pub fn glyph(c: &mut dyn Canvas, center: Point, size: f64, motion: Motion, color
     }
     let extent = (hi.0 - lo.0).max(hi.1 - lo.1).max(1e-9);
     let k = 1.3 * u / extent;
-    let mid = ((lo.0 + hi.0) / 2.0, (lo.1 + hi.1) / 2.0);
+    // a rotation keeps its centre on the glyph's, so that its half turn lies on its side
+    let mid = if rotation {
+        (0.0, 0.0)
+    } else {
+        ((lo.0 + hi.0) / 2.0, (lo.1 + hi.1) / 2.0)
+    };
     for p in &mut path {
         *p = (center.0 + (p.0 - mid.0) * k, center.1 + (p.1 - mid.1) * k);
+    }
+    if rotation {
+        // the half disc swept, lightly filled: at small size its side tells the two apart
+        c.polygon(&path, &Style::fill(color.alpha(0.3)).class("glyph-sweep"));
     }
     let n = path.len();
     let (end, before) = (path[n - 1], path[n - 2]);
@@ -518,6 +539,32 @@ mod tests {
             record(&TableFigure::new(&table)).with_class("cell").count(),
             256
         );
+    }
+
+    /// Rotation-Right's half turn lies right of the glyph's centre, Rotation-Left's left of it.
+    #[test]
+    fn the_rotations_sweep_opposite_sides() {
+        let side = |m: Motion| {
+            let mut r = crate::Recording::new(40.0, 40.0);
+            glyph(&mut r, (20.0, 20.0), 30.0, m, Color::BLACK);
+            let sweep: Vec<Point> = r
+                .with_class("glyph-sweep")
+                .flat_map(|i| i.points())
+                .collect();
+            assert!(sweep.len() > 10, "{m:?}");
+            let xs: Vec<f64> = sweep[1..].iter().map(|p| p.0 - 20.0).collect();
+            (
+                xs.iter().cloned().fold(f64::INFINITY, f64::min),
+                xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+            )
+        };
+        let (lo, hi) = side(Motion::RotationRight);
+        assert!(lo > -1e-9 && hi > 5.0, "{lo} {hi}");
+        let (lo, hi) = side(Motion::RotationLeft);
+        assert!(hi < 1e-9 && lo < -5.0, "{lo} {hi}");
+        let mut r = crate::Recording::new(40.0, 40.0);
+        glyph(&mut r, (20.0, 20.0), 30.0, Motion::Forward, Color::BLACK);
+        assert_eq!(r.with_class("glyph-sweep").count(), 0);
     }
 
     #[test]

@@ -3,6 +3,9 @@
 //! sensor→motion map (Fig. 7) and the full 256-state table — as inline SVG, a summary and a
 //! configuration table, and an animation of the best individual's episode.
 //!
+//! Every figure is as wide as the page's text (at most 1240 pixels; the SVGs scale, so they stay
+//! sharp), not its own pixel width.
+//!
 //! The page has no external reference (no URL, no `src=`, no external CSS or script): the
 //! CSS is inline, the episode's poses are embedded as a compact JSON array of pixel
 //! coordinates of the trajectory figure (`x, y, heading°` per frame), and a few lines of
@@ -24,7 +27,7 @@ use gatebot_core::sim::task::{Task, Trajectory};
 use maud::{DOCTYPE, Markup, PreEscaped, html};
 
 use crate::svg::{SvgCanvas, inline, num};
-use crate::trajectory::{TrajectoryFigure, legs};
+use crate::trajectory::{LegSet, TrajectoryFigure, legs};
 use crate::{EvolutionFigure, Figure, MapFigure};
 
 /// About how long the animation of a whole episode takes, in seconds.
@@ -57,6 +60,8 @@ pub struct Report<'a> {
     pub seed: Option<u64>,
     /// The configuration, as key/value pairs (see [`config_pairs`]).
     pub config: Vec<(String, String)>,
+    /// The legs the trajectory figure draws (default: all); the animation plays them all.
+    pub legs: LegSet,
 }
 
 impl<'a> Report<'a> {
@@ -76,6 +81,7 @@ impl<'a> Report<'a> {
             history: &[],
             seed: None,
             config: Vec::new(),
+            legs: LegSet::ALL,
         }
     }
 }
@@ -117,7 +123,8 @@ table.kv th { background: #f8f9fa; font-weight: normal; color: #5f6368; }
 table.kv td { font-family: 'DejaVu Sans Mono', Menlo, Consolas, monospace; }
 .tables { display: flex; flex-wrap: wrap; gap: 32px; align-items: flex-start; }
 figure { margin: 0 0 8px; }
-figure svg { max-width: 100%; height: auto; border: 1px solid #eceff1; }
+figure svg { display: block; width: 100%; height: auto; border: 1px solid #eceff1;
+  box-sizing: border-box; }
 figcaption { color: #5f6368; font-size: 13px; margin-top: 4px; }
 .controls { display: flex; gap: 12px; align-items: center; margin: 8px 0; font-size: 14px; }
 .controls input[type=range] { flex: 1; max-width: 640px; }
@@ -130,7 +137,8 @@ figcaption { color: #5f6368; font-size: 13px; margin-top: 4px; }
 pub fn report_html(report: &Report<'_>) -> String {
     let world = report.task.world();
     let title = format!("gatebot report — {} — {}", world.name, report.controller);
-    let figure = TrajectoryFigure::new(report.task, report.trajectory, report.controller);
+    let figure =
+        TrajectoryFigure::new(report.task, report.trajectory, report.controller).legs(report.legs);
     let table = crate::table_figure(
         report.table,
         report.sensed.map(|v| (v, world.name.as_str())),
@@ -161,17 +169,19 @@ pub fn report_html(report: &Report<'_>) -> String {
                 (svg_figure(
                     "trajectory",
                     &trajectory_svg_with_robot(&figure),
-                    "Path coloured by leg; numbered circles are the 64 new positions in the order \
-                     the robot is moved to them after each reach; the magenta robot replays the \
-                     episode.",
+                    "Each leg coloured by how it ended and tagged with its number (leg 1 from the \
+                     start, leg n from new position n − 1); numbered circles are the 64 new \
+                     positions in the order the robot is moved to them after each reach; the \
+                     magenta robot replays the episode.",
                 ))
                 @if !report.history.is_empty() {
                     h2 { "Evolution (Fig. 8)" }
                     (svg_figure(
                         "evolution",
                         &crate::svg(&EvolutionFigure::new(report.history)),
-                        "Fitness of the best individual (1 = 64 new positions), its robot steps \
-                         and the mean fitness, per generation.",
+                        "Fitness of the best individual (reaches + Φ; 64 or more: every target \
+                         reached) and the population's mean, and the best individual's robot \
+                         steps, per generation.",
                     ))
                 }
                 h2 { "Sensor → motion map (Fig. 7)" }

@@ -1,47 +1,57 @@
 //! The robot's trajectory in a world: paper Figs. 6 (convex obstacles), 9 (concave), 10 (the
 //! more complex unseen world) and 11 (the hand-coded controller).
 //!
-//! The picture shows the arena and its walls, one polygon per obstacle (`class="obstacle"`),
-//! the target with its reach radius, the start, the 64 new positions numbered in the order the
-//! robot is moved to them (`class="restart"`, filled when the episode drove from them), the
-//! path coloured by leg, the robot's outline (disc and heading tick) about every half metre,
-//! and how the episode ended: for a hit, the robot where its disc first touches and a red
-//! cross at the contact point (`class="hit"`); for a stuck robot, the last steps of the last
-//! leg drawn thick (`class="loop"`) so the loop shows. A legend box beside the arena names the
-//! world, the controller, reaches, steps, outcome and fitness.
+//! The picture shows the arena and its walls with x and y in metres, one polygon per obstacle
+//! (`class="obstacle"`), the target with its reach radius, the start, the 64 new positions
+//! numbered in the order the robot is moved to them (`class="restart"`, filled when a leg
+//! started there), the legs of the episode, and how the episode ended: for a hit, the robot
+//! where its disc first touches and a red cross at the contact point (`class="hit"`); for a
+//! stuck robot, the last steps of the last leg drawn thick (`class="loop"`) so the loop shows.
+//! A legend box beside the arena names the world, the controller (wrapped, never cut), the
+//! reaches, steps, outcome, fitness and the legs drawn, and keys only what the picture shows.
+//!
+//! **Legs** are numbered 1..=64 as the figure labels them: leg n is the n-th leg driven,
+//! leg 1 from the start and leg n from new position n − 1. [`TrajectoryFigure::legs`] chooses
+//! which are drawn ([`LegSet`]); by default all.
+//!
+//! **Colour tells how a leg ended, a label tells which leg it is.** Each leg is coloured by its
+//! outcome — blue for a leg that reached the target, red for the one that hit, orange for the
+//! one that got stuck — and carries its number in a tag at its midpoint. With up to 64 legs no
+//! set of hues stays apart (ten colours in turn made legs 1, 11, 21, … look alike), while an
+//! outcome colour answers the question the figure is for (where did it fail?) at a glance, and
+//! the number (with `--legs` to draw only some) lets any one leg be followed.
+//!
+//! **No robot outlines along the path.** Outlines every so many metres crowded the figure,
+//! and their spacing changed from figure to figure with the episode's length; the robot's
+//! size shows at the start, at the end and in the reach radius, so they are left out.
 //!
 //! The world maps to pixels by a [`Frame`]: metres scaled to fit [`ARENA_PX`], y up in the
 //! world and down on the canvas.
 
+use std::fmt;
+
 use gatebot_core::sim::geom::Vec2;
 use gatebot_core::sim::robot::{Motion, Pose};
 use gatebot_core::sim::task::{Outcome, Task, Trajectory};
+use gatebot_core::sim::world::RESTARTS;
 
 use crate::Figure;
-use crate::canvas::{Canvas, Color, Point, Style, TextStyle, dedup, text_width};
+use crate::canvas::{Canvas, Color, Point, Style, TextStyle, dedup, shorten, text_width, wrap};
 
 /// The larger side of the arena, in pixels.
 pub const ARENA_PX: f64 = 680.0;
-const LEFT: f64 = 44.0;
-const TOP: f64 = 52.0;
-const BOTTOM: f64 = 40.0;
+const LEFT: f64 = 48.0;
+const TOP: f64 = 62.0;
+const BOTTOM: f64 = 50.0;
 const GAP: f64 = 28.0;
-const PANEL: f64 = 290.0;
+const PANEL: f64 = 300.0;
 
-/// Colours of the legs, in turn (leg k has `LEG_COLORS[k % 10]`); no red (the hit) or grey
-/// (the obstacles) among them.
-pub const LEG_COLORS: [Color; 10] = [
-    Color::hex(0x1f77b4),
-    Color::hex(0xff7f0e),
-    Color::hex(0x2ca02c),
-    Color::hex(0x9467bd),
-    Color::hex(0x8c564b),
-    Color::hex(0xe377c2),
-    Color::hex(0x17becf),
-    Color::hex(0xbcbd22),
-    Color::hex(0x393b79),
-    Color::hex(0x637939),
-];
+/// Colour of a leg that reached the target.
+pub const REACHED: Color = Color::hex(0x1a73e8);
+/// Colour of the leg that ended in a hit.
+pub const HIT: Color = Color::hex(0xc5221f);
+/// Colour of the leg that got stuck.
+pub const STUCK: Color = Color::hex(0xe37400);
 
 const INK: Color = Color::hex(0x202124);
 const MUTED: Color = Color::hex(0x5f6368);
@@ -51,6 +61,13 @@ const TARGET: Color = Color::hex(0xd93025);
 const START: Color = Color::hex(0x188038);
 const LOOP: Color = Color::hex(0xf29900);
 const GRID: Color = Color::hex(0xe8eaed);
+const USED: Color = Color::hex(0x8ab4f8);
+
+/// Font sizes: the title, the legend, the axes' numbers, the new positions' numbers.
+const TITLE_SIZE: f64 = 18.0;
+const LEGEND_SIZE: f64 = 14.0;
+const TICK_SIZE: f64 = 13.0;
+const RESTART_SIZE: f64 = 10.5;
 
 /// How world metres map to canvas pixels.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -88,6 +105,72 @@ impl Frame {
     }
 }
 
+/// A set of legs, numbered 1..=64 as the figure labels them (leg n is the n-th leg driven).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct LegSet(u64);
+
+impl LegSet {
+    /// Every leg.
+    pub const ALL: LegSet = LegSet(u64::MAX);
+    /// No leg.
+    pub const NONE: LegSet = LegSet(0);
+
+    /// The set with leg `n` added; `None` unless `n` is in 1..=64.
+    pub fn with(self, n: u32) -> Option<Self> {
+        (1..=RESTARTS as u32)
+            .contains(&n)
+            .then(|| LegSet(self.0 | 1 << (n - 1)))
+    }
+
+    /// Whether leg `n` (1..=64) is in the set.
+    pub fn contains(self, n: u32) -> bool {
+        (1..=RESTARTS as u32).contains(&n) && self.0 >> (n - 1) & 1 == 1
+    }
+
+    /// Whether every leg is in the set.
+    pub fn is_all(self) -> bool {
+        self == Self::ALL
+    }
+}
+
+impl Default for LegSet {
+    fn default() -> Self {
+        Self::ALL
+    }
+}
+
+/// The legs as ranges, `1–8, 55`.
+impl fmt::Display for LegSet {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let mut n = 1;
+        let mut first = true;
+        while n <= RESTARTS as u32 {
+            if !self.contains(n) {
+                n += 1;
+                continue;
+            }
+            let mut end = n;
+            while end < RESTARTS as u32 && self.contains(end + 1) {
+                end += 1;
+            }
+            if !first {
+                f.write_str(", ")?;
+            }
+            first = false;
+            match end - n {
+                0 => write!(f, "{n}")?,
+                1 => write!(f, "{n}, {end}")?,
+                _ => write!(f, "{n}–{end}")?,
+            }
+            n = end + 1;
+        }
+        if first {
+            f.write_str("none")?;
+        }
+        Ok(())
+    }
+}
+
 /// The trajectory figure of one episode.
 #[derive(Debug, Clone, Copy)]
 pub struct TrajectoryFigure<'a> {
@@ -95,10 +178,10 @@ pub struct TrajectoryFigure<'a> {
     pub task: &'a Task,
     /// What the episode did.
     pub trajectory: &'a Trajectory,
-    /// The controller's name, for the legend.
+    /// The controller's name, for the title and the legend.
     pub controller: &'a str,
-    /// Metres of travel between two drawn robot outlines (default: [`outline_spacing`]).
-    pub outline_spacing: f64,
+    /// The legs drawn (default: all).
+    pub legs: LegSet,
     /// For a stuck episode, how many of the last steps to highlight (default 120).
     pub loop_steps: usize,
 }
@@ -106,10 +189,19 @@ pub struct TrajectoryFigure<'a> {
 /// One leg of the episode: its number and the poses it passed through, starting pose first.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Leg {
-    /// 0 from the start, k after the k-th reach.
+    /// 0 from the start, k after the k-th reach (the episode's own numbering; the figure
+    /// labels this leg [`Leg::label`]).
     pub number: u32,
     /// The poses, the first one where the leg started.
     pub poses: Vec<Pose>,
+}
+
+impl Leg {
+    /// The leg's number in the figure: 1 for the leg from the start, k + 1 for the leg from
+    /// new position k.
+    pub fn label(&self) -> u32 {
+        self.number + 1
+    }
 }
 
 /// The legs of a recorded episode, in order. Hit steps (which leave the robot in place) add
@@ -135,30 +227,6 @@ pub fn legs(trajectory: &Trajectory) -> Vec<Leg> {
     }
     legs
 }
-
-/// The default spacing of robot outlines: two robot diameters, or more for a long episode so
-/// that it has at most about [`MAX_OUTLINES`] of them, rounded up to a quarter metre.
-pub fn outline_spacing(task: &Task, trajectory: &Trajectory) -> f64 {
-    let length: f64 = legs(trajectory)
-        .iter()
-        .map(|l| {
-            l.poses
-                .windows(2)
-                .map(|w| w[0].position().dist(w[1].position()))
-                .sum::<f64>()
-        })
-        .sum();
-    let min = 2.0 * task.model().robot_diameter;
-    let spacing = (length / MAX_OUTLINES).max(min);
-    if spacing > min {
-        (spacing * 4.0).ceil() / 4.0
-    } else {
-        min
-    }
-}
-
-/// About how many robot outlines a long episode gets at most.
-pub const MAX_OUTLINES: f64 = 150.0;
 
 /// Where a hit happened: the pose at which the robot's disc first touches an edge while
 /// performing `motion` from `from` (a fraction of a step along the exact arc), and the
@@ -192,16 +260,59 @@ pub fn contact(task: &Task, from: &Pose, motion: Motion) -> (Pose, Vec2) {
     (pose, nearest(pose.position()).1)
 }
 
+/// How a leg ended, as its colour tells.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Ending {
+    Reached,
+    Hit,
+    Stuck,
+    /// The episode is not over (a figure drawn while it runs).
+    Running,
+}
+
+impl Ending {
+    fn color(self) -> Color {
+        match self {
+            Ending::Reached => REACHED,
+            Ending::Hit => HIT,
+            Ending::Stuck => STUCK,
+            Ending::Running => INK,
+        }
+    }
+}
+
+/// A box in pixels: left, top, right, bottom.
+type Rect = (f64, f64, f64, f64);
+
+fn overlaps(a: &Rect, b: &Rect) -> bool {
+    a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3
+}
+
+/// The box of a text of `size` whose baseline starts at `at` (`x0`) or is centred on it.
+fn text_box(x0: f64, baseline: f64, text: &str, size: f64) -> Rect {
+    (
+        x0 - 2.0,
+        baseline - size * 0.8,
+        x0 + text_width(text, size) + 2.0,
+        baseline + size * 0.25,
+    )
+}
+
 impl<'a> TrajectoryFigure<'a> {
-    /// The figure of `trajectory` in `task`, by controller `controller`, with default options.
+    /// The figure of `trajectory` in `task`, by controller `controller`, every leg drawn.
     pub fn new(task: &'a Task, trajectory: &'a Trajectory, controller: &'a str) -> Self {
         Self {
             task,
             trajectory,
             controller,
-            outline_spacing: outline_spacing(task, trajectory),
+            legs: LegSet::ALL,
             loop_steps: 120,
         }
+    }
+
+    /// The figure drawing only the legs in `legs`.
+    pub fn legs(self, legs: LegSet) -> Self {
+        Self { legs, ..self }
     }
 
     /// How the world maps to pixels.
@@ -221,6 +332,33 @@ impl<'a> TrajectoryFigure<'a> {
             .then(|| contact(self.task, &last.from, last.motion))
     }
 
+    /// How leg `leg` of `all` ended: every leg but the last reached.
+    fn ending(&self, leg: &Leg, all: &[Leg]) -> Ending {
+        let last = all.last().is_none_or(|l| l.number == leg.number);
+        match (last, self.trajectory.evaluation.map(|e| e.outcome)) {
+            (false, _) | (true, Some(Outcome::Done)) => Ending::Reached,
+            (true, Some(Outcome::Hit)) => Ending::Hit,
+            (true, Some(Outcome::Stuck)) => Ending::Stuck,
+            (true, None) => Ending::Running,
+        }
+    }
+
+    /// The boxes of the new positions' markers and numbers, which labels keep clear of.
+    fn restart_boxes(&self, f: &Frame) -> Vec<Rect> {
+        let mut boxes = Vec::new();
+        for (k, pose) in self.task.restarts().iter().enumerate() {
+            let p = f.to_px(pose.position());
+            boxes.push((p.0 - 6.0, p.1 - 6.0, p.0 + 6.0, p.1 + 6.0));
+            boxes.push(text_box(
+                p.0 + 5.0,
+                p.1 - 5.0,
+                &(k + 1).to_string(),
+                RESTART_SIZE,
+            ));
+        }
+        boxes
+    }
+
     fn arena(&self, c: &mut dyn Canvas, f: &Frame) {
         let w = self.task.world();
         let corners = [
@@ -231,14 +369,14 @@ impl<'a> TrajectoryFigure<'a> {
         ]
         .map(|p| f.to_px(p));
         c.polygon(&corners, &Style::fill(Color::hex(0xfcfcfd)).class("arena"));
-        let small = TextStyle::new(11.0, MUTED);
+        let small = TextStyle::new(TICK_SIZE, MUTED);
         let tick = nice_step(w.width.max(w.height), 6);
         let mut x = 0.0;
         while x <= w.width + 1e-9 {
             let (a, b) = (f.to_px(Vec2::new(x, 0.0)), f.to_px(Vec2::new(x, w.height)));
             c.line(a, b, &Style::stroke(GRID, 1.0).class("grid"));
             c.line(a, (a.0, a.1 + 5.0), &Style::stroke(MUTED, 1.0));
-            c.text((a.0, a.1 + 18.0), &fmt_m(x), &small.middle());
+            c.text((a.0, a.1 + 19.0), &fmt_m(x), &small.middle());
             x += tick;
         }
         let mut y = 0.0;
@@ -246,11 +384,14 @@ impl<'a> TrajectoryFigure<'a> {
             let (a, b) = (f.to_px(Vec2::new(0.0, y)), f.to_px(Vec2::new(w.width, y)));
             c.line(a, b, &Style::stroke(GRID, 1.0).class("grid"));
             c.line(a, (a.0 - 5.0, a.1), &Style::stroke(MUTED, 1.0));
-            c.text((a.0 - 8.0, a.1 + 4.0), &fmt_m(y), &small.end());
+            c.text((a.0 - 8.0, a.1 + 4.5), &fmt_m(y), &small.end());
             y += tick;
         }
-        let below = f.to_px(Vec2::new(w.width, 0.0));
-        c.text((below.0 + 4.0, below.1 + 32.0), "metres", &small.end());
+        let axis = TextStyle::new(TICK_SIZE, INK).class("axis-label");
+        let bottom = f.to_px(Vec2::new(w.width / 2.0, 0.0));
+        c.text((bottom.0, bottom.1 + 38.0), "x (m)", &axis.middle());
+        let top = f.to_px(Vec2::new(0.0, w.height));
+        c.text((top.0 - 8.0, top.1 - 10.0), "y (m)", &axis);
         c.polygon(&corners, &Style::stroke(WALL, 3.0).class("wall"));
         for poly in &w.obstacles {
             let pts: Vec<Point> = poly.iter().map(|p| f.to_px(*p)).collect();
@@ -280,36 +421,72 @@ impl<'a> TrajectoryFigure<'a> {
         );
     }
 
-    /// The labels of the start and the target, on top of the paths.
+    /// The labels of the start and the target, on top of the paths, each beside its mark
+    /// where it covers no new position's marker or number (below, above, right or left).
     fn labels(&self, c: &mut dyn Canvas, f: &Frame) {
         let world = self.task.world();
-        let t = f.to_px(world.target);
-        let r = self.task.model().reach_radius * f.scale;
-        label(
-            c,
-            (t.0, t.1 + r + 14.0),
-            "target",
-            &TextStyle::new(12.0, TARGET).middle().class("label"),
-        );
-        let s = f.to_px(world.start.position());
-        let r = self.task.model().robot_radius() * f.scale;
-        label(
-            c,
-            (s.0, s.1 + r + 14.0),
-            "start",
-            &TextStyle::new(12.0, START).middle().class("label"),
-        );
+        let mut taken = self.restart_boxes(f);
+        let arena = {
+            let (a, b) = (
+                f.to_px(Vec2::new(0.0, world.height)),
+                f.to_px(Vec2::new(world.width, 0.0)),
+            );
+            (a.0, a.1, b.0, b.1)
+        };
+        let marks = [
+            (
+                world.target,
+                self.task.model().reach_radius * f.scale,
+                "target",
+                TARGET,
+            ),
+            (
+                world.start.position(),
+                self.task.model().robot_radius() * f.scale,
+                "start",
+                START,
+            ),
+        ];
+        for (at, r, text, color) in marks {
+            let p = f.to_px(at);
+            let size = 13.0;
+            let w = text_width(text, size);
+            let candidates = [
+                (p.0, p.1 + r + size + 2.0),
+                (p.0, p.1 - r - 5.0),
+                (p.0 + r + 6.0 + w / 2.0, p.1 + size * 0.35),
+                (p.0 - r - 6.0 - w / 2.0, p.1 + size * 0.35),
+            ];
+            let fits = |q: &Point| {
+                let b = text_box(q.0 - w / 2.0, q.1, text, size);
+                let inside = b.0 >= arena.0 && b.2 <= arena.2 && b.1 >= arena.1 && b.3 <= arena.3;
+                inside && !taken.iter().any(|t| overlaps(&b, t))
+            };
+            let q = candidates
+                .iter()
+                .copied()
+                .find(fits)
+                .unwrap_or(candidates[0]);
+            taken.push(text_box(q.0 - w / 2.0, q.1, text, size));
+            label(
+                c,
+                q,
+                text,
+                &TextStyle::new(size, color).middle().class("label"),
+            );
+        }
     }
 
     fn restarts(&self, c: &mut dyn Canvas, f: &Frame, legs: &[Leg]) {
-        let label = TextStyle::new(9.5, MUTED).class("restart-label");
+        let label = TextStyle::new(RESTART_SIZE, MUTED).class("restart-label");
         for (k, pose) in self.task.restarts().iter().enumerate() {
             let p = f.to_px(pose.position());
+            // the leg from new position k + 1 is numbered k + 1 in the episode
             let used = legs.iter().any(|l| l.number as usize == k + 1);
             let tip = f.heading_tip(pose, 10.0);
             c.line(p, tip, &Style::stroke(MUTED, 1.2).class("restart-heading"));
             let style = if used {
-                Style::fill(LEG_COLORS[(k + 1) % 10]).outlined(INK, 1.0)
+                Style::fill(USED).outlined(INK, 1.0)
             } else {
                 Style::fill(Color::WHITE).outlined(MUTED, 1.0)
             };
@@ -332,34 +509,54 @@ impl<'a> TrajectoryFigure<'a> {
         );
     }
 
+    /// The drawn legs, each in the colour of its ending.
     fn paths(&self, c: &mut dyn Canvas, f: &Frame, legs: &[Leg]) {
-        for leg in legs {
-            let color = LEG_COLORS[leg.number as usize % 10];
+        for leg in legs.iter().filter(|l| self.legs.contains(l.label())) {
+            let color = self.ending(leg, legs).color();
             let pts: Vec<Point> = leg.poses.iter().map(|p| f.to_px(p.position())).collect();
-            c.polyline(&dedup(&pts), &Style::stroke(color, 1.6).class("path"));
-        }
-        // outlines about every `outline_spacing` metres, on top of all paths
-        for leg in legs {
-            let color = LEG_COLORS[leg.number as usize % 10];
-            let style = Style::stroke(color.alpha(0.55), 1.0).class("robot");
-            let mut last: Option<Vec2> = None;
-            for pose in &leg.poses {
-                if last.is_none_or(|q| q.dist(pose.position()) >= self.outline_spacing) {
-                    self.robot(c, f, pose, style);
-                    last = Some(pose.position());
-                }
-            }
+            c.polyline(
+                &dedup(&pts),
+                &Style::stroke(color.alpha(0.85), 1.7).class("path"),
+            );
         }
     }
 
-    fn ending(&self, c: &mut dyn Canvas, f: &Frame, legs: &[Leg]) {
-        let outcome = self.trajectory.evaluation.map(|e| e.outcome);
+    /// Each drawn leg's number, in a tag of its colour halfway along it.
+    fn leg_labels(&self, c: &mut dyn Canvas, f: &Frame, legs: &[Leg]) {
+        for leg in legs.iter().filter(|l| self.legs.contains(l.label())) {
+            let pts: Vec<Point> = leg.poses.iter().map(|p| f.to_px(p.position())).collect();
+            let at = halfway(&pts);
+            let color = self.ending(leg, legs).color();
+            let text = leg.label().to_string();
+            let size = 10.5;
+            let w = text_width(&text, size) + 6.0;
+            let (x0, x1) = (at.0 - w / 2.0, at.0 + w / 2.0);
+            let (y0, y1) = (at.1 - 7.5, at.1 + 6.0);
+            c.polygon(
+                &[(x0, y0), (x1, y0), (x1, y1), (x0, y1)],
+                &Style::fill(Color::WHITE.alpha(0.9))
+                    .outlined(color, 1.2)
+                    .class("leg-tag"),
+            );
+            c.text(
+                (at.0, at.1 + 3.8),
+                &text,
+                &TextStyle::new(size, color).middle().class("leg-label"),
+            );
+        }
+    }
+
+    /// How the episode ended, if its last leg is drawn.
+    fn end(&self, c: &mut dyn Canvas, f: &Frame, legs: &[Leg]) {
         let last = legs.last().expect("at least one leg");
+        if !self.legs.contains(last.label()) {
+            return;
+        }
         let end = *last.poses.last().expect("a leg has a pose");
-        match outcome {
-            Some(Outcome::Hit) => {
+        match self.ending(last, legs) {
+            Ending::Hit => {
                 if let Some((touch, at)) = self.hit() {
-                    self.robot(c, f, &touch, Style::stroke(TARGET, 2.0).class("robot-end"));
+                    self.robot(c, f, &touch, Style::stroke(HIT, 2.0).class("robot-end"));
                     let p = f.to_px(at);
                     let d = 7.0;
                     for (w, color, class) in [(5.5, Color::WHITE, "hit-halo"), (3.0, TARGET, "hit")]
@@ -370,7 +567,7 @@ impl<'a> TrajectoryFigure<'a> {
                     }
                 }
             }
-            Some(Outcome::Stuck) => {
+            Ending::Stuck => {
                 let n = self.loop_steps.min(last.poses.len());
                 let tail: Vec<Point> = last.poses[last.poses.len() - n..]
                     .iter()
@@ -385,42 +582,114 @@ impl<'a> TrajectoryFigure<'a> {
                     let r = self.task.model().robot_radius() * f.scale;
                     c.circle(tail[0], r + 5.0, &style);
                 }
-                self.robot(c, f, &end, Style::stroke(LOOP, 2.0).class("robot-end"));
+                self.robot(c, f, &end, Style::stroke(STUCK, 2.0).class("robot-end"));
             }
-            _ => self.robot(c, f, &end, Style::stroke(INK, 2.0).class("robot-end")),
+            Ending::Reached | Ending::Running => {
+                self.robot(c, f, &end, Style::stroke(INK, 2.0).class("robot-end"))
+            }
         }
+    }
+
+    /// The legend's rows: a name and its value, the value wrapped to lines.
+    fn rows(&self, legs: &[Leg], width: f64) -> Vec<(&'static str, Vec<String>)> {
+        let w = self.task.world();
+        let e = self.trajectory.evaluation;
+        let one = |s: String| vec![shorten(&s, width, LEGEND_SIZE)];
+        let driven = legs.len();
+        let drawn = if self.legs.is_all() {
+            format!("all {driven}")
+        } else {
+            format!("{} of {driven}", self.legs)
+        };
+        vec![
+            ("world", wrap(&w.name, width, LEGEND_SIZE, 2)),
+            ("controller", wrap(self.controller, width, LEGEND_SIZE, 4)),
+            (
+                "reaches",
+                one(e.map_or("–".into(), |e| format!("{} / 64", e.reaches))),
+            ),
+            (
+                "steps",
+                one(e.map_or(self.trajectory.steps.len().to_string(), |e| {
+                    e.steps.to_string()
+                })),
+            ),
+            (
+                "outcome",
+                one(e.map_or("running".into(), |e| e.outcome.as_str().to_string())),
+            ),
+            (
+                "fitness",
+                one(e.map_or("–".into(), |e| format!("{:.4}", e.fitness))),
+            ),
+            ("legs drawn", wrap(&drawn, width, LEGEND_SIZE, 3)),
+        ]
+    }
+
+    /// The keys of what the picture shows: a drawing function for the symbol and the text.
+    fn keys(&self, legs: &[Leg]) -> Vec<(Key, String)> {
+        let drawn: Vec<Ending> = legs
+            .iter()
+            .filter(|l| self.legs.contains(l.label()))
+            .map(|l| self.ending(l, legs))
+            .collect();
+        let mut keys = vec![
+            (Key::Start, "start".to_string()),
+            (Key::Target, "target and reach radius".to_string()),
+            (
+                Key::Restart,
+                "new positions 1–64 (filled: a leg started there)".to_string(),
+            ),
+        ];
+        if !drawn.is_empty() {
+            keys.push((
+                Key::Tag,
+                "leg number: leg 1 from the start, leg n from new position n − 1".to_string(),
+            ));
+        }
+        if drawn.contains(&Ending::Reached) {
+            keys.push((Key::Leg(REACHED), "leg that reached the target".to_string()));
+        }
+        if drawn.contains(&Ending::Hit) {
+            keys.push((Key::Leg(HIT), "leg that hit an obstacle".to_string()));
+            keys.push((Key::Cross, "hit: contact point".to_string()));
+        }
+        if drawn.contains(&Ending::Stuck) {
+            keys.push((Key::Leg(STUCK), "leg that got stuck".to_string()));
+            keys.push((
+                Key::Loop,
+                format!("stuck: its last {} steps", self.loop_steps),
+            ));
+        }
+        if drawn.contains(&Ending::Running) {
+            keys.push((Key::Leg(INK), "leg under way".to_string()));
+        }
+        keys
     }
 
     fn legend(&self, c: &mut dyn Canvas, f: &Frame, legs: &[Leg]) {
         let w = self.task.world();
         let x0 = f.origin.0 + w.width * f.scale + GAP;
         let y0 = TOP;
-        let width = PANEL - 16.0;
-        let e = self.trajectory.evaluation;
-        let outcome = e.map_or("running", |e| e.outcome.as_str());
-        let rows: Vec<(&str, String)> = vec![
-            ("world", w.name.clone()),
-            ("controller", self.controller.to_string()),
-            (
-                "reaches",
-                e.map_or("–".into(), |e| format!("{} / 64", e.reaches)),
-            ),
-            (
-                "steps",
-                e.map_or(self.trajectory.steps.len().to_string(), |e| {
-                    e.steps.to_string()
-                }),
-            ),
-            ("outcome", outcome.to_string()),
-            (
-                "fitness",
-                e.map_or("–".into(), |e| format!("{:.4}", e.fitness)),
-            ),
-        ];
-        let line = 19.0;
-        let keys_top = y0 + 22.0 + rows.len() as f64 * line + 14.0;
-        let keys = 7.0;
-        let height = keys_top - y0 + keys * 24.0 + 8.0;
+        let width = PANEL - 12.0;
+        let value_x = x0 + 104.0;
+        let rows = self.rows(legs, x0 + width - 10.0 - value_x);
+        let key_size = 13.0;
+        let tx = x0 + 50.0;
+        let keys: Vec<(Key, Vec<String>)> = self
+            .keys(legs)
+            .into_iter()
+            .map(|(k, t)| (k, wrap(&t, x0 + width - 10.0 - tx, key_size, 3)))
+            .collect();
+        let line = LEGEND_SIZE * 1.4;
+        let key_line = key_size * 1.3;
+        let rows_height: f64 = rows.iter().map(|(_, v)| v.len() as f64 * line).sum();
+        let keys_top = y0 + 24.0 + rows_height + 12.0;
+        let keys_height: f64 = keys
+            .iter()
+            .map(|(_, t)| (t.len() as f64 - 1.0) * key_line + 26.0)
+            .sum();
+        let height = keys_top - y0 + keys_height + 10.0;
         let box_pts = [
             (x0, y0),
             (x0 + width, y0),
@@ -433,90 +702,110 @@ impl<'a> TrajectoryFigure<'a> {
                 .outlined(Color::hex(0xdadce0), 1.0)
                 .class("legend"),
         );
-        let label = TextStyle::new(13.0, MUTED);
-        let value = TextStyle::new(13.0, INK);
-        for (i, (k, v)) in rows.iter().enumerate() {
-            let y = y0 + 22.0 + i as f64 * line;
+        let label = TextStyle::new(LEGEND_SIZE, MUTED);
+        let value = TextStyle::new(LEGEND_SIZE, INK).class("legend-value");
+        let mut y = y0 + 24.0;
+        for (k, lines) in &rows {
             c.text((x0 + 12.0, y), k, &label);
-            let shown = shorten(v, width - 110.0, 13.0);
-            c.text((x0 + 100.0, y), &shown, &value.class("legend-value"));
+            for l in lines {
+                c.text((value_x, y), l, &value);
+                y += line;
+            }
         }
         c.line(
-            (x0 + 10.0, keys_top - 10.0),
-            (x0 + width - 10.0, keys_top - 10.0),
+            (x0 + 10.0, keys_top - 8.0),
+            (x0 + width - 10.0, keys_top - 8.0),
             &Style::stroke(Color::hex(0xdadce0), 1.0),
         );
-        let r = self.task.model().robot_radius() * f.scale;
+        let r = (self.task.model().robot_radius() * f.scale).min(9.0);
         let sym = x0 + 24.0;
-        let tx = x0 + 48.0;
-        let small = TextStyle::new(12.0, INK);
-        let mut y = keys_top + 8.0;
-        // start
-        c.circle((sym, y), r.min(9.0), &Style::stroke(START, 2.0));
-        c.text((tx, y + 4.0), "start", &small);
-        y += 24.0;
-        c.circle(
-            (sym, y),
-            9.0,
-            &Style::fill(TARGET.alpha(0.08)).outlined(TARGET.alpha(0.55), 1.2),
-        );
-        c.circle((sym, y), 4.0, &Style::fill(TARGET));
-        c.text((tx, y + 4.0), "target and reach radius", &small);
-        y += 24.0;
-        c.circle(
-            (sym - 5.0, y),
-            4.0,
-            &Style::fill(LEG_COLORS[1]).outlined(INK, 1.0),
-        );
-        c.circle(
-            (sym + 7.0, y),
-            4.0,
-            &Style::fill(Color::WHITE).outlined(MUTED, 1.0),
-        );
-        c.text((tx, y + 4.0), "new positions 1–64 (filled: used)", &small);
-        y += 24.0;
-        let shown = legs.len().clamp(1, 10);
-        for (i, color) in LEG_COLORS.iter().enumerate().take(shown) {
-            let x = sym - 12.0 + i as f64 * 2.6;
-            c.line((x, y - 6.0), (x, y + 6.0), &Style::stroke(*color, 2.6));
+        let text = TextStyle::new(key_size, INK).class("legend-key");
+        let mut y = keys_top + 10.0;
+        for (key, lines) in &keys {
+            key.draw(c, (sym, y), r);
+            for (i, l) in lines.iter().enumerate() {
+                c.text((tx, y + 4.5 + i as f64 * key_line), l, &text);
+            }
+            y += (lines.len() as f64 - 1.0) * key_line + 26.0;
         }
-        c.text((tx, y + 4.0), "path, a colour per leg", &small);
-        y += 24.0;
-        c.circle(
-            (sym, y),
-            r.min(9.0),
-            &Style::stroke(LEG_COLORS[0].alpha(0.55), 1.0),
-        );
-        c.text(
-            (tx, y + 4.0),
-            &format!("robot every {} m", fmt_m(self.outline_spacing)),
-            &small,
-        );
-        y += 24.0;
-        let d = 6.0;
-        c.line(
-            (sym - d, y - d),
-            (sym + d, y + d),
-            &Style::stroke(TARGET, 3.0),
-        );
-        c.line(
-            (sym - d, y + d),
-            (sym + d, y - d),
-            &Style::stroke(TARGET, 3.0),
-        );
-        c.text((tx, y + 4.0), "hit: contact point", &small);
-        y += 24.0;
-        c.line(
-            (sym - 12.0, y),
-            (sym + 12.0, y),
-            &Style::stroke(LOOP.alpha(0.6), 6.0),
-        );
-        c.text(
-            (tx, y + 4.0),
-            &format!("stuck: last {} steps", self.loop_steps),
-            &small,
-        );
     }
+}
+
+/// A symbol of the legend.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Key {
+    Start,
+    Target,
+    Restart,
+    Tag,
+    Leg(Color),
+    Cross,
+    Loop,
+}
+
+impl Key {
+    /// Draws the symbol centred on `at`; `r` is the robot's radius in the legend.
+    fn draw(self, c: &mut dyn Canvas, at: Point, r: f64) {
+        let (x, y) = at;
+        match self {
+            Key::Start => c.circle(at, r, &Style::stroke(START, 2.0)),
+            Key::Target => {
+                c.circle(
+                    at,
+                    9.0,
+                    &Style::fill(TARGET.alpha(0.08)).outlined(TARGET.alpha(0.55), 1.2),
+                );
+                c.circle(at, 4.0, &Style::fill(TARGET));
+            }
+            Key::Restart => {
+                c.circle((x - 6.0, y), 4.0, &Style::fill(USED).outlined(INK, 1.0));
+                c.circle(
+                    (x + 6.0, y),
+                    4.0,
+                    &Style::fill(Color::WHITE).outlined(MUTED, 1.0),
+                );
+            }
+            Key::Tag => {
+                let (x0, x1, y0, y1) = (x - 8.0, x + 8.0, y - 7.5, y + 6.0);
+                c.polygon(
+                    &[(x0, y0), (x1, y0), (x1, y1), (x0, y1)],
+                    &Style::fill(Color::WHITE).outlined(REACHED, 1.2),
+                );
+                c.text((x, y + 3.8), "n", &TextStyle::new(10.5, REACHED).middle());
+            }
+            Key::Leg(color) => c.line((x - 12.0, y), (x + 12.0, y), &Style::stroke(color, 2.2)),
+            Key::Cross => {
+                let d = 6.0;
+                let s = Style::stroke(TARGET, 3.0);
+                c.line((x - d, y - d), (x + d, y + d), &s);
+                c.line((x - d, y + d), (x + d, y - d), &s);
+            }
+            Key::Loop => c.line(
+                (x - 12.0, y),
+                (x + 12.0, y),
+                &Style::stroke(LOOP.alpha(0.6), 6.0),
+            ),
+        }
+    }
+}
+
+/// The point halfway along the path through `points`.
+fn halfway(points: &[Point]) -> Point {
+    let len = |a: Point, b: Point| ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt();
+    let total: f64 = points.windows(2).map(|w| len(w[0], w[1])).sum();
+    let mut left = total / 2.0;
+    for w in points.windows(2) {
+        let d = len(w[0], w[1]);
+        if d >= left && d > 0.0 {
+            let t = left / d;
+            return (
+                w[0].0 + (w[1].0 - w[0].0) * t,
+                w[0].1 + (w[1].1 - w[0].1) * t,
+            );
+        }
+        left -= d;
+    }
+    points.last().copied().unwrap_or((0.0, 0.0))
 }
 
 impl Figure for TrajectoryFigure<'_> {
@@ -534,10 +823,11 @@ impl Figure for TrajectoryFigure<'_> {
         let legs = legs(self.trajectory);
         let world = self.task.world();
         let title = format!("Trajectory in {} — {}", world.name, self.controller);
+        let title = shorten(&title, self.size().0 - LEFT - 12.0, TITLE_SIZE);
         c.text(
-            (LEFT, 30.0),
+            (LEFT, 32.0),
             &title,
-            &TextStyle::new(17.0, INK).class("title"),
+            &TextStyle::new(TITLE_SIZE, INK).class("title"),
         );
         self.arena(c, &f);
         self.target(c, &f);
@@ -549,7 +839,8 @@ impl Figure for TrajectoryFigure<'_> {
             Style::stroke(START, 2.0).class("start"),
         );
         self.paths(c, &f, &legs);
-        self.ending(c, &f, &legs);
+        self.end(c, &f, &legs);
+        self.leg_labels(c, &f, &legs);
         self.labels(c, &f);
         self.legend(c, &f, &legs);
     }
@@ -583,19 +874,6 @@ fn fmt_m(v: f64) -> String {
     s.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
-/// `s`, cut with an ellipsis to fit `width` pixels at `size`.
-pub(crate) fn shorten(s: &str, width: f64, size: f64) -> String {
-    if text_width(s, size) <= width {
-        return s.to_string();
-    }
-    let mut out: String = s.chars().collect();
-    while !out.is_empty() && text_width(&out, size) + text_width("…", size) > width {
-        out.pop();
-    }
-    out.push('…');
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -620,9 +898,16 @@ mod tests {
     }
 
     #[test]
-    fn shorten_fits() {
-        assert_eq!(shorten("abc", 100.0, 10.0), "abc");
-        let s = shorten(&"x".repeat(100), 60.0, 10.0);
-        assert!(s.ends_with('…') && text_width(&s, 10.0) <= 60.0);
+    fn leg_sets_hold_legs_1_to_64_and_name_them_as_ranges() {
+        let set = [1, 2, 3, 4, 5, 6, 7, 8, 55]
+            .into_iter()
+            .fold(LegSet::NONE, |s, n| s.with(n).unwrap());
+        assert!(set.contains(1) && set.contains(8) && set.contains(55));
+        assert!(!set.contains(9) && !set.contains(0) && !set.contains(65));
+        assert_eq!(set.to_string(), "1–8, 55");
+        assert_eq!(LegSet::NONE.with(0), None);
+        assert_eq!(LegSet::NONE.with(65), None);
+        assert_eq!(LegSet::ALL.to_string(), "1–64");
+        assert!(LegSet::ALL.is_all() && !set.is_all());
     }
 }

@@ -6,9 +6,9 @@ use gatebot_core::sim::geom::Vec2;
 use gatebot_core::sim::robot::Motion;
 use gatebot_core::sim::task::{Outcome, Task};
 use gatebot_render::recording::Item;
-use gatebot_render::{TrajectoryFigure, record};
+use gatebot_render::{EvolutionFigure, LegSet, TrajectoryFigure, record};
 
-use crate::{builtin, constant, episode, handcoded, task_from};
+use crate::{builtin, constant, episode, handcoded, short_history, task_from};
 
 /// A 2 × 2 m arena with a square obstacle ahead of the start and a triangle below it.
 const TINY: &str = r#"
@@ -210,4 +210,160 @@ fn an_episode_not_yet_run_still_draws() {
         &task, &empty, "none", &[0; 256],
     ));
     assert!(html.contains("var STEPS = 0"));
+}
+
+/// The texts of the legend's keys.
+fn keys(rec: &gatebot_render::Recording) -> Vec<String> {
+    rec.with_class("legend-key")
+        .filter_map(|i| match i {
+            Item::Text(_, s, _) => Some(s.clone()),
+            _ => None,
+        })
+        .collect()
+}
+
+/// The legend keys only what happened: no hit or stuck key when the episode did neither, the
+/// hit's keys for a hit, the loop's for a stuck robot.
+#[test]
+fn the_legend_keys_only_outcomes_that_happened() {
+    let task = builtin("convex");
+    let t = episode(&task, &handcoded());
+    assert_eq!(t.evaluation.unwrap().outcome, Outcome::Done);
+    let done = keys(&record(&TrajectoryFigure::new(&task, &t, "handcoded"))).join(" | ");
+    assert!(done.contains("reached the target"), "{done}");
+    assert!(!done.contains("hit") && !done.contains("stuck"), "{done}");
+
+    let tiny = task_from(TINY);
+    let t = episode(&tiny, &constant(Motion::Forward));
+    assert_eq!(t.evaluation.unwrap().outcome, Outcome::Hit);
+    let hit = keys(&record(&TrajectoryFigure::new(&tiny, &t, "forward"))).join(" | ");
+    assert!(
+        hit.contains("hit an obstacle") && hit.contains("contact point"),
+        "{hit}"
+    );
+    assert!(!hit.contains("stuck") && !hit.contains("reached"), "{hit}");
+
+    let t = episode(&tiny, &constant(Motion::RotationLeft));
+    assert_eq!(t.evaluation.unwrap().outcome, Outcome::Stuck);
+    let stuck = keys(&record(&TrajectoryFigure::new(&tiny, &t, "spin"))).join(" | ");
+    assert!(
+        stuck.contains("got stuck") && stuck.contains("last 120 steps"),
+        "{stuck}"
+    );
+    assert!(!stuck.contains("hit"), "{stuck}");
+}
+
+/// A leg filter draws those legs and no other, each tagged with its number; leaving out the
+/// last leg leaves out how it ended too.
+#[test]
+fn a_leg_filter_draws_only_those_legs() {
+    let task = builtin("concave");
+    let t = episode(&task, &handcoded());
+    assert_eq!(t.evaluation.unwrap().outcome, Outcome::Stuck);
+    let driven = gatebot_render::trajectory::legs(&t).len() as u32;
+    assert!(driven > 6, "{driven}");
+    let chosen = [1, 2, 3, 6]
+        .into_iter()
+        .fold(LegSet::NONE, |s, n| s.with(n).unwrap());
+    let rec = record(&TrajectoryFigure::new(&task, &t, "handcoded").legs(chosen));
+    assert_eq!(rec.with_class("path").count(), 4);
+    let labels: Vec<&str> = rec
+        .with_class("leg-label")
+        .filter_map(|i| match i {
+            Item::Text(_, s, _) => Some(s.as_str()),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(labels, ["1", "2", "3", "6"]);
+    assert_eq!(
+        rec.with_class("loop").count(),
+        0,
+        "the stuck leg is not drawn"
+    );
+    assert!(!keys(&rec).join(" ").contains("stuck"));
+    assert!(
+        rec.texts()
+            .contains(&format!("1–3, 6 of {driven}").as_str())
+    );
+    // every leg: one path and one tag each, and the loop of the last
+    let all = record(&TrajectoryFigure::new(&task, &t, "handcoded"));
+    assert_eq!(all.with_class("path").count() as u32, driven);
+    assert_eq!(all.with_class("leg-label").count() as u32, driven);
+    assert_eq!(all.with_class("loop").count(), 1);
+}
+
+/// A long controller name is wrapped in the legend, not cut: every character is shown.
+#[test]
+fn a_long_controller_name_is_wrapped_whole() {
+    let task = builtin("convex");
+    let t = episode(&task, &handcoded());
+    let name = "runs/generated-seed12345/best.json, best of generation 499";
+    let rec = record(&TrajectoryFigure::new(&task, &t, name));
+    let values: Vec<&str> = rec
+        .with_class("legend-value")
+        .filter_map(|i| match i {
+            Item::Text(_, s, _) => Some(s.as_str()),
+            _ => None,
+        })
+        .collect();
+    let joined = values.concat().replace(' ', "");
+    assert!(joined.contains(&name.replace(' ', "")), "{values:?}");
+    assert!(!values.iter().any(|v| v.contains('…')), "{values:?}");
+}
+
+/// The start's and the target's labels cover no new position's marker or number.
+#[test]
+fn the_start_and_target_labels_keep_clear_of_the_new_positions() {
+    for name in crate::WORLDS {
+        let task = builtin(name);
+        let t = episode(&task, &handcoded());
+        let rec = record(&TrajectoryFigure::new(&task, &t, "handcoded"));
+        let boxes: Vec<(f64, f64, f64, f64)> = rec
+            .with_class("label-box")
+            .map(|i| {
+                let p = i.points();
+                (p[0].0, p[0].1, p[2].0, p[2].1)
+            })
+            .collect();
+        assert_eq!(boxes.len(), 2);
+        for marker in rec.with_class("restart") {
+            let c = marker.points()[0];
+            for b in &boxes {
+                let inside = (b.0 - 4.0..=b.2 + 4.0).contains(&c.0)
+                    && (b.1 - 4.0..=b.3 + 4.0).contains(&c.1);
+                assert!(!inside, "{name}: a label covers the new position at {c:?}");
+            }
+        }
+    }
+}
+
+/// Both panels of the evolution curve hold every value drawn in them, also when every
+/// target is reached and the best fitness goes past 64.
+#[test]
+fn the_evolution_axes_hold_every_value() {
+    let mut history = short_history(4);
+    history[3].best_fitness = 64.93;
+    history[3].best_reaches = 64;
+    history[3].best_steps = 6370;
+    let rec = record(&EvolutionFigure::new(&history));
+    let panel = |class: &str| {
+        let p = rec.with_class(class).next().expect("a panel").points();
+        (p[0].1, p[2].1)
+    };
+    for (curve, class) in [
+        ("best-fitness", "fitness-panel"),
+        ("mean-fitness", "fitness-panel"),
+        ("best-steps", "steps-panel"),
+    ] {
+        let (top, bottom) = panel(class);
+        let points = rec.with_class(curve).next().expect("a curve").points();
+        assert_eq!(points.len(), 4);
+        for p in points {
+            assert!(
+                (top - 1e-9..=bottom + 1e-9).contains(&p.1),
+                "{curve}: {p:?} outside {top}..{bottom}"
+            );
+        }
+    }
+    assert_eq!(rec.with_class("all-reached").count(), 1);
 }

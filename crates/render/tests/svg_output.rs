@@ -98,9 +98,9 @@ fn evolution_svg_parses_with_three_curves() {
             .unwrap_or_else(|| panic!("no {class} curve"));
         assert_eq!(line.attribute("points").unwrap().split(' ').count(), 3);
     }
-    let unit = history.iter().map(|h| h.best_steps).max().unwrap();
-    assert!(text.contains(&format!("1 = {unit} motions")));
-    assert!(text.contains("1 = 64 new positions"));
+    assert!(text.contains("fitness (reaches + Φ)"));
+    assert!(text.contains("robot steps (motions)"));
+    assert!(!text.contains("normalised"));
     // generations.csv read back draws the same picture
     let csv = {
         let mut s = String::from(gatebot_core::learn::evolve::GenerationStats::CSV_HEADER);
