@@ -65,15 +65,15 @@ pub struct EvolveArgs {
     /// --resume, a new limit for the run: it ends as a run started with that limit would.
     #[arg(long)]
     pub generations: Option<u32>,
-    /// Worker threads for evaluation (default: all cores). Results do not depend on it.
-    #[arg(long)]
+    /// Worker threads for evaluation (default: one per core). Results do not depend on it.
+    #[arg(long, value_parser = thread_count)]
     pub threads: Option<usize>,
     /// Output directory (default: runs/WORLD-seedSEED/, runs/generated-seedSEED/ for
     /// --worlds generated).
-    #[arg(long, conflicts_with = "resume")]
+    #[arg(long, value_name = "DIR", conflicts_with = "resume")]
     pub out: Option<PathBuf>,
     /// A TOML file with `[model]` and `[ga]` tables overriding the defaults.
-    #[arg(long, conflicts_with = "resume")]
+    #[arg(long, value_name = "FILE", conflicts_with = "resume")]
     pub config: Option<PathBuf>,
     /// Continue the run whose checkpoint is in DIR; it ends with the files an uninterrupted
     /// run writes.
@@ -100,7 +100,7 @@ pub struct RunArgs {
     #[arg(long, default_value = "convex")]
     pub world: String,
     /// A TOML file whose `[model]` table overrides the robot model.
-    #[arg(long)]
+    #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
     /// Also write summary.json, trajectory.csv, trajectory.svg/png and report.html into DIR.
     #[arg(long, value_name = "DIR")]
@@ -127,7 +127,7 @@ pub struct AssessArgs {
     #[arg(long, value_name = "LIST|DIR")]
     pub worlds: String,
     /// A TOML file whose `[model]` table overrides the robot model.
-    #[arg(long)]
+    #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
     /// Print one JSON object: every world, and the means.
     #[arg(long)]
@@ -184,7 +184,7 @@ pub struct MapArgs {
     #[arg(long)]
     pub world: Option<String>,
     /// A TOML file whose `[model]` table overrides the robot model (with --world).
-    #[arg(long, requires = "world")]
+    #[arg(long, value_name = "FILE", requires = "world")]
     pub config: Option<PathBuf>,
     /// Directory to write the map into (default: runs/map-NAME/, NAME the controller's).
     #[arg(long, value_name = "DIR")]
@@ -243,7 +243,7 @@ pub struct MinimizeArgs {
     #[arg(long, requires = "dont_care")]
     pub world: Option<String>,
     /// A TOML file whose `[model]` table overrides the robot model (with --dont-care).
-    #[arg(long, requires = "dont_care")]
+    #[arg(long, value_name = "FILE", requires = "dont_care")]
     pub config: Option<PathBuf>,
     /// Directory to write minimized.json and minimized.pla into (default:
     /// runs/minimize-NAME/, NAME the controller's).
@@ -279,10 +279,10 @@ pub struct ReproduceArgs {
     #[arg(long, conflicts_with = "resume")]
     pub quick: bool,
     /// Output directory (default: runs/reproduce/).
-    #[arg(long, conflicts_with = "resume")]
+    #[arg(long, value_name = "DIR", conflicts_with = "resume")]
     pub out: Option<PathBuf>,
-    /// Worker threads (default: all cores). Results do not depend on it.
-    #[arg(long)]
+    /// Worker threads (default: one per core). Results do not depend on it.
+    #[arg(long, value_parser = thread_count)]
     pub threads: Option<usize>,
     /// Continue the reproduction in DIR: finished runs are kept, the rest are run.
     #[arg(long, value_name = "DIR")]
@@ -290,4 +290,13 @@ pub struct ReproduceArgs {
     /// Replace an existing reproduction in the output directory.
     #[arg(long, conflicts_with = "resume")]
     pub force: bool,
+}
+
+/// `--threads N`: at least one (leave the flag out for one per core).
+fn thread_count(text: &str) -> Result<usize, String> {
+    match text.parse::<usize>() {
+        Ok(0) => Err("must be at least 1 (leave --threads out for one per core)".into()),
+        Ok(n) => Ok(n),
+        Err(e) => Err(e.to_string()),
+    }
 }

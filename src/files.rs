@@ -12,12 +12,11 @@ use anyhow::Context;
 
 use crate::input::bad;
 
-/// The lock file of an output directory.
-pub const LOCK: &str = ".gatebot.lock";
-
 /// An output directory held by one command for its whole life: created if missing, locked
-/// against any other gatebot writing there (an advisory lock on [`LOCK`], released when the
-/// process ends, killed or not), and checked so that no file is replaced without `--force`.
+/// against any other gatebot writing there (an advisory lock on the directory itself, so that
+/// nothing is left behind; a `.gatebot.lock` file in it where a directory cannot be opened,
+/// on Windows), released when the process ends, killed or not; and checked so that no file
+/// is replaced without `--force`.
 #[derive(Debug)]
 pub struct OutDir {
     path: PathBuf,
@@ -43,13 +42,7 @@ impl OutDir {
     /// system cannot lock, the command goes on with a warning.
     pub fn lock(dir: &Path) -> anyhow::Result<Self> {
         create_dir(dir)?;
-        let path = dir.join(LOCK);
-        let file = File::options()
-            .create(true)
-            .truncate(false)
-            .write(true)
-            .open(&path)
-            .with_context(|| format!("cannot open {}", path.display()))?;
+        let file = lock_handle(dir).with_context(|| format!("cannot lock {}", dir.display()))?;
         match file.try_lock() {
             Ok(()) => {}
             Err(TryLockError::WouldBlock) => {
@@ -74,6 +67,23 @@ impl OutDir {
     pub fn path(&self) -> &Path {
         &self.path
     }
+}
+
+/// What the lock of `dir` is taken on: the directory itself on Unix.
+#[cfg(unix)]
+fn lock_handle(dir: &Path) -> std::io::Result<File> {
+    File::open(dir)
+}
+
+/// What the lock of `dir` is taken on: `.gatebot.lock` in it, where a directory cannot be
+/// opened as a file.
+#[cfg(not(unix))]
+fn lock_handle(dir: &Path) -> std::io::Result<File> {
+    File::options()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(dir.join(".gatebot.lock"))
 }
 
 /// Refuses, unless `force`, to replace the file at `path` (a single-file output such as

@@ -75,7 +75,7 @@ fn text_kind(path: &Path, text: &str) -> Option<String> {
         .any(|d| first.split_whitespace().next() == Some(*d))
     {
         format!(
-            "a Berkeley PLA: make it one with `gatebot import --pla {} --out FILE.json`",
+            "a Berkeley PLA: make it one with `gatebot import --pla {} -o FILE.json`",
             path.display()
         )
     } else if lines.iter().any(|l| l.starts_with("module ")) {

@@ -235,7 +235,7 @@ fn other_gatebot_files_as_controller_say_what_they_are() {
             "handcoded",
             "--format",
             format,
-            "--out",
+            "-o",
             file.to_str().unwrap(),
         ];
         crate::common::assert_ok(&gatebot(tmp.path(), &args));
@@ -248,7 +248,7 @@ fn other_gatebot_files_as_controller_say_what_they_are() {
         "handcoded",
         "--format",
         "pla",
-        "--out",
+        "-o",
     ];
     let mut args = args.to_vec();
     args.push(pla.to_str().unwrap());
@@ -257,7 +257,7 @@ fn other_gatebot_files_as_controller_say_what_they_are() {
         tmp.path(),
         &pla,
         &format!(
-            "a Berkeley PLA: make it one with `gatebot import --pla {} --out FILE.json`",
+            "a Berkeley PLA: make it one with `gatebot import --pla {} -o FILE.json`",
             pla.display()
         ),
     );

@@ -42,7 +42,7 @@ fn run_case(kind: &str, input: &Path, dir: &Path) -> (String, std::process::Outp
             let target = out.join("c.json").display().to_string();
             (
                 path.clone(),
-                gatebot(dir, &["import", "--pla", &path, "--out", &target]),
+                gatebot(dir, &["import", "--pla", &path, "-o", &target]),
             )
         }
         "checkpoint" => {

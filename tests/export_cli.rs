@@ -42,7 +42,7 @@ fn assert_bad(dir: &Path, args: &[&str], phrases: &[&str]) {
 #[test]
 fn export_to_stdout_and_to_a_file() {
     let tmp = tempfile::tempdir().unwrap();
-    for spec in ["handcoded".to_string(), evolved()] {
+    for (k, spec) in ["handcoded".to_string(), evolved()].iter().enumerate() {
         for format in FORMATS {
             let o = gatebot(
                 tmp.path(),
@@ -51,7 +51,7 @@ fn export_to_stdout_and_to_a_file() {
             assert_ok(&o);
             let text = stdout(&o);
             assert!(!text.is_empty());
-            let out = tmp.path().join(format!("out.{format}"));
+            let out = tmp.path().join(format!("out{k}.{format}"));
             let o = gatebot(
                 tmp.path(),
                 &[
@@ -60,7 +60,7 @@ fn export_to_stdout_and_to_a_file() {
                     &spec,
                     "--format",
                     format,
-                    "--out",
+                    "-o",
                     out.to_str().unwrap(),
                 ],
             );
@@ -108,14 +108,14 @@ fn export_refuses_bad_input() {
 #[test]
 fn import_round_trips_an_exported_pla() {
     let tmp = tempfile::tempdir().unwrap();
-    for spec in ["handcoded".to_string(), evolved()] {
+    for (k, spec) in ["handcoded".to_string(), evolved()].iter().enumerate() {
         let original = if spec == "handcoded" {
             gatebot_core::ehw::handcoded::pla()
         } else {
             read_controller(Path::new(&spec))
         };
-        let pla_file = tmp.path().join("c.pla");
-        let json = tmp.path().join("c.json");
+        let pla_file = tmp.path().join(format!("c{k}.pla"));
+        let json = tmp.path().join(format!("c{k}.json"));
         assert_ok(&gatebot(
             tmp.path(),
             &[
@@ -124,7 +124,7 @@ fn import_round_trips_an_exported_pla() {
                 &spec,
                 "--format",
                 "pla",
-                "--out",
+                "-o",
                 pla_file.to_str().unwrap(),
             ],
         ));
@@ -134,7 +134,7 @@ fn import_round_trips_an_exported_pla() {
                 "import",
                 "--pla",
                 pla_file.to_str().unwrap(),
-                "--out",
+                "-o",
                 json.to_str().unwrap(),
             ],
         );
@@ -171,14 +171,14 @@ fn import_refuses_bad_pla_files() {
         all.extend_from_slice(phrases);
         assert_bad(
             tmp.path(),
-            &["import", "--pla", &file, "--out", "c.json"],
+            &["import", "--pla", &file, "-o", "c.json"],
             &all,
         );
         assert!(!tmp.path().join("c.json").exists());
     }
     assert_bad(
         tmp.path(),
-        &["import", "--pla", "missing.pla", "--out", "c.json"],
+        &["import", "--pla", "missing.pla", "-o", "c.json"],
         &["missing.pla"],
     );
 }
@@ -194,7 +194,7 @@ fn robot1_imports_and_minimizes_to_13_rows() {
             "import",
             "--pla",
             esp.to_str().unwrap(),
-            "--out",
+            "-o",
             "robot1.json",
         ],
     );

@@ -83,7 +83,7 @@ fn subdir(dir: &Path, sub: &str) -> PathBuf {
     d
 }
 
-/// `gatebot export --controller SPEC --format FORMAT --out dir/FILE`.
+/// `gatebot export --controller SPEC --format FORMAT -o dir/FILE`.
 fn export(dir: &Path, spec: &str, format: &str, file: &str) -> PathBuf {
     let out = dir.join(file);
     assert_ok(&gatebot(
@@ -94,7 +94,7 @@ fn export(dir: &Path, spec: &str, format: &str, file: &str) -> PathBuf {
             spec,
             "--format",
             format,
-            "--out",
+            "-o",
             out.to_str().unwrap(),
         ],
     ));
@@ -427,7 +427,7 @@ fn abc_proves_the_minimized_controller_equivalent() {
     .unwrap();
     assert_ok(&gatebot(
         &dir,
-        &["import", "--pla", "robot1.pla", "--out", "robot1.json"],
+        &["import", "--pla", "robot1.pla", "-o", "robot1.json"],
     ));
     let (json, min, _) = minimize(&dir, "robot1.json");
     assert_eq!(min.rows(), 13);

@@ -8,6 +8,7 @@ mod evolve;
 mod export_cli;
 mod hardware;
 mod help;
+mod outputs;
 mod reproduce;
 mod resume;
 mod run;

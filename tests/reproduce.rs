@@ -1,5 +1,7 @@
-//! `gatebot reproduce --quick`: the smoke test of the whole reproduction (issue: in CI), its
-//! files, the claims it must hold even when small, thread-count independence, and resuming.
+//! `gatebot reproduce`: the quick smoke test of the whole reproduction, its files and the
+//! claims it must hold even when small (the slow tier: `cargo test -- --ignored`); and, on a
+//! tiny plan (one seed, two generations), thread-count independence, resuming, and refusing
+//! to overwrite (the fast tier).
 
 use std::path::Path;
 
@@ -8,9 +10,19 @@ use serde_json::Value;
 use crate::common::{assert_ok, code, gatebot, read_json, stderr};
 
 fn quick(dir: &Path, out: &str, extra: &[&str]) -> Value {
-    let mut args = vec!["reproduce", "--quick", "--out", out];
-    args.extend(extra);
-    assert_ok(&gatebot(dir, &args));
+    reproduce(dir, &[&["--quick", "--out", out], extra].concat())
+}
+
+/// The tiny plan: every experiment and random search, for seed 1 and 2 generations.
+fn tiny(dir: &Path, out: &str, extra: &[&str]) -> Value {
+    let plan = ["--seeds", "1", "--generations", "2", "--out", out];
+    reproduce(dir, &[&plan[..], extra].concat())
+}
+
+/// `gatebot reproduce ARGS` (ending in `--out DIR`), and its reproduction.json.
+fn reproduce(dir: &Path, args: &[&str]) -> Value {
+    assert_ok(&gatebot(dir, &[&["reproduce"], args].concat()));
+    let out = args[args.iter().position(|a| *a == "--out").unwrap() + 1];
     read_json(&dir.join(out).join("reproduction.json"))
 }
 
@@ -25,6 +37,7 @@ fn results(mut r: Value) -> Value {
 /// The quick plan runs every experiment for seeds 1 and 2, random search on both training
 /// worlds, and writes the JSON, the Markdown, a self-contained HTML page and the figures.
 #[test]
+#[ignore = "slow tier (a quick reproduction, about 1.5 min on 2 cores): cargo test -- --ignored"]
 fn quick_reproduction_writes_every_table_and_figure() {
     let tmp = tempfile::tempdir().unwrap();
     let r = quick(tmp.path(), "rq", &[]);
@@ -233,13 +246,13 @@ fn quick_reproduction_writes_every_table_and_figure() {
 #[test]
 fn reproduction_is_deterministic_and_resumable() {
     let tmp = tempfile::tempdir().unwrap();
-    let one = quick(tmp.path(), "one", &["--threads", "1"]);
-    let two = quick(tmp.path(), "two", &["--threads", "2"]);
+    let one = tiny(tmp.path(), "one", &["--threads", "1"]);
+    let two = tiny(tmp.path(), "two", &["--threads", "2"]);
     assert_eq!(results(one.clone()), results(two));
 
     let dir = tmp.path().join("one");
     for lost in [
-        "jobs/concave-seed2.json",
+        "jobs/concave-seed1.json",
         "jobs/random-convex-seed1.json",
         "reproduction.json",
     ] {
@@ -259,7 +272,7 @@ fn reproduction_is_deterministic_and_resumable() {
 #[test]
 fn reproduction_refuses_to_overwrite_and_names_broken_files() {
     let tmp = tempfile::tempdir().unwrap();
-    quick(tmp.path(), "rq", &[]);
+    tiny(tmp.path(), "rq", &[]);
     let again = gatebot(tmp.path(), &["reproduce", "--quick", "--out", "rq"]);
     assert_eq!(code(&again), 2);
     assert!(stderr(&again).contains("--force"), "{}", stderr(&again));
@@ -298,7 +311,7 @@ fn reproduction_refuses_to_overwrite_and_names_broken_files() {
     assert!(message.contains("convex-seed1.json"), "{message}");
     assert_eq!(message.lines().count(), 1, "{message}");
     // --force replaces the reproduction, broken runs and all
-    quick(tmp.path(), "rq", &["--force"]);
+    tiny(tmp.path(), "rq", &["--force"]);
 }
 
 /// The committed reproduction (`docs/reproduction.md`) was made by the current model: when

@@ -5,7 +5,7 @@ use std::path::Path;
 use std::process::Stdio;
 use std::time::{Duration, Instant};
 
-use crate::common::{assert_ok, assert_same_files, command, gatebot, write};
+use crate::common::{assert_ok, assert_one_line_error, assert_same_files, command, gatebot, write};
 
 const GENERATIONS: &str = "20";
 
@@ -247,6 +247,7 @@ fn assert_files_whole(dir: &Path) {
 /// Twenty SIGKILLs at pseudo-random moments, each followed by `--resume`, end with exactly the
 /// files of an uninterrupted run, and no kill ever leaves a half-written file.
 #[test]
+#[ignore = "slow tier (about 1.5 min): cargo test -- --ignored"]
 fn twenty_random_kills_in_a_row_end_with_the_uninterrupted_files() {
     let tmp = tempfile::tempdir().unwrap();
     let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
@@ -323,10 +324,11 @@ fn twenty_random_kills_in_a_row_end_with_the_uninterrupted_files() {
     assert_same_files(&a, &b);
 }
 
-/// A run in generated worlds resumes exactly too: the checkpoint of generation 3 of a
-/// 4-generation run (worlds drawn every 2 generations, so its champion is of the first draw),
-/// its spec extended to 7 generations, resumes to the files of an uninterrupted 7-generation
-/// run, the drawn worlds included.
+/// A run in generated worlds resumes exactly too, and `--resume DIR --generations N` extends
+/// a finished run: the checkpoint of generation 3 of a 4-generation run (worlds drawn every 2
+/// generations, so its champion is of the first draw), resumed with 7 generations, ends with
+/// the files of an uninterrupted 7-generation run, the drawn worlds included. A limit the run
+/// has already passed is refused.
 #[test]
 fn resumed_generated_run_is_exact() {
     let tmp = tempfile::tempdir().unwrap();
@@ -356,15 +358,19 @@ fn resumed_generated_run_is_exact() {
     let path = b.join("checkpoint.json");
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(text.contains("\"champion\":[\""), "the champion is kept");
-    assert_eq!(text.matches("\"generations\":4").count(), 1);
-    std::fs::write(
-        &path,
-        text.replace("\"generations\":4", "\"generations\":7"),
-    )
-    .unwrap();
+    let b_dir = b.to_str().unwrap();
+    let o = gatebot(
+        tmp.path(),
+        &["evolve", "--resume", b_dir, "--generations", "3"],
+    );
+    assert_one_line_error(
+        &o,
+        2,
+        &["--generations 3: the run has done 4 generations already"],
+    );
     assert_ok(&gatebot(
         tmp.path(),
-        &["evolve", "--resume", b.to_str().unwrap()],
+        &["evolve", "--resume", b_dir, "--generations", "7"],
     ));
     assert_same_files(&a, &b);
     assert_same_files(&a.join("worlds"), &b.join("worlds"));

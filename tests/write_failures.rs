@@ -215,7 +215,7 @@ fn read_only_output_directory_is_one_line_naming_the_path() {
             "handcoded",
             "--format",
             "pla",
-            "--out",
+            "-o",
             pla.to_str().unwrap(),
         ],
     ));
@@ -257,13 +257,13 @@ fn read_only_output_directory_is_one_line_naming_the_path() {
                 "handcoded",
                 "--format",
                 "verilog",
-                "--out",
+                "-o",
                 &verilog,
             ],
             verilog.clone(),
         ),
         (
-            vec!["import", "--pla", pla.to_str().unwrap(), "--out", &json],
+            vec!["import", "--pla", pla.to_str().unwrap(), "-o", &json],
             json.clone(),
         ),
     ];

@@ -16,13 +16,27 @@ fn model() -> ModelParams {
     ModelParams::default()
 }
 
-/// 2,000 seeds of the default recipe: each world is valid as a file says (it reads back equal
-/// from its own TOML), breaks no rule, makes its 64 new positions, and fits the recipe.
+/// 400 seeds of the default recipe, the first 200 of training's range and of the held-out
+/// range, keep every rule (see [`assert_generated_worlds_keep_every_rule`]).
 #[test]
+fn four_hundred_generated_worlds_keep_every_rule() {
+    assert_generated_worlds_keep_every_rule(200);
+}
+
+/// The same for 2,000 seeds.
+#[test]
+#[ignore = "slow tier (about a minute): cargo test -- --ignored"]
 fn two_thousand_generated_worlds_keep_every_rule() {
+    assert_generated_worlds_keep_every_rule(1000);
+}
+
+/// The first `n` seeds of training's range and of the held-out range, under the default
+/// recipe: each world is valid as a file says (it reads back equal from its own TOML), breaks
+/// no rule, makes its 64 new positions, and fits the recipe; and concave shapes are drawn.
+fn assert_generated_worlds_keep_every_rule(n: u64) {
     let (recipe, m) = (Recipe::default(), model());
     let mut shapes_seen = 0usize;
-    for seed in (0..1000).chain(worldgen::HELD_OUT..worldgen::HELD_OUT + 1000) {
+    for seed in (0..n).chain(worldgen::HELD_OUT..worldgen::HELD_OUT + n) {
         let w = worldgen::generate(&recipe, seed, &m).unwrap_or_else(|e| panic!("{seed}: {e}"));
         let back = World::from_toml(&w.to_toml(&worldgen::header(seed)), "x", &m).unwrap();
         assert_eq!(back, w, "seed {seed} reads back from its file");
@@ -46,7 +60,7 @@ fn two_thousand_generated_worlds_keep_every_rule() {
         shapes_seen += w.obstacles.iter().filter(|o| !rules::is_convex(o)).count();
     }
     assert!(
-        shapes_seen > 1000,
+        shapes_seen as u64 > n,
         "concave shapes are drawn: {shapes_seen}"
     );
 }

@@ -115,11 +115,11 @@ pub fn assessment_json(controller: &str, rows: &[WorldAssessment], sources: &[St
 /// One line describing a world: its arena, obstacles, start, target and new positions.
 pub fn world_line(w: &World) -> String {
     format!(
-        "{:<11} {} × {} m, {} obstacles, start ({}, {}), target ({}, {}), {} new positions",
+        "{:<11} {} × {} m, {}, start ({}, {}), target ({}, {}), {} new positions",
         w.name,
         w.width,
         w.height,
-        w.obstacles.len(),
+        plural(w.obstacles.len() as u64, "obstacle"),
         w.start.x,
         w.start.y,
         w.target.x,
@@ -192,12 +192,12 @@ pub fn evolve_line(
     } else {
         format!(
             "did not reach all targets in {} generations; the best (generation {generation}) \
-             reached {} of {RESTARTS} and then was {} after {} steps",
+             reached {} of {RESTARTS} and then {} after {} steps",
             state.generation + 1,
             eval.reaches,
             match eval.outcome.as_str() {
                 "hit" => "hit an obstacle",
-                "stuck" => "stuck",
+                "stuck" => "was stuck",
                 other => other,
             },
             eval.steps
@@ -241,7 +241,7 @@ pub fn minimization_lines(controller: &str, original: &Pla, m: &Minimization) ->
         minimize::literals(original)
     );
     text += &format!(
-        "Minimized: {} rows after ({} AND fuses); {} ({} prime implicants, {} search nodes).\n",
+        "Minimized: {} rows after ({} AND fuses); {} ({}, {}).\n",
         min.rows(),
         minimize::literals(min),
         if m.result.exact {
@@ -250,8 +250,8 @@ pub fn minimization_lines(controller: &str, original: &Pla, m: &Minimization) ->
         } else {
             "the search stopped at its limit: the best cover found, not proved minimum"
         },
-        m.result.primes,
-        m.result.nodes
+        plural(m.result.primes as u64, "prime implicant"),
+        plural(m.result.nodes, "search node")
     );
     if let Some(u) = &m.unseen {
         let (name, free, e) = (&u.world, 256 - u.sensed.count(), &u.episode);
@@ -312,5 +312,13 @@ mod tests {
         let run = run_json("handcoded", &a);
         assert_eq!(run["input_states"], a.sensed.count());
         assert!(run_line("handcoded", &a).contains(&format!("{}/64 legs", a.legs)));
+    }
+}
+
+/// `1 obstacle`, `9 obstacles`.
+pub fn plural(n: u64, noun: &str) -> String {
+    match n {
+        1 => format!("1 {noun}"),
+        n => format!("{n} {noun}s"),
     }
 }

@@ -578,13 +578,14 @@ pub fn parse_berkeley_pla(text: &str) -> Result<BerkeleyPla, PlaError> {
         return pla_error(last_line.max(1), missing, "missing");
     };
     if let Some((p, line)) = declared
-        && p != cubes.len() {
-            return pla_error(
-                line,
-                ".p",
-                format!("declares {p} cubes, the file has {}", cubes.len()),
-            );
-        }
+        && p != cubes.len()
+    {
+        return pla_error(
+            line,
+            ".p",
+            format!("declares {p} cubes, the file has {}", cubes.len()),
+        );
+    }
     let default_names = |c: char, k: usize| (0..k).map(|i| format!("{c}{i}")).collect();
     Ok(BerkeleyPla {
         inputs,

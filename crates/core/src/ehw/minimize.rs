@@ -483,10 +483,11 @@ impl CoverProblem {
             for x in cube_states(p, f.inputs) {
                 for j in 0..f.outputs {
                     if p.or >> j & 1 == 1
-                        && let Some(&e) = element.get(&(x, j)) {
-                            set[e / 64] |= 1 << (e % 64);
-                            any = true;
-                        }
+                        && let Some(&e) = element.get(&(x, j))
+                    {
+                        set[e / 64] |= 1 << (e % 64);
+                        any = true;
+                    }
                 }
             }
             if !any {

@@ -68,7 +68,7 @@ fn headline(findings: &Findings, replays: &Replays) -> String {
             solved_text(runs),
             solved_at(runs).map_or(String::new(), |s| format!(
                 " (median generation {})",
-                s.median
+                count_text(s.median)
             ))
         )
     };
@@ -164,8 +164,23 @@ fn figures(findings: &Findings) -> Result<Vec<FigureFile>, ReplayError> {
 fn spread_text(s: Option<Spread>) -> String {
     match s {
         None => "—".into(),
-        Some(s) if s.n == 1 => format!("{:.0}", s.median),
-        Some(s) => format!("median {:.0} (quartiles {:.0}–{:.0})", s.median, s.q1, s.q3),
+        Some(s) if s.n == 1 => count_text(s.median),
+        Some(s) => format!(
+            "median {} (quartiles {}–{})",
+            count_text(s.median),
+            count_text(s.q1),
+            count_text(s.q3)
+        ),
+    }
+}
+
+/// A statistic of counts (generations, rows): whole, or halfway between two (`36.5`), as
+/// medians and quartiles of counts are; other values to one decimal.
+fn count_text(x: f64) -> String {
+    if x.fract() == 0.0 {
+        format!("{x:.0}")
+    } else {
+        format!("{x:.1}")
     }
 }
 
