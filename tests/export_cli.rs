@@ -46,7 +46,7 @@ fn export_to_stdout_and_to_a_file() {
         for format in FORMATS {
             let o = gatebot(
                 tmp.path(),
-                &["export", "--controller", &spec, "--format", format],
+                &["export", "--controller", spec, "--format", format],
             );
             assert_ok(&o);
             let text = stdout(&o);
@@ -57,7 +57,7 @@ fn export_to_stdout_and_to_a_file() {
                 &[
                     "export",
                     "--controller",
-                    &spec,
+                    spec,
                     "--format",
                     format,
                     "-o",
@@ -112,7 +112,7 @@ fn import_round_trips_an_exported_pla() {
         let original = if spec == "handcoded" {
             gatebot_core::ehw::handcoded::pla()
         } else {
-            read_controller(Path::new(&spec))
+            read_controller(Path::new(spec))
         };
         let pla_file = tmp.path().join(format!("c{k}.pla"));
         let json = tmp.path().join(format!("c{k}.json"));
@@ -121,7 +121,7 @@ fn import_round_trips_an_exported_pla() {
             &[
                 "export",
                 "--controller",
-                &spec,
+                spec,
                 "--format",
                 "pla",
                 "-o",

@@ -270,6 +270,14 @@ pub fn minimization_lines(controller: &str, original: &Pla, m: &Minimization) ->
     text
 }
 
+/// `1 obstacle`, `9 obstacles`.
+pub fn plural(n: u64, noun: &str) -> String {
+    match n {
+        1 => format!("1 {noun}"),
+        n => format!("{n} {noun}s"),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -312,13 +320,5 @@ mod tests {
         let run = run_json("handcoded", &a);
         assert_eq!(run["input_states"], a.sensed.count());
         assert!(run_line("handcoded", &a).contains(&format!("{}/64 legs", a.legs)));
-    }
-}
-
-/// `1 obstacle`, `9 obstacles`.
-pub fn plural(n: u64, noun: &str) -> String {
-    match n {
-        1 => format!("1 {noun}"),
-        n => format!("{n} {noun}s"),
     }
 }
