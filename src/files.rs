@@ -12,6 +12,10 @@ use anyhow::Context;
 
 use crate::input::bad;
 
+/// How the temporary files of [`write_atomic`] are named: `.gatebot-XXXXXX.tmp`.
+const TEMP_PREFIX: &str = ".gatebot-";
+const TEMP_SUFFIX: &str = ".tmp";
+
 /// An output directory held by one command for its whole life: created if missing, locked
 /// against any other gatebot writing there (an advisory lock on the directory itself, so that
 /// nothing is left behind; a `.gatebot.lock` file in it where a directory cannot be opened,
@@ -44,7 +48,7 @@ impl OutDir {
         create_dir(dir)?;
         let file = lock_handle(dir).with_context(|| format!("cannot lock {}", dir.display()))?;
         match file.try_lock() {
-            Ok(()) => {}
+            Ok(()) => remove_stale_temporaries(dir)?,
             Err(TryLockError::WouldBlock) => {
                 return bad(
                     dir.display(),
@@ -67,6 +71,33 @@ impl OutDir {
     pub fn path(&self) -> &Path {
         &self.path
     }
+}
+
+/// Removes the temporary files that a writer killed mid-write left in `dir` and in its
+/// subdirectories (`worlds/`, `jobs/`, `figures/`): while the lock is held, no other gatebot
+/// is writing them (where it cannot be taken, they are left).
+fn remove_stale_temporaries(dir: &Path) -> anyhow::Result<()> {
+    let list = |d: &Path| -> Vec<fs::DirEntry> {
+        fs::read_dir(d).map_or_else(|_| Vec::new(), |r| r.filter_map(Result::ok).collect())
+    };
+    let mut entries = list(dir);
+    let subdirs: Vec<PathBuf> = entries
+        .iter()
+        .filter(|e| e.file_type().is_ok_and(|t| t.is_dir()))
+        .map(|e| e.path())
+        .collect();
+    for sub in subdirs {
+        entries.extend(list(&sub));
+    }
+    for entry in entries {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let is_temporary = name.starts_with(TEMP_PREFIX) && name.ends_with(TEMP_SUFFIX);
+        if is_temporary && entry.file_type().is_ok_and(|t| t.is_file()) {
+            let path = entry.path();
+            fs::remove_file(&path).with_context(|| format!("cannot remove {}", path.display()))?;
+        }
+    }
+    Ok(())
 }
 
 /// What the lock of `dir` is taken on: the directory itself on Unix.
@@ -125,7 +156,7 @@ pub fn write_atomic(path: &Path, contents: &[u8], durable: bool) -> anyhow::Resu
 /// the umask on Unix; tempfile's own default is 0600).
 fn temp_file_in(dir: &Path) -> std::io::Result<tempfile::NamedTempFile> {
     let mut builder = tempfile::Builder::new();
-    builder.prefix(".gatebot-").suffix(".tmp");
+    builder.prefix(TEMP_PREFIX).suffix(TEMP_SUFFIX);
     #[cfg(unix)]
     {
         use std::os::unix::fs::PermissionsExt;
@@ -171,6 +202,31 @@ mod tests {
         assert!(second.to_string().contains("another gatebot"), "{second}");
         drop(first);
         OutDir::claim(dir.path(), &[], false).unwrap();
+    }
+
+    #[test]
+    fn a_lock_removes_what_a_killed_writer_left_and_nothing_else() {
+        let dir = tempfile::tempdir().unwrap();
+        fs::create_dir(dir.path().join("jobs")).unwrap();
+        let left = ["a.json", ".gatebot-x.json", "jobs/b.json"];
+        for name in [&left[..], &[".gatebot-Ab12.tmp", "jobs/.gatebot-Cd34.tmp"]].concat() {
+            fs::write(dir.path().join(name), "x").unwrap();
+        }
+        OutDir::lock(dir.path()).unwrap();
+        let mut found: Vec<String> = ["", "jobs/"]
+            .iter()
+            .flat_map(|sub| {
+                fs::read_dir(dir.path().join(sub))
+                    .unwrap()
+                    .map(|e| e.unwrap())
+                    .filter(|e| e.file_type().unwrap().is_file())
+                    .map(move |e| format!("{sub}{}", e.file_name().to_string_lossy()))
+            })
+            .collect();
+        found.sort();
+        let mut expected = left.map(String::from).to_vec();
+        expected.sort();
+        assert_eq!(found, expected);
     }
 
     #[test]
