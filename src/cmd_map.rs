@@ -4,7 +4,7 @@
 use crate::args::MapArgs;
 use crate::figures;
 use crate::files::OutDir;
-use crate::input::{controller_label, load_config, load_robot_controller, load_task};
+use crate::input::{load_config, load_robot_controller, load_task, out_dir_for};
 
 pub fn map(args: &MapArgs) -> anyhow::Result<()> {
     let (_, _, controller) = load_robot_controller(&args.controller)?;
@@ -15,10 +15,7 @@ pub fn map(args: &MapArgs) -> anyhow::Result<()> {
         }
         None => None,
     };
-    let dir = match &args.out {
-        Some(dir) => dir.clone(),
-        None => format!("runs/map-{}", controller_label(&args.controller)).into(),
-    };
+    let dir = out_dir_for(args.out.as_ref(), "map", &args.controller);
     let held = OutDir::claim(&dir, &figures::MAP, args.force)?;
     let sensed_ref = sensed.as_ref().map(|(v, w)| (v, w.as_str()));
     figures::write_map(held.path(), controller.table(), sensed_ref)?;

@@ -9,7 +9,7 @@ use gatebot_render::text;
 
 use crate::args::{DontCare, MinimizeArgs};
 use crate::files::{OutDir, write_atomic};
-use crate::input::{bad, controller_label, load_config, load_controller, load_task};
+use crate::input::{bad, load_config, load_controller, load_task, out_dir_for};
 
 /// The files `minimize` writes.
 const FILES: [&str; 2] = ["minimized.json", "minimized.pla"];
@@ -32,10 +32,7 @@ pub fn minimize(args: &MinimizeArgs) -> anyhow::Result<()> {
     let lines = text::minimization_lines(&args.controller, &pla, &minimization);
     outln!("{}", lines.trim_end())?;
     let out_file = minimization.file(&file, &args.controller);
-    let dir = match &args.out {
-        Some(dir) => dir.clone(),
-        None => format!("runs/minimize-{}", controller_label(&args.controller)).into(),
-    };
+    let dir = out_dir_for(args.out.as_ref(), "minimize", &args.controller);
     let held = OutDir::claim(&dir, &FILES, args.force)?;
     let json_path = held.path().join(FILES[0]);
     let pla_path = held.path().join(FILES[1]);

@@ -208,18 +208,22 @@ pub fn load_recipe(path: Option<&PathBuf>) -> anyhow::Result<Recipe> {
     }
 }
 
-/// A short name for the controller `spec` names, for default output directories:
-/// `handcoded`, or the file's stem after its directory's name (`runs/convex-seed1/best.json`
-/// is `convex-seed1-best`).
-pub fn controller_label(spec: &str) -> String {
+/// The output directory of `command` (`map`, `minimize`) for the controller `spec`: `--out`
+/// when given, else `runs/COMMAND-NAME/`, NAME being `handcoded` or the file's stem after its
+/// directory's name (`runs/convex-seed1/best.json` is `convex-seed1-best`).
+pub fn out_dir_for(out: Option<&PathBuf>, command: &str, spec: &str) -> PathBuf {
+    if let Some(dir) = out {
+        return dir.clone();
+    }
     let path = Path::new(spec);
     let stem = path
         .file_stem()
         .map_or_else(|| "controller".into(), |s| s.to_string_lossy().into_owned());
-    match path.parent().and_then(Path::file_name) {
+    let name = match path.parent().and_then(Path::file_name) {
         Some(dir) => format!("{}-{stem}", dir.to_string_lossy()),
         None => stem,
-    }
+    };
+    PathBuf::from(format!("runs/{command}-{name}"))
 }
 
 /// The legs of `--legs SPEC`: comma-separated leg numbers and ranges `A-B`, each in 1..=64
