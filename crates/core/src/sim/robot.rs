@@ -865,6 +865,81 @@ mod tests {
         assert!(hits > 500, "the sample must include hits: {hits}");
     }
 
+    /// Whether the fast step agrees with the reference (sense, then advance) at `frame`,
+    /// for every motion.
+    fn step_agrees(s: &Scene, frame: &Frame) -> bool {
+        let inputs = s.sense(frame);
+        Motion::ALL
+            .iter()
+            .all(|&motion| s.step(frame, |_| motion) == (inputs, motion, s.advance(frame, motion)))
+    }
+
+    /// Poses that put the geometry's boundaries exactly where the tests decide: a ray's far
+    /// end (the sensor range) or near end (the periphery) on a point of an edge or on its end,
+    /// and the robot's disc touching an edge or an edge's end.
+    fn boundary_frames(s: &Scene, rng: &mut crate::rng::Prng) -> Vec<Frame> {
+        use rand::RngExt;
+        let mut frames = Vec::new();
+        for e in s.edges() {
+            for _ in 0..40 {
+                let t = [0.0, 1.0, rng.random_range(0.0..1.0)][rng.random_range(0..3)];
+                let q = e.a + (e.b - e.a) * t;
+                let heading = rng.random_range(-PI..PI);
+                let dir = Vec2::from_angle(heading);
+                let frame = Frame {
+                    pose: Pose::new(0.0, 0.0, heading),
+                    dir,
+                };
+                let r = rng.random_range(0..10);
+                let u = frame.in_world(s.rays[r]);
+                let reach = [s.radius + s.range, s.radius][rng.random_range(0..2)];
+                // the ray's end on q, or the disc touching q from a random side
+                let p = if rng.random_range(0..2) == 0 {
+                    q - u * reach
+                } else {
+                    q - Vec2::from_angle(rng.random_range(-PI..PI)) * s.radius
+                };
+                frames.push(Frame {
+                    pose: Pose::new(p.x, p.y, heading),
+                    dir,
+                });
+            }
+        }
+        frames
+    }
+
+    #[test]
+    fn fast_step_matches_the_reference_on_random_and_boundary_poses() {
+        use crate::rng::Prng;
+        use rand::{RngExt, SeedableRng};
+        let model = ModelParams::default();
+        let mut rng = Prng::seed_from_u64(16);
+        let (mut random, mut boundary) = (0, 0);
+        for group in crate::sim::world::GROUPS {
+            for (name, _) in group.worlds {
+                let world = crate::sim::world::World::builtin(name, &model)
+                    .unwrap()
+                    .unwrap();
+                let s = Scene::new(world.edges(), world.target, &model);
+                for _ in 0..12_000 {
+                    let frame = at(
+                        rng.random_range(-0.5..world.width + 0.5),
+                        rng.random_range(-0.5..world.height + 0.5),
+                        rng.random_range(-PI..PI),
+                    );
+                    assert!(step_agrees(&s, &frame), "{name}: {frame:?}");
+                    random += 1;
+                }
+                for frame in boundary_frames(&s, &mut rng) {
+                    assert!(step_agrees(&s, &frame), "{name}: {frame:?}");
+                    boundary += 1;
+                }
+            }
+        }
+        assert!(random >= 100_000, "{random} random poses");
+        assert!(boundary >= 10_000, "{boundary} boundary poses");
+    }
+
     #[test]
     fn partial_steps_end_where_the_motion_does() {
         let s = scene();
