@@ -18,6 +18,8 @@ use crate::sim::robot::{Motion, Pose, Scene};
 use crate::sim::simulator::Simulator;
 use crate::sim::world::{RESTARTS, World, WorldError};
 
+use rayon::prelude::*;
+
 /// The reactive controller as the robot runs it: the motion code for each of the 256 input
 /// states, computed once from the EHW's truth table.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -147,6 +149,14 @@ struct Leg<R> {
     steps: u32,
 }
 
+/// One leg driven on its own, as [`Task::assess`] gathers them: how it ended, its steps and
+/// where the robot was at the end.
+struct LegSummary {
+    end: LegEnd,
+    steps: u32,
+    pose: Pose,
+}
+
 /// A world made ready for episodes: its simulator (by default the exact one, [`Scene`]), the
 /// 64 new positions, and the model.
 #[derive(Debug, Clone)]
@@ -210,27 +220,6 @@ impl<S: Simulator> Task<S> {
     /// The fitness of a controller: one episode with nothing watching.
     pub fn evaluate(&self, controller: &Controller) -> Evaluation {
         self.run(controller, &mut ())
-    }
-
-    /// The episode of `controller`, and how many of the 64 legs it completes when each is
-    /// driven on its own: leg 0 from the start, leg k from new position k, each until a reach,
-    /// a hit or `max_steps`. The episode drives the same legs in the same order and stops at
-    /// the first failure, so only the legs after that one are driven again.
-    pub fn assess(&self, controller: &Controller) -> Assessment {
-        let episode = self.evaluate(controller);
-        let mut assessment = Assessment {
-            episode,
-            legs: episode.reaches,
-            steps: episode.steps,
-        };
-        // leg k + 1 starts at new position k + 1, which is `restarts[k]`
-        let failed = (episode.reaches as usize).min(RESTARTS - 1);
-        for &start in &self.restarts[failed..RESTARTS - 1] {
-            let leg = self.drive_leg(controller, self.simulator.place(start), 0, &mut ());
-            assessment.steps += u64::from(leg.steps);
-            assessment.legs += u32::from(leg.end == LegEnd::Reached);
-        }
-        assessment
     }
 
     /// Each of the 64 legs driven on its own, as [`Task::assess`] counts them (leg 0 from the
@@ -305,8 +294,6 @@ impl<S: Simulator> Task<S> {
         controller: &Controller,
         observer: &mut O,
     ) -> Evaluation {
-        let target = self.world.target;
-        let max_steps = self.model.max_steps;
         let mut robot = self.simulator.place(self.world.start);
         let mut reaches = 0u32;
         let mut steps = 0u64;
@@ -329,7 +316,24 @@ impl<S: Simulator> Task<S> {
             observer.reach(reaches, Some(&next));
             robot = self.simulator.place(next);
         };
-        let distance = self.simulator.pose(&robot).position().dist(target);
+        let end = self.simulator.pose(&robot);
+        let evaluation = self.evaluation(reaches, steps, leg_steps, &end, outcome);
+        observer.end(&evaluation);
+        evaluation
+    }
+
+    /// The episode's result and fitness from its reaches, its steps, the steps of its last
+    /// leg, where the robot ended and how.
+    fn evaluation(
+        &self,
+        reaches: u32,
+        steps: u64,
+        leg_steps: u32,
+        end: &Pose,
+        outcome: Outcome,
+    ) -> Evaluation {
+        let max_steps = self.model.max_steps;
+        let distance = end.position().dist(self.world.target);
         let s = if outcome == Outcome::Hit {
             max_steps
         } else {
@@ -338,16 +342,68 @@ impl<S: Simulator> Task<S> {
         let fitness = reaches as f64
             + 0.5 * (1.0 - distance / self.world.env_dim())
             + 0.5 * (1.0 - s as f64 / max_steps as f64);
-        let evaluation = Evaluation {
+        Evaluation {
             reaches,
             steps,
             leg_steps,
             distance,
             outcome,
             fitness,
+        }
+    }
+
+    /// Where leg `k` starts: the start for leg 0, new position k for leg k.
+    fn leg_start(&self, k: usize) -> Pose {
+        if k == 0 {
+            self.world.start
+        } else {
+            self.restarts[k - 1]
+        }
+    }
+}
+
+impl<S: Simulator + Sync> Task<S> {
+    /// The episode of `controller`, and how many of the 64 legs it completes when each is
+    /// driven on its own: leg 0 from the start, leg k from new position k, each until a reach,
+    /// a hit or `max_steps`. Each leg starts at rest from a fixed pose, so the legs do not
+    /// depend on one another: all 64 are driven on their own, in parallel (rayon, on the
+    /// caller's pool), and the episode, which drives the same legs in the same order and stops
+    /// at the first failure, is read off them. Gathered in order, the result is the same on
+    /// any number of threads, and the same as [`Task::evaluate`]'s episode.
+    pub fn assess(&self, controller: &Controller) -> Assessment {
+        let legs: Vec<LegSummary> = (0..RESTARTS)
+            .into_par_iter()
+            .map(|k| {
+                let robot = self.simulator.place(self.leg_start(k));
+                let leg = self.drive_leg(controller, robot, k as u32, &mut ());
+                LegSummary {
+                    end: leg.end,
+                    steps: leg.steps,
+                    pose: self.simulator.pose(&leg.robot),
+                }
+            })
+            .collect();
+        let failed = legs.iter().position(|l| l.end != LegEnd::Reached);
+        let episode_legs = &legs[..failed.map_or(RESTARTS, |f| f + 1)];
+        let last = &episode_legs[episode_legs.len() - 1];
+        let outcome = match last.end {
+            LegEnd::Hit => Outcome::Hit,
+            LegEnd::Stuck => Outcome::Stuck,
+            LegEnd::Reached => Outcome::Done,
         };
-        observer.end(&evaluation);
-        evaluation
+        let steps = |legs: &[LegSummary]| legs.iter().map(|l| u64::from(l.steps)).sum();
+        let reaches = failed.unwrap_or(RESTARTS) as u32;
+        Assessment {
+            episode: self.evaluation(
+                reaches,
+                steps(episode_legs),
+                last.steps,
+                &last.pose,
+                outcome,
+            ),
+            legs: legs.iter().filter(|l| l.end == LegEnd::Reached).count() as u32,
+            steps: steps(&legs),
+        }
     }
 }
 
@@ -490,6 +546,37 @@ target = { x = 3.0, y = 2.0 }
             let a = t.assess(&c);
             assert_eq!(LegVisit::reached_count(&legs), a.legs);
             assert_eq!(LegVisit::episode_reaches(&legs), a.episode.reaches);
+        }
+    }
+
+    /// A controller whose every input state gets a random motion.
+    fn random_controller(rng: &mut crate::rng::Prng) -> Controller {
+        use rand::RngExt;
+        Controller {
+            table: std::array::from_fn(|_| rng.random_range(0..8)),
+        }
+    }
+
+    #[test]
+    fn assess_reads_the_episode_off_the_legs_driven_on_their_own() {
+        use rand::SeedableRng;
+        let model = ModelParams::default();
+        let mut rng = crate::rng::Prng::seed_from_u64(16);
+        for name in ["convex", "concave"] {
+            let world = World::builtin(name, &model).unwrap().unwrap();
+            let t = Task::new(world, model).unwrap();
+            let mut controllers: Vec<Controller> =
+                (0..40).map(|_| random_controller(&mut rng)).collect();
+            controllers.push(Controller::from_pla(&crate::ehw::handcoded::pla()).unwrap());
+            let mut outcomes = Vec::new();
+            for c in &controllers {
+                let a = t.assess(c);
+                assert_eq!(a.episode, t.evaluate(c), "{name}");
+                let legs = t.leg_visits(c);
+                assert_eq!(a.legs, LegVisit::reached_count(&legs), "{name}");
+                outcomes.push(a.episode.outcome);
+            }
+            assert!(outcomes.contains(&Outcome::Hit), "{name}: {outcomes:?}");
         }
     }
 
