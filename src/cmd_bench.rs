@@ -1,6 +1,7 @@
 //! `gatebot bench`: the speed of the parts that matter, on this machine: the PLA truth table,
-//! one robot step, and a paper-scale evolution (population 20, 300 generations, no early stop)
-//! on one thread and on all.
+//! one robot step, the cost of a step as worlds grow (lattice worlds of 10 to 10,000 obstacles
+//! at one density, and 100 obstacles in ever larger arenas), and a paper-scale evolution
+//! (population 20, 300 generations, no early stop) on one thread and on all.
 
 use std::hint::black_box;
 use std::io::Write as _;
@@ -11,7 +12,10 @@ use gatebot_core::ehw::pla::Pla;
 use gatebot_core::learn::evolve::Evolution;
 use gatebot_core::learn::ga;
 use gatebot_core::learn::params::GaParams;
+use gatebot_core::sim::lattice;
 use gatebot_core::sim::params::ModelParams;
+use gatebot_core::sim::robot::Scene;
+use gatebot_core::sim::simulator::Simulator;
 use gatebot_core::sim::task::{Controller, Task};
 use gatebot_core::sim::world::World;
 use serde_json::json;
@@ -36,6 +40,14 @@ pub fn bench(args: &BenchArgs) -> anyhow::Result<()> {
     say("robot step on convex (hand-coded controller) ...");
     let step_ns = step_ns(&task);
     say(&format!("  {step_ns:.1} ns"));
+
+    say("cost of a step as worlds grow (lattice worlds, hand-coded controller) ...");
+    let scaling = scaling(&model, |row| {
+        say(&format!(
+            "  {:>6} obstacles, {:>5.0} m arena: {:.1} ns/step (scene built in {:.1} ms)",
+            row.obstacles, row.arena_m, row.ns_per_step, row.build_ms
+        ))
+    });
 
     let ga = GaParams {
         generations: args.generations,
@@ -74,6 +86,14 @@ pub fn bench(args: &BenchArgs) -> anyhow::Result<()> {
         "all_threads_seconds": all.seconds,
         "all_threads_ns_per_step": all.ns_per_step(),
         "peak_rss_mb": peak_rss_mb(),
+        "scaling": scaling.iter().map(|r| json!({
+            "sweep": r.sweep,
+            "obstacles": r.obstacles,
+            "arena_m": r.arena_m,
+            "ns_per_step": r.ns_per_step,
+            "steps": r.steps,
+            "build_ms": r.build_ms,
+        })).collect::<Vec<_>>(),
     });
     if args.json {
         outln!("{}", serde_json::to_string_pretty(&summary)?)?;
@@ -86,6 +106,17 @@ pub fn bench(args: &BenchArgs) -> anyhow::Result<()> {
             all.seconds,
             peak_rss_mb().unwrap_or(f64::NAN)
         )?;
+        outln!("cost of a step as worlds grow (hand-coded controller, lattice worlds):")?;
+        outln!("  sweep      obstacles   arena m   ns/step")?;
+        for r in &scaling {
+            outln!(
+                "  {:<9} {:>10} {:>9.0} {:>9.1}",
+                r.sweep,
+                r.obstacles,
+                r.arena_m,
+                r.ns_per_step
+            )?;
+        }
     }
     Ok(())
 }
@@ -119,6 +150,98 @@ fn step_ns(task: &Task) -> f64 {
         steps += black_box(task.evaluate(black_box(&controller))).steps;
     }
     start.elapsed().as_secs_f64() * 1e9 / steps as f64
+}
+
+/// Obstacles per square metre of the obstacle sweep: about the built-in `convex`'s (9 in
+/// 5 × 5 m).
+const DENSITY: f64 = 0.4;
+
+/// One world of the scaling table.
+struct ScalingRow {
+    /// `obstacles` (constant density) or `arena` (100 obstacles, growing arena).
+    sweep: &'static str,
+    obstacles: usize,
+    arena_m: f64,
+    ns_per_step: f64,
+    /// Robot steps of one batch.
+    steps: u64,
+    /// Time to build the scene (edges and their grid), ms.
+    build_ms: f64,
+}
+
+/// The cost of a step as worlds grow: lattice worlds of 10, 100, 1,000 and 10,000 obstacles at
+/// [`DENSITY`], then 100 obstacles in arenas of 16 to 500 m.
+fn scaling(model: &ModelParams, mut each: impl FnMut(&ScalingRow)) -> Vec<ScalingRow> {
+    let obstacles =
+        [10usize, 100, 1_000, 10_000].map(|n| ("obstacles", n, (n as f64 / DENSITY).sqrt()));
+    let arenas = [16.0, 50.0, 160.0, 500.0].map(|side| ("arena", 100, side));
+    obstacles
+        .into_iter()
+        .chain(arenas)
+        .map(|(sweep, n, side)| {
+            let row = scaling_row(model, sweep, n, side);
+            each(&row);
+            row
+        })
+        .collect()
+}
+
+/// Steps of one leg at most: 5 m of travel.
+const LEG_STEPS: u32 = 100;
+
+/// The hand-coded controller driven from the start and from each of the 64 new positions of the
+/// lattice world of `obstacles` in `side` metres, for at most [`LEG_STEPS`] steps or until it
+/// reaches the target or hits: ns per step, the median of 9 batches.
+fn scaling_row(
+    model: &ModelParams,
+    sweep: &'static str,
+    obstacles: usize,
+    side: f64,
+) -> ScalingRow {
+    let world = lattice::lattice(obstacles, side, 16).expect("at least 3 × 3 cells");
+    let start = Instant::now();
+    let scene = Scene::new(world.edges(), world.target, model);
+    let build_ms = start.elapsed().as_secs_f64() * 1e3;
+    let controller = Controller::from_pla(&handcoded::pla()).expect("robot-sized");
+    let poses: Vec<_> = std::iter::once(world.start)
+        .chain(world.restarts.iter().flatten().copied())
+        .collect();
+    let reach2 = model.reach_radius * model.reach_radius;
+    let batch = || {
+        let mut steps = 0u64;
+        for &pose in &poses {
+            let mut robot = scene.place(pose);
+            for _ in 0..LEG_STEPS {
+                steps += 1;
+                let (_, _, hit) = Simulator::step(&scene, &mut robot, |x| controller.motion(x));
+                let to = robot.position() - world.target;
+                if hit || to.dot(to) <= reach2 {
+                    break;
+                }
+            }
+        }
+        black_box(steps)
+    };
+    let steps = batch();
+    let mut times: Vec<f64> = (0..9)
+        .map(|_| {
+            let start = Instant::now();
+            let mut total = 0;
+            while start.elapsed().as_secs_f64() < 0.02 {
+                total += batch();
+            }
+            start.elapsed().as_secs_f64() * 1e9 / total as f64
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    ScalingRow {
+        sweep,
+        obstacles,
+        arena_m: side,
+        ns_per_step: times[times.len() / 2],
+        steps,
+        build_ms,
+    }
 }
 
 struct RunTime {

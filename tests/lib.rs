@@ -3,6 +3,7 @@
 mod assess;
 mod bad_input;
 mod bad_input_corpus;
+mod bench;
 mod common;
 mod evolve;
 mod export_cli;

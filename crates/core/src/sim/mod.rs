@@ -6,6 +6,7 @@
 //! the experiments (`learn`, `experiments`).
 
 pub mod geom;
+pub mod lattice;
 pub mod params;
 pub mod robot;
 pub mod rules;

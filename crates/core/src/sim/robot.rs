@@ -352,19 +352,45 @@ impl EdgeGrid {
         let nx = (max_x / cell).ceil().max(1.0) as usize;
         let ny = (max_y / cell).ceil().max(1.0) as usize;
         let reach = near + cell * std::f64::consts::FRAC_1_SQRT_2;
-        let mut spans = Vec::with_capacity(nx * ny);
-        let mut indices = Vec::new();
-        for j in 0..ny {
-            for i in 0..nx {
-                let q = Vec2::new((i as f64 + 0.5) * cell, (j as f64 + 0.5) * cell);
-                let start = indices.len() as u32;
-                for (k, e) in edges.iter().enumerate() {
-                    if e.dist_to_point(q) <= reach {
-                        indices.push(k as u32);
+        let centre =
+            |i: usize, j: usize| Vec2::new((i as f64 + 0.5) * cell, (j as f64 + 0.5) * cell);
+        // each edge visits only the cells of its bounding box widened by `reach` (a cell more
+        // each way against rounding), so that building costs the edges' area, not cells × edges;
+        // the test is the same, so every cell lists the same edges in the same order
+        let range = |lo: f64, hi: f64, n: usize| {
+            let first = ((lo - reach) / cell - 1.5).floor().max(0.0) as usize;
+            let last = (((hi + reach) / cell + 0.5).ceil().max(0.0) as usize).min(n - 1);
+            first..=last
+        };
+        let mut pairs: Vec<(u32, u32)> = Vec::new();
+        for (k, e) in edges.iter().enumerate() {
+            let [min_x, max_x, min_y, max_y] = bounding_box(e);
+            for j in range(min_y, max_y, ny) {
+                for i in range(min_x, max_x, nx) {
+                    if e.dist_to_point(centre(i, j)) <= reach {
+                        pairs.push(((j * nx + i) as u32, k as u32));
                     }
                 }
-                spans.push((start, indices.len() as u32 - start));
             }
+        }
+        // by cell, and within a cell by edge (the order edges were pushed in)
+        let mut counts = vec![0u32; nx * ny];
+        for &(c, _) in &pairs {
+            counts[c as usize] += 1;
+        }
+        let mut spans = Vec::with_capacity(nx * ny);
+        let mut next = Vec::with_capacity(nx * ny);
+        let mut start = 0u32;
+        for &count in &counts {
+            spans.push((start, count));
+            next.push(start);
+            start += count;
+        }
+        let mut indices = vec![0u32; pairs.len()];
+        for &(c, k) in &pairs {
+            let at = &mut next[c as usize];
+            indices[*at as usize] = k;
+            *at += 1;
         }
         Self {
             inv_cell: 1.0 / cell,
@@ -694,6 +720,56 @@ fn bounding_box(s: &Segment) -> [f64; 4] {
 mod tests {
     use super::*;
     use std::f64::consts::PI;
+
+    /// The grid built cell by cell against every edge: what [`EdgeGrid::new`] builds edge by
+    /// edge.
+    fn brute_force_grid(edges: &[Segment], near: f64, like: &EdgeGrid) -> Vec<Vec<u32>> {
+        let cell = 1.0 / like.inv_cell;
+        let reach = near + cell * std::f64::consts::FRAC_1_SQRT_2;
+        (0..like.ny)
+            .flat_map(|j| (0..like.nx).map(move |i| (i, j)))
+            .map(|(i, j)| {
+                let q = Vec2::new((i as f64 + 0.5) * cell, (j as f64 + 0.5) * cell);
+                (0..edges.len() as u32)
+                    .filter(|&k| edges[k as usize].dist_to_point(q) <= reach)
+                    .collect()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn edge_grid_lists_what_the_brute_force_grid_lists() {
+        use crate::rng::Prng;
+        use rand::{RngExt, SeedableRng};
+        let mut rng = Prng::seed_from_u64(16);
+        for (side, n, near) in [(5.0, 40, 0.425), (60.0, 300, 0.425), (3.0, 20, 2.0)] {
+            let mut edges = vec![
+                Segment::new(Vec2::new(0.0, 0.0), Vec2::new(side, 0.0)),
+                Segment::new(Vec2::new(side, 0.0), Vec2::new(side, side)),
+            ];
+            for _ in 0..n {
+                let a = Vec2::new(rng.random_range(0.0..side), rng.random_range(0.0..side));
+                let b = Vec2::new(
+                    (a.x + rng.random_range(-1.0..1.0)).clamp(0.0, side),
+                    (a.y + rng.random_range(-1.0..1.0)).clamp(0.0, side),
+                );
+                edges.push(Segment::new(a, b));
+            }
+            // a point edge too
+            edges.push(Segment::new(Vec2::new(1.0, 1.0), Vec2::new(1.0, 1.0)));
+            let grid = EdgeGrid::new(&edges, near);
+            let cells: Vec<Vec<u32>> = grid
+                .spans
+                .iter()
+                .map(|&(start, len)| grid.indices[start as usize..(start + len) as usize].to_vec())
+                .collect();
+            assert_eq!(
+                cells,
+                brute_force_grid(&edges, near, &grid),
+                "{side} m, {n} edges"
+            );
+        }
+    }
 
     /// The frame of the pose at `(x, y)` facing `heading`.
     fn at(x: f64, y: f64, heading: f64) -> Frame {

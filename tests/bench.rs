@@ -1,0 +1,43 @@
+//! `gatebot bench`: what it reports (never how fast: timings are not asserted).
+
+use crate::common::{code, gatebot, stdout};
+
+/// `--json` has the truth table, the step, and the scaling table: the obstacle sweep (10 to
+/// 10,000 at one density, the arena growing with them) and the arena sweep (100 obstacles).
+#[test]
+fn bench_json_reports_the_cost_as_worlds_grow() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = gatebot(tmp.path(), &["bench", "--json", "--generations", "1"]);
+    assert_eq!(code(&out), 0, "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&out)).unwrap();
+    assert!(v["truth_table_ns"].as_f64().unwrap() > 0.0);
+    let rows = v["scaling"].as_array().unwrap();
+    let sweep = |name: &str| -> Vec<(u64, f64)> {
+        rows.iter()
+            .filter(|r| r["sweep"] == name)
+            .map(|r| {
+                assert!(r["ns_per_step"].as_f64().unwrap() > 0.0, "{r}");
+                assert!(r["steps"].as_u64().unwrap() > 0, "{r}");
+                (
+                    r["obstacles"].as_u64().unwrap(),
+                    r["arena_m"].as_f64().unwrap(),
+                )
+            })
+            .collect()
+    };
+    let obstacles = sweep("obstacles");
+    assert_eq!(
+        obstacles.iter().map(|r| r.0).collect::<Vec<_>>(),
+        [10, 100, 1_000, 10_000]
+    );
+    // one density: the arena's area grows with the obstacles
+    for (n, side) in &obstacles {
+        assert!(
+            (side * side / *n as f64 - 2.5).abs() < 1e-9,
+            "{n} in {side} m"
+        );
+    }
+    let arena = sweep("arena");
+    assert!(arena.len() >= 3 && arena.iter().all(|r| r.0 == 100));
+    assert!(arena.windows(2).all(|w| w[0].1 < w[1].1));
+}
