@@ -330,40 +330,35 @@ impl Pla {
     ///
     /// The fixed-size twin of [`Pla::truth_table`]. The 256 states are 4 words of 64: word
     /// `q = x6 + 2·x7` holds the states of x0..x5 as bit index. A row's support within a word is
-    /// one mask, the AND of two looked-up cubes over x0..x2 and x3..x5; which words it is in
-    /// depends on its x6, x7 fuses alone, and which outputs on its OR fuses. So rows are first
-    /// OR-ed by (x6 x7 fuses, OR fuses), and the 128 sums are spread to the outputs' words
-    /// once. No branch per row: a contradictory row's cube is empty.
+    /// one mask, the states that have every input of its direct fuses among x0..x5 (one
+    /// looked-up mask) and none of its inverse fuses (another); which words it is in depends on
+    /// its x6, x7 fuses alone, and which outputs on its OR fuses. So rows are first OR-ed by
+    /// (x6 x7 fuses, OR fuses), and each word gathers the sums of the 4 x6 x7 fuse patterns it
+    /// allows. No branch per row: a contradictory row's support is empty, or its x6 x7 fuses
+    /// allow no word.
     pub fn motion_table(&self) -> [u8; 256] {
         debug_assert_eq!((self.inputs, self.outputs), (8, 3));
-        let mut sums = [[0u64; 8]; 16];
+        // sums[or << 4 | high]: the rows of OR fuses `or` and x6 x7 fuses `high`
+        let mut sums = [0u64; 128];
         for row in &self.rows {
-            let fuses = |shift: u32| row.direct >> shift & 7 | (row.inverse >> shift & 7) << 3;
-            let low = CUBE_X0_X2[fuses(0) as usize] & CUBE_X3_X5[fuses(3) as usize];
-            let high = row.direct >> 6 & 3 | (row.inverse >> 6 & 3) << 2;
-            sums[high as usize][(row.or & 7) as usize] |= low;
+            let (direct, inverse) = (row.direct, row.inverse);
+            let low = HAS_ALL[(direct & 63) as usize] & HAS_NONE[(inverse & 63) as usize];
+            // the fuses of x6 and x7, `direct + 4·inverse` (the array has 8 inputs)
+            let high = direct >> 6 | inverse >> 4 & 12;
+            sums[((row.or << 4 | high) & 127) as usize] |= low;
         }
-        // word q holds the rows whose x6 x7 fuses allow q
-        let mut words = [[0u64; 8]; 4];
-        for (high, sum) in sums.iter().enumerate() {
-            let (direct, inverse) = (high & 3, high >> 2);
-            for (q, word) in words.iter_mut().enumerate() {
-                if q & direct == direct && q & inverse == 0 {
-                    for (w, s) in word.iter_mut().zip(sum) {
-                        *w |= s;
+        let mut table = [0u8; 256];
+        for (highs, chunk) in WORD_FUSES.iter().zip(table.chunks_exact_mut(64)) {
+            // output yj of a state: some row with OR fuse j covers it
+            let mut y = [0u64; 3];
+            for or in 1..8 {
+                let sum = highs.iter().fold(0, |w, &high| w | sums[or << 4 | high]);
+                for (j, out) in y.iter_mut().enumerate() {
+                    if or >> j & 1 == 1 {
+                        *out |= sum;
                     }
                 }
             }
-        }
-        let mut table = [0u8; 256];
-        for (word, chunk) in words.iter().zip(table.chunks_exact_mut(64)) {
-            // output yj of a state: some row with OR fuse j covers it
-            let output = |j: usize| {
-                (0..8)
-                    .filter(|or| or >> j & 1 == 1)
-                    .fold(0, |y, or| y | word[or])
-            };
-            let y = [output(0), output(1), output(2)];
             // transpose: byte x gathers bit x of the three outputs
             for (k, bytes) in chunk.chunks_exact_mut(8).enumerate() {
                 let byte = |j: usize| SPREAD[(y[j] >> (8 * k) & 0xff) as usize];
@@ -505,30 +500,50 @@ impl Literals {
     }
 }
 
-/// For the fuses of three inputs x(s)..x(s+2) (`direct + 8·inverse`, 3 bits each), the states
-/// among the 64 of x0..x5 (as bit index) where their product is true.
-const fn cubes(s: usize) -> [u64; 64] {
-    let mut cube = [0u64; 64];
-    let mut f = 0;
-    while f < 64 {
-        let (direct, inverse) = (f & 7, f >> 3);
+/// For each set `m` of x0..x5 (bit i for xi), the states among the 64 of x0..x5 (as bit
+/// index) where every input of `m` is 1: where a row whose direct fuses are `m` can be true.
+const HAS_ALL: [u64; 64] = states_where(true);
+/// For each set `m` of x0..x5, the states where every input of `m` is 0: where a row whose
+/// inverse fuses are `m` can be true.
+const HAS_NONE: [u64; 64] = states_where(false);
+
+/// For each set `m` of x0..x5, the states `x` of x0..x5 where every input of `m` is 1 (`all`)
+/// or every one is 0, as a bit mask.
+const fn states_where(all: bool) -> [u64; 64] {
+    let mut states = [0u64; 64];
+    let mut m = 0;
+    while m < 64 {
         let mut x = 0;
         while x < 64 {
-            let v = x >> s & 7;
-            if v & direct == direct && v & inverse == 0 {
-                cube[f] |= 1 << x;
+            if x & m == if all { m } else { 0 } {
+                states[m] |= 1 << x;
             }
             x += 1;
         }
-        f += 1;
+        m += 1;
     }
-    cube
+    states
 }
 
-/// [`cubes`] of x0..x2.
-const CUBE_X0_X2: [u64; 64] = cubes(0);
-/// [`cubes`] of x3..x5.
-const CUBE_X3_X5: [u64; 64] = cubes(3);
+/// For each word `q = x6 + 2·x7`, the four x6 x7 fuse patterns (`direct + 4·inverse`, 2 bits
+/// each) whose product is true there: direct fuses within `q`, inverse fuses outside it.
+const WORD_FUSES: [[usize; 4]; 4] = {
+    let mut fuses = [[0usize; 4]; 4];
+    let mut q = 0;
+    while q < 4 {
+        let (mut k, mut high) = (0, 0);
+        while high < 16 {
+            let (direct, inverse) = (high & 3, high >> 2);
+            if q & direct == direct && q & inverse == 0 {
+                fuses[q][k] = high;
+                k += 1;
+            }
+            high += 1;
+        }
+        q += 1;
+    }
+    fuses
+};
 
 /// For each byte `b`, the word whose byte `k` is bit `k` of `b`.
 const SPREAD: [u64; 256] = {
@@ -641,6 +656,55 @@ impl ControllerFile {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The motion table row by row, the definition: the rows true at `x` OR their OR fuses.
+    fn reference_motions(pla: &Pla) -> [u8; 256] {
+        std::array::from_fn(|x| {
+            pla.row_slice()
+                .iter()
+                .filter(|r| r.product(x as u32))
+                .fold(0, |y, r| y | r.or) as u8
+        })
+    }
+
+    /// Random robot-sized PLAs, with rows of every kind forced in: all fuses connected (a
+    /// contradictory row driving every output), none (the constant 1 driving nothing), every
+    /// AND fuse and no OR fuse, no AND fuse and every OR fuse, one literal of x6 or x7.
+    #[test]
+    fn motion_table_is_the_row_by_row_definition() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = crate::rng::Prng::seed_from_u64(16);
+        let special = [
+            Row::new(0xff, 0xff, 7),
+            Row::new(0, 0, 0),
+            Row::new(0xff, 0xff, 0),
+            Row::new(0, 0, 7),
+            Row::new(1 << 6, 0, 1),
+            Row::new(0, 1 << 7, 2),
+            Row::new(1 << 7, 1 << 6, 4),
+            Row::new(1 << 6, 1 << 6, 7),
+        ];
+        for case in 0..3000 {
+            let rows: usize = rng.random_range(1..=60);
+            let density = [0.05, 0.2, 0.5][case % 3];
+            let mask = |rng: &mut crate::rng::Prng, bits: u32| {
+                (0..bits).fold(0, |m, b| m | u32::from(rng.random_bool(density)) << b)
+            };
+            let mut rows: Vec<Row> = (0..rows)
+                .map(|_| Row::new(mask(&mut rng, 8), mask(&mut rng, 8), mask(&mut rng, 3)))
+                .collect();
+            if case % 2 == 0 {
+                let at = rng.random_range(0..rows.len());
+                rows.insert(at, special[case / 2 % special.len()]);
+            }
+            let pla = Pla::from_rows(8, 3, rows).unwrap();
+            assert_eq!(pla.motion_table(), reference_motions(&pla), "case {case}");
+        }
+        for row in special {
+            let pla = Pla::from_rows(8, 3, vec![row; 50]).unwrap();
+            assert_eq!(pla.motion_table(), reference_motions(&pla), "{row:?}");
+        }
+    }
 
     #[test]
     fn empty_row_is_constant_one() {
