@@ -12,5 +12,6 @@ pub mod robot;
 pub mod rules;
 pub mod simulator;
 pub mod task;
+mod wide;
 pub mod world;
 pub mod worldgen;

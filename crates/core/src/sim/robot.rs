@@ -12,6 +12,7 @@ use std::f64::consts::{PI, TAU};
 
 use crate::sim::geom::{Arc, Segment, Vec2, wrap_angle};
 use crate::sim::params::ModelParams;
+use crate::sim::wide::{self, Kernel};
 
 /// Position and heading (radians counter-clockwise from +x) of the robot's centre.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -220,8 +221,9 @@ pub struct Scene {
     radius: f64,
     range: f64,
     step_length: f64,
-    /// Each ray's unit direction in the robot's frame (x ahead, y to the left).
-    rays: [Vec2; 10],
+    /// Each ray's unit direction in the robot's frame (x ahead, y to the left): x, then y.
+    ray_x: [f64; 10],
+    ray_y: [f64; 10],
     /// Each motion, by code, as a whole step applies it.
     moves: [Move; 8],
     /// Each edge as the near-edge filter and the ray tests read it, by edge index.
@@ -346,7 +348,7 @@ impl EdgeGrid {
             max_x = max_x.max(e.a.x).max(e.b.x);
             max_y = max_y.max(e.a.y).max(e.b.y);
         }
-        let cell = (near / 4.0)
+        let cell = (near / 8.0)
             .max((max_x * max_y / 65_536.0).sqrt())
             .max(1e-3);
         let nx = (max_x / cell).ceil().max(1.0) as usize;
@@ -432,7 +434,8 @@ impl Scene {
             radius,
             range: model.sensor_range,
             step_length: model.step_length,
-            rays,
+            ray_x: rays.map(|u| u.x),
+            ray_y: rays.map(|u| u.y),
             moves,
             near2: near * near,
             reach2: reach * reach,
@@ -480,7 +483,8 @@ impl Scene {
 
     /// Ray `r` of a robot at `frame`, from the periphery outwards.
     fn ray(&self, frame: &Frame, r: usize) -> Segment {
-        let (p, u) = (frame.position(), frame.in_world(self.rays[r]));
+        let u = Vec2::new(self.ray_x[r], self.ray_y[r]);
+        let (p, u) = (frame.position(), frame.in_world(u));
         Segment::new(p + u * self.radius, p + u * (self.radius + self.range))
     }
 
@@ -511,7 +515,25 @@ impl Scene {
     /// each; and only edges within a robot radius + one step length (+ 1 nm) of the centre get
     /// the exact swept-disc test, since no other can come within a robot radius of a path at
     /// most one step long.
+    ///
+    /// On an x86-64 processor with AVX2 the same code runs compiled for it, chosen at run time
+    /// (the `sim::wide` module); IEEE arithmetic, without fused multiply-adds, gives the same
+    /// bits in any vector width, so the answers are the same.
     pub fn step(&self, frame: &Frame, decide: impl FnOnce(u8) -> Motion) -> (u8, Motion, Step) {
+        wide::widest(StepKernel {
+            scene: self,
+            frame,
+            decide,
+        })
+    }
+
+    /// [`Scene::step`] as compiled for the baseline processor.
+    #[inline(always)]
+    pub(crate) fn step_portable(
+        &self,
+        frame: &Frame,
+        decide: impl FnOnce(u8) -> Motion,
+    ) -> (u8, Motion, Step) {
         const NEAR: usize = 32;
         let p = frame.position();
         // the edges that can meet a ray, and (bit i) which of them the swept disc
@@ -585,6 +607,23 @@ impl Scene {
     }
 }
 
+/// [`Scene::step_portable`] as a [`Kernel`], for [`wide::widest`] to compile for the widest
+/// vector unit.
+struct StepKernel<'a, D> {
+    scene: &'a Scene,
+    frame: &'a Frame,
+    decide: D,
+}
+
+impl<D: FnOnce(u8) -> Motion> Kernel for StepKernel<'_, D> {
+    type Output = (u8, Motion, Step);
+
+    #[inline(always)]
+    fn run(self) -> Self::Output {
+        self.scene.step_portable(self.frame, self.decide)
+    }
+}
+
 /// `heading + dtheta` wrapped into [−π, π), for a heading already in it and |dtheta| ≤ π (a
 /// step turns at most a radian): a comparison each way instead of a floating-point remainder.
 fn turn_angle(heading: f64, dtheta: f64) -> f64 {
@@ -617,13 +656,19 @@ impl SweptPath {
 }
 
 /// The 10 rays of one pose laid out for testing them all against one edge at a time, with the
-/// parts of [`Segment::intersects`] that depend on the ray alone computed once, lane by lane.
-/// The test itself is the same arithmetic, so it gives the same answers.
+/// parts of [`Segment::intersects`] that depend on the ray alone computed once, lane by lane
+/// (one array per coordinate, so that the bounding-box test runs over all rays together). The
+/// test itself is the same arithmetic, so it gives the same answers.
 struct RayFan {
-    a: [Vec2; 10],
-    b: [Vec2; 10],
+    /// Each ray's near end, x and y: `p + u · radius`.
+    ax: [f64; 10],
+    ay: [f64; 10],
+    /// Each ray's far end, x and y: `p + u · (radius + range)`.
+    bx: [f64; 10],
+    by: [f64; 10],
     /// `b − a` of each ray.
-    dir: [Vec2; 10],
+    dx: [f64; 10],
+    dy: [f64; 10],
     /// The rays' bounding boxes.
     min_x: [f64; 10],
     max_x: [f64; 10],
@@ -632,25 +677,48 @@ struct RayFan {
 }
 
 impl RayFan {
-    /// The rays of a robot at `frame`.
+    /// The rays of a robot at `frame`: each coordinate as [`Scene::ray`] computes it.
+    #[inline(always)]
     fn new(scene: &Scene, frame: &Frame) -> Self {
-        let mut fan = Self {
-            a: [Vec2::default(); 10],
-            b: [Vec2::default(); 10],
-            dir: [Vec2::default(); 10],
-            min_x: [0.0; 10],
-            max_x: [0.0; 10],
-            min_y: [0.0; 10],
-            max_y: [0.0; 10],
-        };
+        let (p, Vec2 { x: c, y: s }) = (frame.position(), frame.dir);
+        let (near, far) = (scene.radius, scene.radius + scene.range);
+        let (rx, ry) = (&scene.ray_x, &scene.ray_y);
+        let (mut ax, mut ay, mut bx, mut by) = ([0.0; 10], [0.0; 10], [0.0; 10], [0.0; 10]);
         for r in 0..10 {
-            let ray = scene.ray(frame, r);
-            fan.a[r] = ray.a;
-            fan.b[r] = ray.b;
-            fan.dir[r] = ray.b - ray.a;
-            [fan.min_x[r], fan.max_x[r], fan.min_y[r], fan.max_y[r]] = bounding_box(&ray);
+            // the ray's unit vector in the world, as `Frame::in_world` turns it
+            let ux = c * rx[r] - s * ry[r];
+            let uy = s * rx[r] + c * ry[r];
+            (ax[r], ay[r]) = (p.x + ux * near, p.y + uy * near);
+            (bx[r], by[r]) = (p.x + ux * far, p.y + uy * far);
         }
-        fan
+        let (mut dx, mut dy) = ([0.0; 10], [0.0; 10]);
+        let (mut min_x, mut max_x, mut min_y, mut max_y) =
+            ([0.0; 10], [0.0; 10], [0.0; 10], [0.0; 10]);
+        for r in 0..10 {
+            (dx[r], dy[r]) = (bx[r] - ax[r], by[r] - ay[r]);
+            [min_x[r], max_x[r]] = if ax[r] < bx[r] {
+                [ax[r], bx[r]]
+            } else {
+                [bx[r], ax[r]]
+            };
+            [min_y[r], max_y[r]] = if ay[r] < by[r] {
+                [ay[r], by[r]]
+            } else {
+                [by[r], ay[r]]
+            };
+        }
+        Self {
+            ax,
+            ay,
+            bx,
+            by,
+            dx,
+            dy,
+            min_x,
+            max_x,
+            min_y,
+            max_y,
+        }
     }
 
     /// Ray `r`'s bounding box.
@@ -661,6 +729,7 @@ impl RayFan {
     /// Bit k set: ray k meets `e` (touching counts), exactly as [`Segment::intersects`]: the
     /// rays whose bounding box meets the edge's (prepared once per scene) are found first, all
     /// at once, and only they get the orientation tests.
+    #[inline(always)]
     fn hits(&self, e: &Segment, prepared: &Prepared) -> u16 {
         let e_box = prepared.bbox;
         let [e_min_x, e_max_x, e_min_y, e_max_y] = e_box;
@@ -677,12 +746,14 @@ impl RayFan {
         while overlap != 0 {
             let r = overlap.trailing_zeros() as usize;
             overlap &= overlap - 1;
-            let (a, b) = (self.a[r], self.b[r]);
+            let a = Vec2::new(self.ax[r], self.ay[r]);
+            let dir = Vec2::new(self.dx[r], self.dy[r]);
+            let b = Vec2::new(self.bx[r], self.by[r]);
             // the orientations of `intersects`, operand for operand
             let d1 = e_dir.cross(a - e.a);
             let d2 = e_dir.cross(b - e.a);
-            let d3 = self.dir[r].cross(e.a - a);
-            let d4 = self.dir[r].cross(e.b - a);
+            let d3 = dir.cross(e.a - a);
+            let d4 = dir.cross(e.b - a);
             let opposite = |u: f64, v: f64| (u > 0.0 && v < 0.0) || (u < 0.0 && v > 0.0);
             let meets = (opposite(d1, d2) && opposite(d3, d4))
                 || (d1 == 0.0 && within(a, e_box))
@@ -943,11 +1014,15 @@ mod tests {
 
     /// Whether the fast step agrees with the reference (sense, then advance) at `frame`,
     /// for every motion.
+    /// Both builds of the step are checked: the one this processor runs (AVX2 where it has
+    /// it) and the baseline one.
     fn step_agrees(s: &Scene, frame: &Frame) -> bool {
         let inputs = s.sense(frame);
-        Motion::ALL
-            .iter()
-            .all(|&motion| s.step(frame, |_| motion) == (inputs, motion, s.advance(frame, motion)))
+        Motion::ALL.iter().all(|&motion| {
+            let reference = (inputs, motion, s.advance(frame, motion));
+            s.step(frame, |_| motion) == reference
+                && s.step_portable(frame, |_| motion) == reference
+        })
     }
 
     /// Poses that put the geometry's boundaries exactly where the tests decide: a ray's far
@@ -967,7 +1042,7 @@ mod tests {
                     dir,
                 };
                 let r = rng.random_range(0..10);
-                let u = frame.in_world(s.rays[r]);
+                let u = frame.in_world(Vec2::new(s.ray_x[r], s.ray_y[r]));
                 let reach = [s.radius + s.range, s.radius][rng.random_range(0..2)];
                 // the ray's end on q, or the disc touching q from a random side
                 let p = if rng.random_range(0..2) == 0 {
