@@ -18,11 +18,19 @@ use gatebot_core::sim::robot::Scene;
 use gatebot_core::sim::simulator::Simulator;
 use gatebot_core::sim::task::{Controller, Task};
 use gatebot_core::sim::world::World;
+use gatebot_render::{ScalingFigure, Sweep};
 use serde_json::json;
 
 use crate::args::BenchArgs;
+use crate::figures;
+use crate::files::OutDir;
 
 pub fn bench(args: &BenchArgs) -> anyhow::Result<()> {
+    // claimed before the measurements, so that a refusal comes at once
+    let held = match &args.out {
+        Some(dir) => Some(OutDir::claim(dir, &figures::BENCH, args.force)?),
+        None => None,
+    };
     let model = ModelParams::default();
     let world = World::builtin("convex", &model).expect("convex is built in")?;
     let task = Task::new(world, model)?;
@@ -85,6 +93,7 @@ pub fn bench(args: &BenchArgs) -> anyhow::Result<()> {
         "threads": threads,
         "all_threads_seconds": all.seconds,
         "all_threads_ns_per_step": all.ns_per_step(),
+        "all_threads_speedup": one.ns_per_step() / all.ns_per_step(),
         "peak_rss_mb": peak_rss_mb(),
         "scaling": scaling.iter().map(|r| json!({
             "sweep": r.sweep,
@@ -118,7 +127,47 @@ pub fn bench(args: &BenchArgs) -> anyhow::Result<()> {
             )?;
         }
     }
+    if let Some(held) = held {
+        figures::write_bench(held.path(), &summary, &scaling_figure(&scaling))?;
+        if !args.json {
+            outln!(
+                "Wrote {} into {}/.",
+                figures::BENCH.join(", "),
+                held.path().display()
+            )?;
+        }
+    }
     Ok(())
+}
+
+/// The scaling table as a figure: the obstacle sweep and the arena sweep side by side.
+fn scaling_figure(rows: &[ScalingRow]) -> ScalingFigure {
+    let sweep = |name: &str, title: String, axis: &str, x: fn(&ScalingRow) -> f64| Sweep {
+        title,
+        axis: axis.into(),
+        points: rows
+            .iter()
+            .filter(|r| r.sweep == name)
+            .map(|r| (x(r), r.ns_per_step))
+            .collect(),
+    };
+    ScalingFigure {
+        title: "The cost of a robot step as worlds grow (hand-coded controller)".into(),
+        sweeps: [
+            sweep(
+                "obstacles",
+                format!("obstacles at {DENSITY} per m², the arena growing with them"),
+                "obstacles",
+                |r| r.obstacles as f64,
+            ),
+            sweep(
+                "arena",
+                "100 obstacles in an ever larger arena".into(),
+                "arena side, m",
+                |r| r.arena_m,
+            ),
+        ],
+    }
 }
 
 /// Time of one `motion_table` of a random 50-row PLA: the median of 15 batches' means, so

@@ -18,6 +18,8 @@ pub const MAP: [&str; 4] = ["map.svg", "map.png", "map-full.svg", "map-full.png"
 pub const CURVE: [&str; 2] = ["fitness.svg", "fitness.png"];
 /// The report.
 pub const REPORT: &str = "report.html";
+/// The files of `gatebot bench --out`: its JSON and the cost of a step as worlds grow.
+pub const BENCH: [&str; 3] = ["bench.json", "scaling.svg", "scaling.png"];
 
 /// `trajectory.svg` and `trajectory.png` (paper Figs. 6, 9, 10, 11), drawing the legs in
 /// `legs`.
@@ -71,4 +73,16 @@ pub fn write_report(dir: &Path, report: &render::Report<'_>) -> anyhow::Result<(
         render::report_html(report).as_bytes(),
         false,
     )
+}
+
+/// `bench.json` (what `gatebot bench --json` prints) and `scaling.svg`/`.png`.
+pub fn write_bench(
+    dir: &Path,
+    summary: &serde_json::Value,
+    scaling: &render::ScalingFigure,
+) -> anyhow::Result<()> {
+    let json = serde_json::to_string_pretty(summary)? + "\n";
+    write_atomic(&dir.join(BENCH[0]), json.as_bytes(), false)?;
+    write_atomic(&dir.join(BENCH[1]), render::svg(scaling).as_bytes(), false)?;
+    write_atomic(&dir.join(BENCH[2]), &render::png(scaling)?, false)
 }

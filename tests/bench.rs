@@ -4,12 +4,31 @@ use crate::common::{code, gatebot, stdout};
 
 /// `--json` has the truth table, the step, and the scaling table: the obstacle sweep (10 to
 /// 10,000 at one density, the arena growing with them) and the arena sweep (100 obstacles).
+/// `--out` writes the same JSON and the scaling figure, and a second run into the same
+/// directory is refused at once unless `--force`.
 #[test]
 fn bench_json_reports_the_cost_as_worlds_grow() {
     let tmp = tempfile::tempdir().unwrap();
-    let out = gatebot(tmp.path(), &["bench", "--json", "--generations", "1"]);
+    let args = ["bench", "--json", "--generations", "1", "--out", "b"];
+    let out = gatebot(tmp.path(), &args);
     assert_eq!(code(&out), 0, "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_str(&stdout(&out)).unwrap();
+    let written = std::fs::read_to_string(tmp.path().join("b/bench.json")).unwrap();
+    assert_eq!(written, stdout(&out));
+    let svg = std::fs::read_to_string(tmp.path().join("b/scaling.svg")).unwrap();
+    assert_eq!(svg.matches("<circle").count(), 8, "one dot per world");
+    assert!(tmp.path().join("b/scaling.png").exists());
+    let again = gatebot(tmp.path(), &args);
+    assert_eq!(code(&again), 2);
+    assert!(
+        String::from_utf8_lossy(&again.stderr).contains("holds bench.json already"),
+        "{}",
+        String::from_utf8_lossy(&again.stderr)
+    );
+    assert_eq!(
+        std::fs::read_to_string(tmp.path().join("b/bench.json")).unwrap(),
+        written
+    );
     assert!(v["truth_table_ns"].as_f64().unwrap() > 0.0);
     let rows = v["scaling"].as_array().unwrap();
     let sweep = |name: &str| -> Vec<(u64, f64)> {

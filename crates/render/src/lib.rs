@@ -52,6 +52,7 @@ pub mod raster;
 pub mod recording;
 pub mod report;
 pub mod reproduction;
+pub mod scaling;
 pub mod svg;
 pub mod text;
 pub mod trajectory;
@@ -62,6 +63,7 @@ pub use evolution::{CsvError, EvolutionFigure, parse_generations_csv};
 pub use map::{MapFigure, TableFigure};
 pub use recording::Recording;
 pub use report::{Report, config_pairs, report_html};
+pub use scaling::{ScalingFigure, Sweep};
 pub use trajectory::{LegSet, TrajectoryFigure};
 
 use gatebot_core::ehw::states::StateSet;
