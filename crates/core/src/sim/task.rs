@@ -91,7 +91,7 @@ pub struct Evaluation {
     pub fitness: f64,
 }
 
-/// An episode, and every leg after its first failure driven on its own.
+/// An episode, and how many of the 64 legs complete when each is driven on its own.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Assessment {
     /// The paper's episode.
@@ -99,7 +99,8 @@ pub struct Assessment {
     /// Legs completed when each of the 64 is driven on its own from its new position: the
     /// episode's reaches plus the later legs that reach.
     pub legs: u32,
-    /// Robot steps simulated: the episode's and those of the legs driven after it.
+    /// Robot steps simulated: those of the 64 legs, each driven once (the episode's legs are
+    /// its first ones).
     pub steps: u64,
 }
 
