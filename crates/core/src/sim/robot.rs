@@ -655,10 +655,10 @@ impl SweptPath {
     }
 }
 
-/// The 10 rays of one pose laid out for testing them all against one edge at a time, with the
-/// parts of [`Segment::intersects`] that depend on the ray alone computed once, lane by lane
-/// (one array per coordinate, so that the bounding-box test runs over all rays together). The
-/// test itself is the same arithmetic, so it gives the same answers.
+/// The 10 rays of one pose laid out for testing them all against one edge at a time: each
+/// coordinate of their ends in its own array, so that the bounding-box test runs over all rays
+/// together. The test is [`Segment::intersects`]'s arithmetic, operand for operand, so it
+/// gives the same answers.
 struct RayFan {
     /// Each ray's near end, x and y: `p + u · radius`.
     ax: [f64; 10],
@@ -666,14 +666,6 @@ struct RayFan {
     /// Each ray's far end, x and y: `p + u · (radius + range)`.
     bx: [f64; 10],
     by: [f64; 10],
-    /// `b − a` of each ray.
-    dx: [f64; 10],
-    dy: [f64; 10],
-    /// The rays' bounding boxes.
-    min_x: [f64; 10],
-    max_x: [f64; 10],
-    min_y: [f64; 10],
-    max_y: [f64; 10],
 }
 
 impl RayFan {
@@ -691,39 +683,15 @@ impl RayFan {
             (ax[r], ay[r]) = (p.x + ux * near, p.y + uy * near);
             (bx[r], by[r]) = (p.x + ux * far, p.y + uy * far);
         }
-        let (mut dx, mut dy) = ([0.0; 10], [0.0; 10]);
-        let (mut min_x, mut max_x, mut min_y, mut max_y) =
-            ([0.0; 10], [0.0; 10], [0.0; 10], [0.0; 10]);
-        for r in 0..10 {
-            (dx[r], dy[r]) = (bx[r] - ax[r], by[r] - ay[r]);
-            [min_x[r], max_x[r]] = if ax[r] < bx[r] {
-                [ax[r], bx[r]]
-            } else {
-                [bx[r], ax[r]]
-            };
-            [min_y[r], max_y[r]] = if ay[r] < by[r] {
-                [ay[r], by[r]]
-            } else {
-                [by[r], ay[r]]
-            };
-        }
-        Self {
-            ax,
-            ay,
-            bx,
-            by,
-            dx,
-            dy,
-            min_x,
-            max_x,
-            min_y,
-            max_y,
-        }
+        Self { ax, ay, bx, by }
     }
 
-    /// Ray `r`'s bounding box.
-    fn bbox(&self, r: usize) -> [f64; 4] {
-        [self.min_x[r], self.max_x[r], self.min_y[r], self.max_y[r]]
+    /// Ray `r` as a segment.
+    fn ray(&self, r: usize) -> Segment {
+        Segment::new(
+            Vec2::new(self.ax[r], self.ay[r]),
+            Vec2::new(self.bx[r], self.by[r]),
+        )
     }
 
     /// Bit k set: ray k meets `e` (touching counts), exactly as [`Segment::intersects`]: the
@@ -735,10 +703,12 @@ impl RayFan {
         let [e_min_x, e_max_x, e_min_y, e_max_y] = e_box;
         let mut overlap = 0u16;
         for r in 0..10 {
-            let apart = (self.max_x[r] < e_min_x)
-                | (e_max_x < self.min_x[r])
-                | (self.max_y[r] < e_min_y)
-                | (e_max_y < self.min_y[r]);
+            let (ax, ay, bx, by) = (self.ax[r], self.ay[r], self.bx[r], self.by[r]);
+            // the ray's bounding box, as `bounding_box` makes it
+            let [min_x, max_x] = if ax < bx { [ax, bx] } else { [bx, ax] };
+            let [min_y, max_y] = if ay < by { [ay, by] } else { [by, ay] };
+            let apart =
+                (max_x < e_min_x) | (e_max_x < min_x) | (max_y < e_min_y) | (e_max_y < min_y);
             overlap |= u16::from(!apart) << r;
         }
         let e_dir = prepared.d;
@@ -746,9 +716,8 @@ impl RayFan {
         while overlap != 0 {
             let r = overlap.trailing_zeros() as usize;
             overlap &= overlap - 1;
-            let a = Vec2::new(self.ax[r], self.ay[r]);
-            let dir = Vec2::new(self.dx[r], self.dy[r]);
-            let b = Vec2::new(self.bx[r], self.by[r]);
+            let ray = self.ray(r);
+            let (a, b, dir) = (ray.a, ray.b, ray.b - ray.a);
             // the orientations of `intersects`, operand for operand
             let d1 = e_dir.cross(a - e.a);
             let d2 = e_dir.cross(b - e.a);
@@ -758,8 +727,8 @@ impl RayFan {
             let meets = (opposite(d1, d2) && opposite(d3, d4))
                 || (d1 == 0.0 && within(a, e_box))
                 || (d2 == 0.0 && within(b, e_box))
-                || (d3 == 0.0 && within(e.a, self.bbox(r)))
-                || (d4 == 0.0 && within(e.b, self.bbox(r)));
+                || (d3 == 0.0 && within(e.a, bounding_box(&ray)))
+                || (d4 == 0.0 && within(e.b, bounding_box(&ray)));
             bits |= u16::from(meets) << r;
         }
         bits
