@@ -73,6 +73,13 @@ impl Color {
     }
 }
 
+/// The ink of titles, axes and labels, shared by every figure.
+pub(crate) const INK: Color = Color::hex(0x202124);
+/// The ink of secondary text and ticks.
+pub(crate) const MUTED: Color = Color::hex(0x5f6368);
+/// The colour of grid lines.
+pub(crate) const GRID: Color = Color::hex(0xe8eaed);
+
 /// How a shape is painted: an optional fill, an optional outline of `width` pixels, and an
 /// optional class name (an SVG `class` attribute; tests find shapes by it).
 #[derive(Debug, Clone, Copy, PartialEq)]

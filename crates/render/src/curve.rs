@@ -7,7 +7,7 @@
 //! to top.
 
 use crate::Figure;
-use crate::canvas::{Canvas, Color, Point, Style, TextStyle, text_width};
+use crate::canvas::{Canvas, Color, GRID, INK, MUTED, Point, Style, TextStyle, text_width};
 
 const WIDTH: f64 = 860.0;
 const HEIGHT: f64 = 430.0;
@@ -16,9 +16,6 @@ const TOP: f64 = 70.0;
 const RIGHT: f64 = 250.0;
 const BOTTOM: f64 = 62.0;
 
-const INK: Color = Color::hex(0x202124);
-const MUTED: Color = Color::hex(0x5f6368);
-const GRID: Color = Color::hex(0xe8eaed);
 /// Colour of the evolved controllers' dots and mean.
 pub const EVOLVED: Color = Color::hex(0x1a73e8);
 /// Colour of one seed's dot: the evolved colour, lighter.

@@ -17,7 +17,7 @@ use gatebot_core::learn::evolve::GenerationStats;
 use gatebot_core::sim::world::RESTARTS;
 
 use crate::Figure;
-use crate::canvas::{Canvas, Color, Point, Style, TextStyle};
+use crate::canvas::{Canvas, Color, GRID, INK, MUTED, Point, Style, TextStyle};
 use crate::trajectory::nice_step;
 
 const WIDTH: f64 = 880.0;
@@ -28,9 +28,6 @@ const RIGHT: f64 = 280.0;
 const FITNESS_PANEL: (f64, f64) = (84.0, 344.0);
 const STEPS_PANEL: (f64, f64) = (404.0, 534.0);
 
-const INK: Color = Color::hex(0x202124);
-const MUTED: Color = Color::hex(0x5f6368);
-const GRID: Color = Color::hex(0xe8eaed);
 /// Colour of the best fitness curve.
 pub const BEST: Color = Color::hex(0x1a73e8);
 /// Colour of the mean fitness curve.

@@ -28,7 +28,7 @@ use gatebot_core::ehw::states::StateSet;
 use gatebot_core::sim::robot::Motion;
 
 use crate::Figure;
-use crate::canvas::{Canvas, Color, Point, Style, TextStyle};
+use crate::canvas::{Canvas, Color, INK, MUTED, Point, Style, TextStyle};
 
 /// The colour of each motion by code (the Okabe–Ito palette, safe for colour-blind readers).
 pub const MOTION_COLORS: [Color; 8] = [
@@ -68,8 +68,6 @@ const DIRECTIONS_DEG: [f64; 6] = [-90.0, -45.0, 0.0, 45.0, 90.0, 180.0];
 /// Bearing of the centre of each target sector, degrees clockwise from the heading.
 const SECTOR_DEG: [f64; 4] = [0.0, 90.0, 180.0, -90.0];
 
-const INK: Color = Color::hex(0x202124);
-const MUTED: Color = Color::hex(0x5f6368);
 const OBSTACLE: Color = Color::hex(0x3c4043);
 const TARGET: Color = Color::hex(0xd93025);
 

@@ -7,7 +7,7 @@
 //! and 0 to a little above the largest cost bottom to top.
 
 use crate::Figure;
-use crate::canvas::{Canvas, Color, Point, Style, TextStyle};
+use crate::canvas::{Canvas, Color, GRID, INK, MUTED, Point, Style, TextStyle};
 
 const WIDTH: f64 = 860.0;
 const HEIGHT: f64 = 380.0;
@@ -16,9 +16,6 @@ const BOTTOM: f64 = 62.0;
 const MARGIN: f64 = 64.0;
 const GAP: f64 = 70.0;
 
-const INK: Color = Color::hex(0x202124);
-const MUTED: Color = Color::hex(0x5f6368);
-const GRID: Color = Color::hex(0xe8eaed);
 const SERIES: Color = Color::hex(0x1a73e8);
 
 /// One sweep: its title, the x axis' name, and (x, ns per step) points, x growing.

@@ -36,7 +36,9 @@ use gatebot_core::sim::task::{Outcome, Task, Trajectory};
 use gatebot_core::sim::world::RESTARTS;
 
 use crate::Figure;
-use crate::canvas::{Canvas, Color, Point, Style, TextStyle, dedup, shorten, text_width, wrap};
+use crate::canvas::{
+    Canvas, Color, GRID, INK, MUTED, Point, Style, TextStyle, dedup, shorten, text_width, wrap,
+};
 
 /// The larger side of the arena, in pixels.
 pub const ARENA_PX: f64 = 680.0;
@@ -53,14 +55,11 @@ pub const HIT: Color = Color::hex(0xc5221f);
 /// Colour of the leg that got stuck.
 pub const STUCK: Color = Color::hex(0xe37400);
 
-const INK: Color = Color::hex(0x202124);
-const MUTED: Color = Color::hex(0x5f6368);
 const WALL: Color = Color::hex(0x3c4043);
 const OBSTACLE: Color = Color::hex(0xa8adb3);
 const TARGET: Color = Color::hex(0xd93025);
 const START: Color = Color::hex(0x188038);
 const LOOP: Color = Color::hex(0xf29900);
-const GRID: Color = Color::hex(0xe8eaed);
 const USED: Color = Color::hex(0x8ab4f8);
 
 /// Font sizes: the title, the legend, the axes' numbers, the new positions' numbers.
