@@ -11,7 +11,7 @@ use crate::sim::robot::{Frame, Motion, Pose, Scene, Step};
 pub trait Simulator {
     /// The robot's state between two steps: where it is and whatever else the model carries
     /// from step to step (for the exact simulator a [`Frame`]).
-    type Robot: Clone;
+    type Robot;
 
     /// The robot at `pose`, at rest: the start of a leg.
     fn place(&self, pose: Pose) -> Self::Robot;

@@ -1,0 +1,303 @@
+//! Reality: a second, independent model of the robot in its world, standing in for the real
+//! one of the paper's §7.2, which "differs from the simulated world on at least three aspects".
+//! The robot is a rapier2d rigid body (a disc with mass) driven through its two wheels' speeds,
+//! which follow each command with a lag and a delay, so it moves continuously, carries momentum
+//! from one motion into the next and really stops or slides on contact; its IR sensors are
+//! cones of rays with noisy readings and per-sensor thresholds, its camera sees the target's
+//! bearing with noise; every obstacle is moved and turned a little each leg. How much of each
+//! is [`RealityParams`], scaled by one noise level.
+//!
+//! [`Reality`] implements the core's [`Simulator`], so the task, its fitness and every
+//! experiment run in it unchanged. Each leg is its own physics world, seeded from the
+//! reality's seed and the leg's start, on one thread: the same bits on any thread count.
+
+pub mod params;
+
+use std::f64::consts::PI;
+
+use gatebot_core::rng::Prng;
+use gatebot_core::sim::geom::Vec2;
+use gatebot_core::sim::params::ModelParams;
+use gatebot_core::sim::robot::{Frame, Motion, Pose, RAY_BEARINGS_DEG, fold_rays, target_sector};
+use gatebot_core::sim::simulator::Simulator;
+use gatebot_core::sim::world::World;
+use rand::{RngExt, SeedableRng};
+use rapier2d_f64::prelude::*;
+
+pub use params::RealityParams;
+
+/// A world as reality simulates it: its obstacles, the robot model and the noise.
+#[derive(Debug, Clone)]
+pub struct Reality {
+    width: f64,
+    height: f64,
+    obstacles: Vec<Vec<Vec2>>,
+    target: Vec2,
+    model: ModelParams,
+    params: RealityParams,
+    seed: u64,
+}
+
+/// The robot in reality during one leg: its physics world and what is random about the leg.
+pub struct RealRobot {
+    physics: PhysicsWorld,
+    body: RigidBodyHandle,
+    collider: ColliderHandle,
+    rng: Prng,
+    /// Each wheel's gain this leg, left and right.
+    gains: [f64; 2],
+    /// Each IR sensor's switching distance this leg, m.
+    thresholds: [f64; 10],
+    /// The wheels' speeds now, m/s, left and right.
+    wheels: [f64; 2],
+    /// The command the motors follow, and the one they follow after the delay.
+    command: [f64; 2],
+}
+
+impl Reality {
+    /// `world` in reality for a robot of `model`, with `params` at noise `level`, its random
+    /// differences drawn from `seed`.
+    pub fn new(
+        world: &World,
+        model: ModelParams,
+        params: RealityParams,
+        level: f64,
+        seed: u64,
+    ) -> Self {
+        Self {
+            width: world.width,
+            height: world.height,
+            obstacles: world.obstacles.clone(),
+            target: world.target,
+            model,
+            params: params.at_noise(level),
+            seed,
+        }
+    }
+
+    /// The speed of a wheel travelling one step length in one control period, m/s.
+    fn nominal_speed(&self) -> f64 {
+        self.model.step_length / self.params.control_period
+    }
+
+    /// The random stream of the leg starting at `pose`.
+    fn leg_rng(&self, pose: &Pose) -> Prng {
+        let mut key = self.seed ^ 0x9e37_79b9_7f4a_7c15;
+        for bits in [pose.x.to_bits(), pose.y.to_bits(), pose.heading.to_bits()] {
+            key = (key ^ bits).wrapping_mul(0x0100_0000_01b3).rotate_left(29);
+        }
+        Prng::seed_from_u64(key)
+    }
+
+    /// The arena's walls and this leg's obstacles, moved and turned by `rng`.
+    fn build_world(&self, rng: &mut Prng) -> PhysicsWorld {
+        let mut physics = PhysicsWorld {
+            gravity: Vector::ZERO,
+            ..PhysicsWorld::default()
+        };
+        physics.integration_parameters.dt = 1.0 / self.params.physics_hz;
+        let (w, h) = (self.width, self.height);
+        let corners = [(0.0, 0.0), (w, 0.0), (w, h), (0.0, h)].map(|(x, y)| Vector::new(x, y));
+        physics.insert_collider(closed_polyline(&corners), None);
+        for polygon in &self.obstacles {
+            let shift = Vec2::new(
+                normal(rng) * self.params.obstacle_shift_sd,
+                normal(rng) * self.params.obstacle_shift_sd,
+            );
+            let turn = (normal(rng) * self.params.obstacle_turn_sd_deg).to_radians();
+            let moved = jitter(polygon, shift, turn);
+            physics.insert_collider(closed_polyline(&moved), None);
+        }
+        physics
+    }
+
+    /// The 10 IR bits at the robot's pose: bit k set when sensor k (bearing
+    /// [`RAY_BEARINGS_DEG`]`[k]`) reads its nearest obstacle, across its cone and with noise,
+    /// nearer than its threshold, and does not miss it.
+    fn ir_bits(&self, robot: &mut RealRobot) -> u16 {
+        let pose = self.pose(robot);
+        let p = Vec2::new(pose.x, pose.y);
+        let radius = self.model.robot_radius();
+        let reach = self.model.sensor_range * 2.0;
+        let filter = QueryFilter::default().exclude_rigid_body(robot.body);
+        let rays = self.params.ir_rays.max(1);
+        let mut bits = 0u16;
+        for (k, bearing) in RAY_BEARINGS_DEG.iter().enumerate() {
+            let mut nearest = f64::INFINITY;
+            for i in 0..rays {
+                let spread = if rays == 1 {
+                    0.0
+                } else {
+                    -1.0 + 2.0 * f64::from(i) / f64::from(rays - 1)
+                };
+                let angle =
+                    pose.heading - (bearing + spread * self.params.ir_cone_deg).to_radians();
+                let dir = Vector::new(angle.cos(), angle.sin());
+                let origin = Vector::new(p.x, p.y) + dir * radius;
+                let ray = Ray::new(origin, dir);
+                if let Some((_, toi)) = robot.physics.cast_ray(&ray, reach, true, filter) {
+                    nearest = nearest.min(toi);
+                }
+            }
+            let reading = nearest * (1.0 + normal(&mut robot.rng) * self.params.ir_reading_sd);
+            let missed = robot.rng.random_range(0.0..1.0) < self.params.ir_miss;
+            if reading < robot.thresholds[k] && !missed {
+                bits |= 1 << k;
+            }
+        }
+        bits
+    }
+
+    /// The camera's target sector: the true bearing, turned by noise.
+    fn sector(&self, robot: &mut RealRobot) -> u8 {
+        let pose = self.pose(robot);
+        let seen = pose.heading + (normal(&mut robot.rng) * self.params.camera_sd_deg).to_radians();
+        target_sector(
+            &Frame::new(Pose {
+                heading: seen,
+                ..pose
+            }),
+            self.target,
+        )
+    }
+
+    /// Whether the robot's disc touches a wall or an obstacle (its bumpers).
+    fn bumped(&self, robot: &RealRobot) -> bool {
+        robot
+            .physics
+            .contact_pairs_with(robot.collider)
+            .any(|pair| {
+                pair.manifolds()
+                    .iter()
+                    .any(|m| m.points.iter().any(|c| c.dist <= 1e-3))
+            })
+    }
+}
+
+impl Simulator for Reality {
+    type Robot = RealRobot;
+
+    fn place(&self, pose: Pose) -> RealRobot {
+        let mut rng = self.leg_rng(&pose);
+        let mut physics = self.build_world(&mut rng);
+        let radius = self.model.robot_radius();
+        let mass = self.params.mass;
+        let (body, collider) = physics.insert(
+            RigidBodyBuilder::dynamic()
+                .translation(Vector::new(pose.x, pose.y))
+                .rotation(pose.heading)
+                .can_sleep(false),
+            ColliderBuilder::ball(radius)
+                .mass_properties(MassProperties::new(
+                    Vector::ZERO,
+                    mass,
+                    0.5 * mass * radius * radius,
+                ))
+                .friction(0.3),
+        );
+        // a step of no time, so that queries see every collider
+        let dt = physics.integration_parameters.dt;
+        physics.integration_parameters.dt = 0.0;
+        physics.step();
+        physics.integration_parameters.dt = dt;
+        let gains = [0; 2].map(|_| 1.0 + normal(&mut rng) * self.params.wheel_gain_sd);
+        let thresholds = [0; 10].map(|_| {
+            self.model.sensor_range * (1.0 + normal(&mut rng) * self.params.ir_threshold_sd)
+        });
+        RealRobot {
+            physics,
+            body,
+            collider,
+            rng,
+            gains,
+            thresholds,
+            wheels: [0.0; 2],
+            command: [0.0; 2],
+        }
+    }
+
+    fn pose(&self, robot: &RealRobot) -> Pose {
+        let body = &robot.physics.bodies[robot.body];
+        let t = body.translation();
+        Pose::new(t.x, t.y, body.rotation().angle())
+    }
+
+    fn step(&self, robot: &mut RealRobot, decide: impl FnOnce(u8) -> Motion) -> (u8, Motion, bool) {
+        let inputs = fold_rays(self.ir_bits(robot)) | self.sector(robot) << 6;
+        let motion = decide(inputs);
+        let (l, r) = motion.wheel_travel();
+        let speed = self.nominal_speed();
+        let next = [l, r].map(|travel| travel * speed);
+        let next = [0, 1].map(|w| {
+            next[w] * robot.gains[w] * (1.0 + normal(&mut robot.rng) * self.params.command_sd)
+        });
+        let dt = 1.0 / self.params.physics_hz;
+        let follow = (dt / self.params.motor_time_constant).min(1.0);
+        let diameter = self.model.robot_diameter;
+        let mut hit = false;
+        for tick in 0..self.params.steps_per_motion() {
+            if tick == self.params.motor_delay_steps {
+                robot.command = next;
+            }
+            for w in 0..2 {
+                robot.wheels[w] += (robot.command[w] - robot.wheels[w]) * follow;
+            }
+            let [vl, vr] = robot.wheels;
+            let body = &mut robot.physics.bodies[robot.body];
+            let heading = body.rotation().angle();
+            let ahead = Vector::new(heading.cos(), heading.sin());
+            body.set_linvel(ahead * ((vl + vr) / 2.0), true);
+            body.set_angvel((vr - vl) / diameter, true);
+            robot.physics.step();
+            if self.bumped(robot) {
+                hit = true;
+                break;
+            }
+        }
+        if self.params.motor_delay_steps >= self.params.steps_per_motion() {
+            robot.command = next;
+        }
+        if hit {
+            // the bumpers stop the motors
+            robot.wheels = [0.0; 2];
+            robot.command = [0.0; 2];
+            let body = &mut robot.physics.bodies[robot.body];
+            body.set_linvel(Vector::ZERO, true);
+            body.set_angvel(0.0, true);
+        }
+        (inputs, motion, hit)
+    }
+}
+
+/// A closed ring of segments through `points`.
+fn closed_polyline(points: &[Vector]) -> ColliderBuilder {
+    let n = points.len() as u32;
+    let ring = (0..n).map(|i| [i, (i + 1) % n]).collect();
+    ColliderBuilder::polyline(points.to_vec(), Some(ring))
+}
+
+/// `polygon` turned by `turn` radians about its centroid, then moved by `shift`.
+fn jitter(polygon: &[Vec2], shift: Vec2, turn: f64) -> Vec<Vector> {
+    let n = polygon.len().max(1) as f64;
+    let centre = polygon.iter().fold(Vec2::new(0.0, 0.0), |c, &p| c + p) * (1.0 / n);
+    let (sin, cos) = turn.sin_cos();
+    polygon
+        .iter()
+        .map(|&p| {
+            let d = p - centre;
+            let turned = Vec2::new(cos * d.x - sin * d.y, sin * d.x + cos * d.y);
+            let q = centre + turned + shift;
+            Vector::new(q.x, q.y)
+        })
+        .collect()
+}
+
+/// A standard normal draw (Box–Muller).
+fn normal(rng: &mut Prng) -> f64 {
+    let u: f64 = rng.random_range(f64::EPSILON..1.0);
+    let v: f64 = rng.random_range(0.0..1.0);
+    (-2.0 * u.ln()).sqrt() * (2.0 * PI * v).cos()
+}
+
+#[cfg(test)]
+mod tests;

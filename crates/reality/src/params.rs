@@ -1,0 +1,93 @@
+//! The `[reality]` table: how the stand-in for the real world differs from the exact
+//! simulator, every number with its default and where it comes from. The noise level scales
+//! every random difference at once: 0 is the same physics with none, 1 the default
+//! "realistic" envelope, 2 double.
+
+use serde::{Deserialize, Serialize};
+
+/// How reality differs from the exact model. Lengths in metres, times in seconds, angles in
+/// degrees; a `*_sd` is a standard deviation at noise level 1.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RealityParams {
+    /// Physics steps a second (rapier's integration rate): at 100 Hz a robot at 0.2 m/s moves
+    /// 2 mm a step, fine against its 25 cm body and 30 cm sensors.
+    pub physics_hz: f64,
+    /// How long one motion of the controller is held, s: the robot senses and decides once a
+    /// period. With the model's 5 cm step this makes 0.2 m/s, a Khepera's cruising speed.
+    pub control_period: f64,
+    /// Time constant of the wheels' speed following a command, s: the motors and the body's
+    /// inertia, so that the robot carries momentum into the next motion.
+    pub motor_time_constant: f64,
+    /// Physics steps between a command and the motors starting to follow it: the controller's
+    /// latency.
+    pub motor_delay_steps: u32,
+    /// Mass of the robot, kg: about a Khepera's.
+    pub mass: f64,
+    /// Per wheel and per leg: relative error of the wheel's gain (a wheel slightly smaller or a
+    /// motor slightly weaker than the other).
+    pub wheel_gain_sd: f64,
+    /// Per wheel and per motion: relative noise on the commanded speed.
+    pub command_sd: f64,
+    /// Half-angle of each IR sensor's cone, degrees (rays cast at its edges and centre).
+    pub ir_cone_deg: f64,
+    /// Rays cast across each IR cone.
+    pub ir_rays: u32,
+    /// Per sensor and per leg: relative error of the distance at which its bit switches (so
+    /// "< 30 cm" holds only roughly, and differently for each sensor).
+    pub ir_threshold_sd: f64,
+    /// Per reading: relative noise on the distance an IR sensor measures.
+    pub ir_reading_sd: f64,
+    /// Per reading: chance that an IR sensor misses an obstacle it should see.
+    pub ir_miss: f64,
+    /// Per reading: noise on the target's bearing the camera sees, degrees.
+    pub camera_sd_deg: f64,
+    /// Per obstacle and per leg: noise on its position, m.
+    pub obstacle_shift_sd: f64,
+    /// Per obstacle and per leg: noise on its orientation about its centre, degrees.
+    pub obstacle_turn_sd_deg: f64,
+}
+
+impl Default for RealityParams {
+    fn default() -> Self {
+        Self {
+            physics_hz: 100.0,
+            control_period: 0.25,
+            motor_time_constant: 0.05,
+            motor_delay_steps: 1,
+            mass: 0.08,
+            wheel_gain_sd: 0.03,
+            command_sd: 0.05,
+            ir_cone_deg: 10.0,
+            ir_rays: 3,
+            ir_threshold_sd: 0.1,
+            ir_reading_sd: 0.05,
+            ir_miss: 0.02,
+            camera_sd_deg: 3.0,
+            obstacle_shift_sd: 0.02,
+            obstacle_turn_sd_deg: 2.0,
+        }
+    }
+}
+
+impl RealityParams {
+    /// These parameters with every random difference scaled by `level` (0: none).
+    pub fn at_noise(self, level: f64) -> Self {
+        Self {
+            wheel_gain_sd: self.wheel_gain_sd * level,
+            command_sd: self.command_sd * level,
+            ir_threshold_sd: self.ir_threshold_sd * level,
+            ir_reading_sd: self.ir_reading_sd * level,
+            ir_miss: (self.ir_miss * level).min(1.0),
+            camera_sd_deg: self.camera_sd_deg * level,
+            obstacle_shift_sd: self.obstacle_shift_sd * level,
+            obstacle_turn_sd_deg: self.obstacle_turn_sd_deg * level,
+            ..self
+        }
+    }
+
+    /// Physics steps in one control period (at least one).
+    pub fn steps_per_motion(&self) -> u32 {
+        ((self.control_period * self.physics_hz).round() as u32).max(1)
+    }
+}

@@ -1,0 +1,144 @@
+//! Reality against what a physical robot must do: move as commanded in the open, stop at a
+//! wall without passing it, give the same leg from the same seed, and drive whole episodes.
+
+use super::*;
+use gatebot_core::ehw::handcoded;
+use gatebot_core::sim::task::{Controller, Task};
+
+fn open() -> World {
+    let text = r#"
+arena = { width = 4.0, height = 4.0 }
+start = { x = 1.0, y = 2.0, heading_deg = 0.0 }
+target = { x = 3.5, y = 2.0 }
+"#;
+    World::from_toml(text, "open", &ModelParams::default()).unwrap()
+}
+
+fn reality(world: &World, level: f64, seed: u64) -> Reality {
+    Reality::new(
+        world,
+        ModelParams::default(),
+        RealityParams::default(),
+        level,
+        seed,
+    )
+}
+
+/// Drives `motion` for `steps` control periods from `pose`: the poses after each, and whether
+/// it hit.
+fn drive(r: &Reality, pose: Pose, motion: Motion, steps: usize) -> (Vec<Pose>, bool) {
+    let mut robot = r.place(pose);
+    let mut poses = Vec::new();
+    for _ in 0..steps {
+        let (_, _, hit) = r.step(&mut robot, |_| motion);
+        poses.push(r.pose(&robot));
+        if hit {
+            return (poses, true);
+        }
+    }
+    (poses, false)
+}
+
+#[test]
+fn without_noise_forward_moves_a_step_length_a_motion_once_up_to_speed() {
+    let world = open();
+    let r = reality(&world, 0.0, 1);
+    let (poses, hit) = drive(&r, world.start, Motion::Forward, 12);
+    assert!(!hit);
+    let step = ModelParams::default().step_length;
+    // from rest the wheels lag a little; then each motion moves one step length
+    let last = poses[11].x - poses[10].x;
+    assert!((last - step).abs() < 0.02 * step, "{last}");
+    assert!(poses[0].x - world.start.x < step, "momentum builds up");
+    assert!(
+        poses
+            .iter()
+            .all(|p| (p.y - 2.0).abs() < 1e-6 && p.heading.abs() < 1e-6)
+    );
+}
+
+#[test]
+fn a_rotation_turns_in_place() {
+    let world = open();
+    let r = reality(&world, 0.0, 1);
+    // five motions of 0.2 rad each in the exact model; the wheels' lag loses a little
+    let (poses, hit) = drive(&r, world.start, Motion::RotationLeft, 5);
+    assert!(!hit);
+    let end = poses.last().unwrap();
+    assert!((end.x - world.start.x).abs() < 1e-6 && (end.y - 2.0).abs() < 1e-6);
+    assert!(end.heading > 0.8 && end.heading < 1.0, "{end:?}");
+}
+
+#[test]
+fn forward_into_a_wall_is_a_hit_and_the_robot_does_not_pass_it() {
+    let world = open();
+    let r = reality(&world, 1.0, 3);
+    let (poses, hit) = drive(&r, world.start, Motion::Forward, 200);
+    assert!(hit, "{:?}", poses.last());
+    let end = poses.last().unwrap();
+    let radius = ModelParams::default().robot_radius();
+    assert!(end.x <= 4.0 - radius + 0.005, "{end:?}");
+    assert!(end.x > 4.0 - radius - 0.05, "{end:?}");
+}
+
+#[test]
+fn the_same_seed_gives_the_same_leg_and_another_seed_another() {
+    let world = World::builtin("concave", &ModelParams::default())
+        .unwrap()
+        .unwrap();
+    let controller = Controller::from_pla(&handcoded::pla()).unwrap();
+    let run = |seed| {
+        let r = reality(&world, 1.0, seed);
+        let mut robot = r.place(world.start);
+        (0..150)
+            .map(|_| {
+                let (inputs, motion, hit) = r.step(&mut robot, |x| controller.motion(x));
+                (inputs, motion, hit, r.pose(&robot))
+            })
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(run(7), run(7));
+    assert_ne!(run(7), run(8));
+}
+
+#[test]
+fn the_task_runs_whole_episodes_in_reality() {
+    let model = ModelParams::default();
+    let world = World::builtin("convex", &model).unwrap().unwrap();
+    let controller = Controller::from_pla(&handcoded::pla()).unwrap();
+    for level in [0.0, 1.0] {
+        let r = reality(&world, level, 5);
+        let task = Task::with_simulator(world.clone(), model, r).unwrap();
+        let episode = task.evaluate(&controller);
+        assert!(episode.steps > 0);
+        // the hand-coded controller completes every leg of convex in the exact simulator;
+        // in reality it must still reach targets
+        assert!(episode.reaches >= 1, "noise {level}: {episode:?}");
+    }
+}
+
+/// Not a check: how the hand-coded controller fares in reality, for the notes
+/// (`cargo test -p gatebot-reality transfer -- --ignored --nocapture`).
+#[test]
+#[ignore = "a measurement, not a check"]
+fn transfer_of_the_hand_coded_controller() {
+    let model = ModelParams::default();
+    let controller = Controller::from_pla(&handcoded::pla()).unwrap();
+    for name in ["convex", "concave"] {
+        let world = World::builtin(name, &model).unwrap().unwrap();
+        let exact = Task::new(world.clone(), model).unwrap().assess(&controller);
+        for level in [0.0, 1.0, 2.0] {
+            let legs: Vec<u32> = (1..=5)
+                .map(|seed| {
+                    let r = reality(&world, level, seed);
+                    let task = Task::with_simulator(world.clone(), model, r).unwrap();
+                    task.assess(&controller).legs
+                })
+                .collect();
+            println!(
+                "{name}: exact {} legs; reality noise {level}: {legs:?}",
+                exact.legs
+            );
+        }
+    }
+}
