@@ -18,9 +18,11 @@ use gatebot_core::experiments::jobs::{
 use gatebot_core::experiments::plan::{Findings, MAX_SEEDS, Plan, curve_worlds};
 use gatebot_core::experiments::replays::{Curve, Replays};
 use gatebot_core::experiments::reproduce::{Experiment, RandomSearch, SeedRun};
+use gatebot_core::experiments::sim_to_real::SimToReal;
 use gatebot_core::sim::params::ModelParams;
 use gatebot_core::sim::task::Task;
 use gatebot_core::sim::world::World;
+use gatebot_reality::{Reality, RealityParams};
 use gatebot_render as render;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -86,7 +88,9 @@ pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
 fn write_up(findings: &Findings, out: &Path) -> anyhow::Result<String> {
     let replays = Replays::measure(findings)?;
     let curve = Curve::measure(findings)?;
-    let write_up = render::reproduction::write_up(findings, &replays, curve.as_ref())?;
+    let real = in_reality(findings)?;
+    let write_up =
+        render::reproduction::write_up(findings, &replays, curve.as_ref(), real.as_ref())?;
     create_dir(&out.join("figures"))?;
     for f in &write_up.figures {
         write_atomic(&out.join("figures").join(&f.file), f.svg.as_bytes(), false)?;
@@ -107,6 +111,27 @@ fn write_up(findings: &Findings, out: &Path) -> anyhow::Result<String> {
         true,
     )?;
     Ok(write_up.headline)
+}
+
+/// The sim-to-real section's controllers driven in reality (its default parameters), with a
+/// progress bar.
+fn in_reality(findings: &Findings) -> anyhow::Result<Option<SimToReal>> {
+    let bar = ProgressBar::new(SimToReal::cells(findings) as u64);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "in reality [{bar:30}] {pos}/{len} controller × world × noise  {elapsed_precise} \
+             ETA {eta}",
+        )
+        .expect("a valid template")
+        .progress_chars("=> "),
+    );
+    let real = SimToReal::measure(
+        findings,
+        |task, level, seed| Reality::task(task, RealityParams::default(), level, seed),
+        || bar.inc(1),
+    )?;
+    bar.finish_and_clear();
+    Ok(real)
 }
 
 /// Claims the output directory: refuses an earlier reproduction unless `force`, which clears

@@ -62,12 +62,14 @@ fn quick_reproduction_writes_every_table_and_figure() {
             "rows-100",
             "several-worlds",
             "generated-1",
-            "generated-redrawn"
+            "generated-redrawn",
+            "concave-noise"
         ]
     );
     for e in experiments {
         let runs = e["runs"].as_array().unwrap();
-        // the generalisation curve runs on the first seed only in the smoke test
+        // the generalisation curve runs on the first seed only in the smoke test, and training
+        // noise only in concave
         let seeds = if e["world"] == "generated" { 1 } else { 2 };
         assert_eq!(runs.len(), seeds, "{}", e["name"]);
         for run in runs {
@@ -206,7 +208,41 @@ fn quick_reproduction_writes_every_table_and_figure() {
         );
     }
 
+    // beyond the paper: the controllers of concave, with and without training noise, and of
+    // generated worlds, in reality at its default noise; each ratio is the legs kept
+    let real = &r["sim_to_real"];
+    assert_eq!(real["worlds"], serde_json::json!(["concave", "complex"]));
+    assert_eq!(real["levels"], serde_json::json!([1.0]));
+    let groups = real["experiments"].as_array().unwrap();
+    let names: Vec<&str> = groups
+        .iter()
+        .map(|g| g["experiment"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["concave", "concave-noise", "generated-redrawn"]);
+    for g in groups {
+        let level = &g["levels"][0];
+        let seeds = g["seeds"].as_array().unwrap().len();
+        let legs = level["legs"].as_array().unwrap();
+        assert_eq!(legs.len(), seeds, "{g}");
+        for (per_world, ratio) in legs.iter().zip(level["ratio"].as_array().unwrap()) {
+            let (mut exact, mut real) = (0, 0);
+            for w in per_world.as_array().unwrap() {
+                exact += w["exact"].as_u64().unwrap();
+                let reached = w["real"].as_array().unwrap();
+                assert_eq!(reached.len(), 1, "one reality seed");
+                real += reached[0].as_u64().unwrap();
+                assert!(reached[0].as_u64().unwrap() + w["real_hits"][0].as_u64().unwrap() <= 64);
+            }
+            assert_eq!(ratio.as_f64().unwrap(), real as f64 / exact as f64, "{g}");
+        }
+    }
+    assert_eq!(real["figure"]["world"], "complex");
+
     let md = std::fs::read_to_string(out.join("reproduction.md")).unwrap();
+    assert!(
+        md.contains("9. Beyond the paper: from the simulator to the real world"),
+        "{md}"
+    );
     assert!(
         md.contains("8. Beyond the paper: training in generated worlds"),
         "{md}"
@@ -225,6 +261,7 @@ fn quick_reproduction_writes_every_table_and_figure() {
         "fig10-complex",
         "fig11-handcoded",
         "fig-generalisation-curve",
+        "fig10-real",
     ] {
         let file = out.join("figures").join(format!("{fig}.svg"));
         let svg = std::fs::read_to_string(&file).unwrap();
@@ -235,7 +272,7 @@ fn quick_reproduction_writes_every_table_and_figure() {
         );
     }
     let html = std::fs::read_to_string(out.join("reproduction.html")).unwrap();
-    assert_eq!(html.matches("<svg").count(), 7, "every figure inline");
+    assert_eq!(html.matches("<svg").count(), 8, "every figure inline");
     for outside in ["http://", "https://", "src=", "<link"] {
         assert!(!html.contains(outside), "self-contained: {outside}");
     }

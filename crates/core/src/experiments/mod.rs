@@ -4,7 +4,8 @@
 //! controllers in worlds they never saw ([`replays`]), and the experiments of single commands:
 //! a controller in one world ([`assess`], for `run` and `assess`) and a controller minimized,
 //! with the states a world never shows it left free ([`minimization`]), and a controller's
-//! transfer from the exact simulator to another model of the world ([`transfer`]).
+//! transfer from the exact simulator to another model of the world ([`transfer`]), and the
+//! reproduction's controllers in that model ([`sim_to_real`]).
 //!
 //! It may use every other part of the core; nothing in the core uses it. It does no I/O: the
 //! command line reads and writes the jobs, the render crate writes the findings up.
@@ -15,4 +16,5 @@ pub mod minimization;
 pub mod plan;
 pub mod replays;
 pub mod reproduce;
+pub mod sim_to_real;
 pub mod transfer;

@@ -70,8 +70,13 @@ impl Plan {
     /// Seeds of the generalisation curve: its runs cost 1–16 times a paper run's.
     pub const CURVE_SEEDS: usize = 3;
 
+    /// Seeds of the generated-world evolution with training noise: with no early stop, eight
+    /// worlds and the noise, a seed costs about 40 CPU-minutes.
+    pub const GENERATED_NOISE_SEEDS: usize = 1;
+
     /// The paper's experiments, then the generalisation curve (in the quick smoke test, only
-    /// its one generated world and the drawn ones).
+    /// its one generated world and the drawn ones), then the experiments trained with noise
+    /// (in the quick smoke test, only in `concave`).
     pub fn experiments(&self) -> Vec<Experiment> {
         let fixed: &[u32] = if self.quick {
             &reproduce::CURVE_FIXED[..1]
@@ -80,16 +85,24 @@ impl Plan {
         };
         let mut all = reproduce::experiments(self.generations);
         all.extend(reproduce::curve_experiments(self.generations, fixed));
+        all.extend(reproduce::noise_experiments(self.generations, !self.quick));
         all
     }
 
     /// The seeds `experiment` runs with: every seed, but the first [`Plan::CURVE_SEEDS`] (one
-    /// in the quick smoke test) for the generalisation curve.
+    /// in the quick smoke test) in generated worlds, and the first
+    /// [`Plan::GENERATED_NOISE_SEEDS`] there with training noise.
     pub fn seeds_of(&self, experiment: &Experiment) -> &[u64] {
         if experiment.generated.is_none() {
             return &self.seeds;
         }
-        let n = if self.quick { 1 } else { Self::CURVE_SEEDS };
+        let n = if self.quick {
+            1
+        } else if experiment.noise > 0.0 {
+            Self::GENERATED_NOISE_SEEDS
+        } else {
+            Self::CURVE_SEEDS
+        };
         &self.seeds[..n.min(self.seeds.len())]
     }
 

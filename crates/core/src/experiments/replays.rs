@@ -238,7 +238,7 @@ pub struct Point {
 pub struct Curve {
     /// The worlds none of the curve's controllers trained in ([`curve_worlds`]).
     pub worlds: Vec<&'static str>,
-    /// One point per experiment trained in generated worlds.
+    /// One point per experiment trained in generated worlds without noise.
     pub points: Vec<Point>,
     /// The hand-coded controller in every curve world.
     pub handcoded: Vec<Replay>,
@@ -259,7 +259,9 @@ impl Curve {
         };
         let mut points = Vec::new();
         for (e, runs) in &findings.runs {
-            let Some(t) = e.generated else { continue };
+            let Some(t) = e.generated.filter(|_| e.noise == 0.0) else {
+                continue;
+            };
             let label = match (t.worlds, t.redraw_every) {
                 (1, 0) => "1 world".into(),
                 (n, 0) => format!("{n} worlds"),

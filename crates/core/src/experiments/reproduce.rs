@@ -17,7 +17,8 @@ use crate::ehw::pla::{ControllerError, Pla};
 use crate::ehw::states::StateSet;
 use crate::learn::evolve::{Draws, Evolution, GenerationStats, State};
 use crate::learn::ga;
-use crate::learn::params::{GaParams, MutationWeights, Selection, TrainParams};
+use crate::learn::params::{GaParams, MutationWeights, Selection, TrainParams, is_zero};
+use crate::sim::noisy::NoiseParams;
 use crate::sim::params::{ModelParams, ParamError};
 use crate::sim::task::{Controller, LegVisit, Task};
 use crate::sim::world::RESTARTS;
@@ -41,6 +42,10 @@ pub struct Experiment {
     /// `world`, so many at a time, drawn afresh so often ([`Evolution::in_drawn_worlds`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub generated: Option<TrainParams>,
+    /// Beyond the paper: the level of training noise every evaluation runs in
+    /// ([`Evolution::with_noise`]); 0, the paper's exact simulator, is not written.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub noise: f64,
 }
 
 /// The `world` of an experiment in generated worlds.
@@ -67,6 +72,7 @@ pub fn curve_experiments(generations: u32, fixed: &[u32]) -> Vec<Experiment> {
         what,
         ga,
         generated: Some(train),
+        noise: 0.0,
     };
     let mut curve: Vec<Experiment> = fixed
         .iter()
@@ -84,7 +90,7 @@ pub fn curve_experiments(generations: u32, fixed: &[u32]) -> Vec<Experiment> {
         .collect();
     let drawn = TrainParams::default();
     curve.push(point(
-        "generated-redrawn".into(),
+        GENERATED_REDRAWN.into(),
         format!(
             "{} generated worlds drawn afresh every {} generations (the default)",
             drawn.worlds, drawn.redraw_every
@@ -92,6 +98,56 @@ pub fn curve_experiments(generations: u32, fixed: &[u32]) -> Vec<Experiment> {
         drawn,
     ));
     curve
+}
+
+/// The level of training noise of the sim-to-real experiments: about reality's default noise.
+pub const TRAINING_NOISE: f64 = 1.0;
+
+/// The experiment of the sim-to-real section trained with noise in [`ABLATION_WORLD`].
+pub const CONCAVE_NOISE: &str = "concave-noise";
+
+/// The experiment of the sim-to-real section trained with noise in generated worlds.
+pub const GENERATED_NOISE: &str = "generated-noise";
+
+/// The drawn-worlds experiment of the generalisation curve, the last of
+/// [`curve_experiments`]: the generated-world controllers trained without noise.
+pub const GENERATED_REDRAWN: &str = "generated-redrawn";
+
+/// Beyond the paper, for the sim-to-real section: the paper's `concave` experiment and the
+/// curve's drawn generated worlds ([`GENERATED_REDRAWN`]), each with training noise at level
+/// [`TRAINING_NOISE`] (Jakobi's remedy; [`Evolution::with_noise`]), at most `generations`
+/// generations; all of them when `generated` is false but the first.
+pub fn noise_experiments(generations: u32, generated: bool) -> Vec<Experiment> {
+    let ga = GaParams {
+        generations,
+        ..GaParams::default()
+    };
+    let mut noisy = vec![Experiment {
+        name: CONCAVE_NOISE.into(),
+        world: ABLATION_WORLD.into(),
+        also: Vec::new(),
+        what: format!("`concave` with training noise at level {TRAINING_NOISE}"),
+        ga,
+        generated: None,
+        noise: TRAINING_NOISE,
+    }];
+    if generated {
+        let drawn = TrainParams::default();
+        noisy.push(Experiment {
+            name: GENERATED_NOISE.into(),
+            world: GENERATED.into(),
+            also: Vec::new(),
+            what: format!(
+                "{} generated worlds drawn afresh every {} generations, with training noise at \
+                 level {TRAINING_NOISE}",
+                drawn.worlds, drawn.redraw_every
+            ),
+            ga,
+            generated: Some(drawn),
+            noise: TRAINING_NOISE,
+        });
+    }
+    noisy
 }
 
 /// The world the ablations run in: the paper's harder world (§7.2).
@@ -125,6 +181,7 @@ pub fn experiments(generations: u32) -> Vec<Experiment> {
         what: what.into(),
         ga,
         generated: None,
+        noise: 0.0,
     };
     let uniform = MutationWeights {
         and_remove: 1.0,
@@ -254,6 +311,7 @@ pub fn evolve_seed(
     after: impl FnMut(&State),
 ) -> Result<SeedRun, ParamError> {
     let evolution = Evolution::new(task.clone(), experiment.ga, seed)?.also_in(also);
+    let evolution = with_training_noise(evolution, experiment);
     Ok(seed_run(experiment, seed, evolution.run(after)))
 }
 
@@ -279,6 +337,7 @@ pub fn evolve_generated(
         every: train.redraw_every,
     };
     let evolution = Evolution::in_drawn_worlds(draws, *model, experiment.ga, seed)?;
+    let evolution = with_training_noise(evolution, experiment);
     let mut state = evolution.run(after);
     if let Some(champion) = evolution.champion(&state) {
         state.best = champion;
@@ -288,6 +347,15 @@ pub fn evolve_generated(
         training_steps: state.history.last().map_or(0, |h| h.robot_steps),
         ..seed_run(experiment, seed, state)
     })
+}
+
+/// `evolution` with the training noise of `experiment`, if it has any.
+fn with_training_noise(evolution: Evolution, experiment: &Experiment) -> Evolution {
+    if experiment.noise > 0.0 {
+        evolution.with_noise(NoiseParams::at_level(experiment.noise))
+    } else {
+        evolution
+    }
 }
 
 /// A finished run's numbers.
@@ -519,6 +587,56 @@ pub fn median_run(runs: &[SeedRun]) -> Option<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_experiment_without_noise_is_written_as_before_noise_existed() {
+        let exact = &experiments(500)[1];
+        let json = serde_json::to_value(exact).unwrap();
+        assert!(json.get("noise").is_none(), "{json}");
+        let old: Experiment = serde_json::from_value(json).unwrap();
+        assert_eq!(
+            &old, exact,
+            "a finished job of before is the same definition"
+        );
+        let noisy = noise_experiments(500, true);
+        assert_eq!(noisy.len(), 2);
+        for e in &noisy {
+            assert_eq!(e.noise, TRAINING_NOISE);
+            assert_eq!(serde_json::to_value(e).unwrap()["noise"], TRAINING_NOISE);
+        }
+        assert_eq!(noisy[0].world, exact.world);
+        assert_eq!(noise_experiments(500, false).len(), 1);
+    }
+
+    #[test]
+    fn training_noise_changes_the_run_and_runs_again_the_same() {
+        let task = Task::builtin(ABLATION_WORLD);
+        let ga = GaParams {
+            generations: 3,
+            population: 10,
+            ..GaParams::default()
+        };
+        let exact = Experiment {
+            ga,
+            ..experiments(3)[1].clone()
+        };
+        let run = |e: &Experiment| evolve_seed(&task, Vec::new(), e, 7, |_| {}).unwrap();
+        let base = run(&exact);
+        let noisy = run(&Experiment {
+            noise: TRAINING_NOISE,
+            ..exact.clone()
+        });
+        assert_ne!(base.history, noisy.history);
+        assert_eq!(noisy.generations, 3, "generations 0 to 2");
+        assert_eq!(
+            run(&Experiment {
+                noise: TRAINING_NOISE,
+                ..exact.clone()
+            }),
+            noisy
+        );
+        assert_eq!(run(&exact), base);
+    }
 
     #[test]
     fn quartiles_interpolate_between_order_statistics() {

@@ -244,7 +244,7 @@ pub struct TrainParams {
 }
 
 /// Whether a level is 0: a run without training noise stores none, as before there was any.
-fn is_zero(level: &f64) -> bool {
+pub(crate) fn is_zero(level: &f64) -> bool {
     *level == 0.0
 }
 

@@ -11,6 +11,7 @@ use gatebot_core::experiments::replays::{Curve, ReplayError, Replays};
 use gatebot_core::experiments::reproduce::{
     self, Experiment, RandomSearch, SeedRun, Spread, StateUse,
 };
+use gatebot_core::experiments::sim_to_real::{FIGURE_WORLD, SimToReal};
 use gatebot_core::sim::task::{Controller, Task, Trajectory};
 use gatebot_core::sim::world::RESTARTS;
 use serde_json::{Value, json};
@@ -18,6 +19,7 @@ use serde_json::{Value, json};
 use crate::document::{self, Block, FigureFile, table};
 
 mod curve;
+mod sim_to_real;
 
 /// The write-up of a reproduction, ready to be written to files.
 #[derive(Debug, Clone, PartialEq)]
@@ -34,19 +36,24 @@ pub struct WriteUp {
     pub headline: String,
 }
 
-/// The write-up of `findings`, their replays and their generalisation curve (if the plan ran
-/// its experiments).
+/// The write-up of `findings`, their replays, their generalisation curve and their
+/// controllers in reality (each if the plan ran its experiments).
 pub fn write_up(
     findings: &Findings,
     replays: &Replays,
     curve: Option<&Curve>,
+    real: Option<&SimToReal>,
 ) -> Result<WriteUp, ReplayError> {
     let mut figures = figures(findings)?;
     figures.extend(curve.map(curve::figure));
-    let blocks = document(findings, replays, curve, &figures);
+    figures.extend(real.and_then(|s| sim_to_real::figure(s, &findings.tasks[FIGURE_WORLD])));
+    let blocks = document(findings, replays, curve, real, &figures);
     let mut summary = summary_json(findings, replays);
     if let Some(curve) = curve {
         summary["generalisation_curve"] = curve::json(curve);
+    }
+    if let Some(real) = real {
+        summary["sim_to_real"] = sim_to_real::json(real);
     }
     let mut json = serde_json::to_string_pretty(&summary).expect("JSON values print");
     json.push('\n');
@@ -210,6 +217,7 @@ fn document(
     findings: &Findings,
     replays: &Replays,
     curve: Option<&Curve>,
+    real: Option<&SimToReal>,
     figures: &[FigureFile],
 ) -> Vec<Block> {
     let figure = |file: &str| {
@@ -220,7 +228,7 @@ fn document(
     };
     let mut doc = Vec::new();
     header(&mut doc, findings);
-    claims(&mut doc, findings, replays);
+    claims(&mut doc, findings, replays, real);
     evolutions(&mut doc, findings, &figure);
     generalisation(&mut doc, replays, &figure);
     hand_coded(&mut doc, replays, &figure);
@@ -229,6 +237,9 @@ fn document(
     several_worlds(&mut doc, findings, replays);
     if let Some(curve) = curve {
         curve::section(curve, &mut doc, figure(curve::FIGURE));
+    }
+    if let Some(real) = real {
+        sim_to_real::section(real, &mut doc, figure(sim_to_real::FIGURE));
     }
     how_to(&mut doc, &findings.plan);
     doc
@@ -277,7 +288,7 @@ fn header(doc: &mut Vec<Block>, findings: &Findings) {
 }
 
 /// Each claim of the paper beside what was measured.
-fn claims(doc: &mut Vec<Block>, findings: &Findings, replays: &Replays) {
+fn claims(doc: &mut Vec<Block>, findings: &Findings, replays: &Replays, real: Option<&SimToReal>) {
     let convex = findings.runs_of("convex");
     let concave = findings.runs_of(TRAINED_ON);
     doc.push(Block::Subheading("The paper's claims beside ours".into()));
@@ -296,78 +307,83 @@ fn claims(doc: &mut Vec<Block>, findings: &Findings, replays: &Replays) {
         .find(|(w, _)| w == "complex")
         .and_then(|(_, r)| Spread::of(r.iter().map(|&(_, l)| f64::from(l))));
     let steps_solved = Spread::of(convex.iter().filter(|r| r.solved()).map(|r| r.steps as f64));
-    doc.push(table(
-        &["claim", "paper (one run)", "gatebot"],
+    let mut rows = vec![
         vec![
-            vec![
-                "Convex world (§7.1): the best controller reaches every target".into(),
-                "by generation 200".into(),
-                format!(
-                    "{}; generation {}",
-                    solved_text(convex),
-                    spread_text(solved_at(convex))
-                ),
-            ],
-            vec![
-                "Concave world (§7.2): 64 targets reached".into(),
-                "at generation 285".into(),
-                format!(
-                    "{}; generation {}",
-                    solved_text(concave),
-                    spread_text(solved_at(concave))
-                ),
-            ],
-            vec![
-                "Steps of the best over the 64 legs (Fig. 8)".into(),
-                "normalised to 3015 motions".into(),
-                format!("{} (solved convex seeds)", spread_text(steps_solved)),
-            ],
-            vec![
-                "A controller evolved in the concave world, in the unseen complex world \
-                 (Fig. 10)"
-                    .into(),
-                "reaches the targets".into(),
-                format!(
-                    "reaches {} of the {RESTARTS} targets leg by leg; over all {} unseen \
-                     worlds, {:.1}% leg by leg and {:.1}% in episodes{}",
-                    spread_text(complex_legs),
-                    replays.unseen().count(),
-                    replays.unseen_percent(true),
-                    replays.unseen_percent(false),
-                    if replays.several.is_empty() {
-                        String::new()
-                    } else {
-                        format!(
-                            "; trained in {} worlds at once (beyond the paper, section 7), \
-                             {:.1}% leg by leg on the worlds those never saw",
-                            replays.several.iter().filter(|(_, t, _)| *t).count(),
-                            replays.several_percent(false)
-                        )
-                    }
-                ),
-            ],
-            vec![
-                "The 11-row hand-coded controller (Fig. 11)".into(),
-                "fails around concave obstacles".into(),
-                format!("convex: {}; concave: {}", hand("convex"), hand(TRAINED_ON)),
-            ],
-            vec![
-                "Training cost (§7.1)".into(),
-                "10–100× fewer steps than evolved neural networks or rules".into(),
-                format!(
-                    "{} robot steps to reach all 64 in convex; random search with the same \
-                     budget: {}",
-                    spread_text(Spread::of(
-                        convex
-                            .iter()
-                            .filter(|r| r.solved())
-                            .map(|r| r.training_steps as f64)
-                    )),
-                    random_text(findings, "convex")
-                ),
-            ],
+            "Convex world (§7.1): the best controller reaches every target".into(),
+            "by generation 200".into(),
+            format!(
+                "{}; generation {}",
+                solved_text(convex),
+                spread_text(solved_at(convex))
+            ),
         ],
-    ));
+        vec![
+            "Concave world (§7.2): 64 targets reached".into(),
+            "at generation 285".into(),
+            format!(
+                "{}; generation {}",
+                solved_text(concave),
+                spread_text(solved_at(concave))
+            ),
+        ],
+        vec![
+            "Steps of the best over the 64 legs (Fig. 8)".into(),
+            "normalised to 3015 motions".into(),
+            format!("{} (solved convex seeds)", spread_text(steps_solved)),
+        ],
+        vec![
+            "A controller evolved in the concave world, in the unseen complex world \
+                 (Fig. 10)"
+                .into(),
+            "reaches the targets".into(),
+            format!(
+                "reaches {} of the {RESTARTS} targets leg by leg; over all {} unseen \
+                     worlds, {:.1}% leg by leg and {:.1}% in episodes{}",
+                spread_text(complex_legs),
+                replays.unseen().count(),
+                replays.unseen_percent(true),
+                replays.unseen_percent(false),
+                if replays.several.is_empty() {
+                    String::new()
+                } else {
+                    format!(
+                        "; trained in {} worlds at once (beyond the paper, section 7), \
+                             {:.1}% leg by leg on the worlds those never saw",
+                        replays.several.iter().filter(|(_, t, _)| *t).count(),
+                        replays.several_percent(false)
+                    )
+                }
+            ),
+        ],
+        vec![
+            "The 11-row hand-coded controller (Fig. 11)".into(),
+            "fails around concave obstacles".into(),
+            format!("convex: {}; concave: {}", hand("convex"), hand(TRAINED_ON)),
+        ],
+        vec![
+            "Training cost (§7.1)".into(),
+            "10–100× fewer steps than evolved neural networks or rules".into(),
+            format!(
+                "{} robot steps to reach all 64 in convex; random search with the same \
+                     budget: {}",
+                spread_text(Spread::of(
+                    convex
+                        .iter()
+                        .filter(|r| r.solved())
+                        .map(|r| r.training_steps as f64)
+                )),
+                random_text(findings, "convex")
+            ),
+        ],
+    ];
+    if let Some(real) = real {
+        rows.push(vec![
+            "The evolved controller downloaded to the robot, in the real world (§7.2)".into(),
+            "works, though motors, sensors and obstacles differ".into(),
+            sim_to_real::claim(real),
+        ]);
+    }
+    doc.push(table(&["claim", "paper (one run)", "gatebot"], rows));
     doc.push(Block::Para(
         "The paper shows one run of each experiment; here every number is over seeds. A \
          success rate over 10 seeds moves by about ±2 between neighbouring configurations. \
@@ -618,7 +634,9 @@ fn ablations(doc: &mut Vec<Block>, findings: &Findings) {
         findings
             .runs
             .iter()
-            .filter(|(e, _)| e.world == reproduce::ABLATION_WORLD && e.also.is_empty())
+            .filter(|(e, _)| {
+                e.world == reproduce::ABLATION_WORLD && e.also.is_empty() && e.noise == 0.0
+            })
             .map(|(e, runs)| ablation_row(e, runs))
             .collect(),
     ));
@@ -785,6 +803,7 @@ fn summary_json(findings: &Findings, replays: &Replays) -> Value {
                 "world": e.world,
                 "what": e.what,
                 "ga": e.ga,
+                "training_noise": e.noise,
                 "solved": runs.iter().filter(|r| r.solved()).count(),
                 "seeds": runs.len(),
                 "solved_at": solved_at(runs),
