@@ -39,6 +39,11 @@ pub enum Command {
     /// Reproduce the paper's experiments over many seeds, with baselines and ablations;
     /// writes reproduction.json, reproduction.md, reproduction.html and figures/.
     Reproduce(ReproduceArgs),
+    /// Run one job of a reproduction's plan (a Slurm array task), writing only its result.
+    Job(JobArgs),
+    /// Write (and with --submit, submit) Slurm job arrays for a reproduction's plan and a
+    /// collect job after them.
+    Slurm(SlurmArgs),
 }
 
 #[derive(Debug, Args)]
@@ -327,6 +332,46 @@ pub struct ReproduceArgs {
     /// Replace an existing reproduction in the output directory.
     #[arg(long, conflicts_with = "resume")]
     pub force: bool,
+    /// Only write the plan (plan.json, job-list.json, an empty jobs/) and say how many jobs
+    /// it has, for `gatebot job` or `gatebot slurm` to run.
+    #[arg(long, conflicts_with = "resume")]
+    pub plan_only: bool,
+    /// With --resume: write the report from the finished jobs, running none; an error when
+    /// some are not finished.
+    #[arg(long, requires = "resume")]
+    pub collect_only: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct JobArgs {
+    /// A reproduction's directory (from `gatebot reproduce --plan-only`).
+    pub dir: PathBuf,
+    /// The job's index, 0 to one less than the plan's jobs (default: $SLURM_ARRAY_TASK_ID).
+    pub index: Option<usize>,
+    /// Worker threads (default: one per core). Results do not depend on it.
+    #[arg(long, value_parser = thread_count)]
+    pub threads: Option<usize>,
+}
+
+#[derive(Debug, Args)]
+pub struct SlurmArgs {
+    /// A reproduction's directory (from `gatebot reproduce --plan-only`).
+    pub dir: PathBuf,
+    /// The partition to run in (default: the cluster's default).
+    #[arg(long)]
+    pub partition: Option<String>,
+    /// Time limit of each job, as sbatch takes it (minutes, or [D-]HH:MM:SS).
+    #[arg(long, default_value = "2:00:00")]
+    pub time: String,
+    /// Cores of each job; it runs that many threads.
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    pub cpus_per_task: u32,
+    /// Most jobs of an array running at once (default: no limit).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    pub max_parallel: Option<u32>,
+    /// Submit the scripts with sbatch (otherwise only write them).
+    #[arg(long)]
+    pub submit: bool,
 }
 
 /// `--threads N`: at least one (leave the flag out for one per core).

@@ -13,7 +13,7 @@ use std::time::Instant;
 
 use anyhow::Context;
 use gatebot_core::experiments::jobs::{
-    self, EvolutionDef, EvolutionJob, SearchDef, SearchJob, TRAINING,
+    self, EvolutionDef, EvolutionJob, Job, SearchDef, SearchJob, TRAINING,
 };
 use gatebot_core::experiments::plan::{Findings, MAX_SEEDS, Plan, curve_worlds};
 use gatebot_core::experiments::replays::{Curve, Replays};
@@ -55,14 +55,28 @@ pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
         }
     };
     let out = held.path();
+    if args.plan_only {
+        return write_job_list(&plan, out);
+    }
+    if args.collect_only {
+        let missing = missing_jobs(&plan, out)?;
+        if !missing.is_empty() {
+            let total = jobs::all(&plan).len();
+            return bad(
+                out.display(),
+                format!(
+                    "{} of {total} jobs are not finished (first: {}); run them with `gatebot \
+                     job {} INDEX`, or resume without --collect-only",
+                    missing.len(),
+                    missing[0],
+                    out.display()
+                ),
+            );
+        }
+    }
     let pool = crate::worker_pool(args.threads)?;
     let started = Instant::now();
-    let model = ModelParams::default();
-    let mut tasks = BTreeMap::new();
-    for name in curve_worlds() {
-        let world = World::builtin(name, &model).expect("listed")?;
-        tasks.insert(name.to_string(), Task::new(world, model)?);
-    }
+    let tasks = reproduction_tasks()?;
     let (runs, random) = pool.install(|| run_plan(&plan, &tasks, out))?;
     let findings = Findings {
         plan,
@@ -81,6 +95,135 @@ pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
         out.display()
     )?;
     Ok(())
+}
+
+/// The tasks of every world a reproduction uses, by name.
+pub(crate) fn reproduction_tasks() -> anyhow::Result<BTreeMap<String, Task>> {
+    let model = ModelParams::default();
+    let mut tasks = BTreeMap::new();
+    for name in curve_worlds() {
+        let world = World::builtin(name, &model).expect("listed")?;
+        tasks.insert(name.to_string(), Task::new(world, model)?);
+    }
+    Ok(tasks)
+}
+
+/// The job list of a plan: `job-list.json`, for scripts and job arrays.
+pub(crate) const JOB_LIST: &str = "job-list.json";
+
+/// `--plan-only`: writes `job-list.json` beside the plan and says how to run the jobs.
+fn write_job_list(plan: &Plan, out: &Path) -> anyhow::Result<()> {
+    let all = jobs::all(plan);
+    let list: Vec<serde_json::Value> = all
+        .iter()
+        .enumerate()
+        .map(|(index, job)| {
+            serde_json::json!({
+                "index": index,
+                "kind": match job { Job::Evolution(_) => "evolution", Job::Search { .. } => "random-search" },
+                "file": format!("jobs/{}", job.file_name()),
+                "after": job.after(),
+            })
+        })
+        .collect();
+    let json = serde_json::json!({"format": "gatebot-job-list", "version": 1, "jobs": list});
+    let mut text = serde_json::to_string_pretty(&json)?;
+    text.push('\n');
+    write_atomic(&out.join(JOB_LIST), text.as_bytes(), true)?;
+    let searches = all.iter().filter(|j| j.after().is_some()).count();
+    outln!(
+        "{} jobs: {} evolutions (0–{}), then {searches} random searches, each after its \
+         evolution. Run one with `gatebot job {dir} INDEX`, all on Slurm with `gatebot slurm \
+         {dir} --submit`, then `gatebot reproduce --resume {dir} --collect-only`.",
+        all.len(),
+        all.len() - searches,
+        all.len() - searches - 1,
+        dir = out.display()
+    )?;
+    Ok(())
+}
+
+/// The files of the jobs of `plan` not finished in `out` (finished for another definition
+/// counts as not finished).
+fn missing_jobs(plan: &Plan, out: &Path) -> anyhow::Result<Vec<String>> {
+    let all = jobs::all(plan);
+    let mut missing = Vec::new();
+    for job in &all {
+        let done = match job {
+            Job::Evolution(definition) => finished_evolution(definition, out)?.is_some(),
+            Job::Search { world, after, .. } => match &all[*after] {
+                Job::Evolution(e) => match finished_evolution(e, out)? {
+                    Some(run) => {
+                        finished_search(world, &SearchDef::after(world, &run), out)?.is_some()
+                    }
+                    None => false,
+                },
+                Job::Search { .. } => unreachable!("a search waits for an evolution"),
+            },
+        };
+        if !done {
+            missing.push(job.file_name());
+        }
+    }
+    Ok(missing)
+}
+
+/// What one job did: ran, or found its result already there.
+pub(crate) enum Ran {
+    Now,
+    Before,
+}
+
+/// Runs job `index` of `plan` in `out`, unless it finished before; a search whose evolution
+/// has not finished is refused, naming it.
+pub(crate) fn run_job(plan: &Plan, out: &Path, index: usize) -> anyhow::Result<(Job, Ran)> {
+    let all = jobs::all(plan);
+    let Some(job) = all.get(index).cloned() else {
+        return bad(
+            "INDEX",
+            format!(
+                "the plan in {} has jobs 0 to {}",
+                out.display(),
+                all.len() - 1
+            ),
+        );
+    };
+    let tasks = reproduction_tasks()?;
+    let progress = Progress::new(1, plan.generations);
+    let ran = match &job {
+        Job::Evolution(definition) => {
+            if finished_evolution(definition, out)?.is_some() {
+                Ran::Before
+            } else {
+                evolve(definition.clone(), &tasks, out, &progress)?;
+                Ran::Now
+            }
+        }
+        Job::Search { world, after, .. } => {
+            let Job::Evolution(e) = &all[*after] else {
+                unreachable!("a search waits for an evolution")
+            };
+            let Some(run) = finished_evolution(e, out)? else {
+                return bad(
+                    format!("job {index}"),
+                    format!(
+                        "random search {} needs job {after} ({}) finished first",
+                        job.file_name(),
+                        e.file_name()
+                    ),
+                );
+            };
+            let definition = SearchDef::after(world, &run);
+            if finished_search(world, &definition, out)?.is_some() {
+                Ran::Before
+            } else {
+                search(world, &definition, &tasks[*world], out, &progress)?;
+                Ran::Now
+            }
+        }
+    };
+    progress.bar.finish_and_clear();
+    Ok((job, ran))
 }
 
 /// Writes the write-up of `findings` into `out`: the JSON, Markdown, HTML and figures;
@@ -159,7 +302,7 @@ fn prepare_out_dir(out: &Path, plan: &Plan, force: bool) -> anyhow::Result<OutDi
     Ok(held)
 }
 
-fn read_plan(dir: &Path) -> anyhow::Result<Plan> {
+pub(crate) fn read_plan(dir: &Path) -> anyhow::Result<Plan> {
     let path = dir.join(PLAN);
     if !path.exists() {
         return bad(dir.display(), format!("no {PLAN} to resume from"));
@@ -250,16 +393,11 @@ fn evolve(
     out: &Path,
     progress: &Progress,
 ) -> anyhow::Result<SeedRun> {
-    let path = out.join("jobs").join(definition.file_name());
-    if let Some(job) = read_job::<EvolutionJob>(&path)?
-        && job.definition == definition
-    {
-        if let Err(e) = job.run.best_pla() {
-            return bad(path.display(), format!("run.best: {e}"));
-        }
+    if let Some(run) = finished_evolution(&definition, out)? {
         progress.finished(0);
-        return Ok(job.run);
+        return Ok(run);
     }
+    let path = out.join("jobs").join(definition.file_name());
     let mut shown = 0;
     let after = |_: &_| {
         progress.bar.inc(1);
@@ -280,13 +418,11 @@ fn search(
     out: &Path,
     progress: &Progress,
 ) -> anyhow::Result<RandomSearch> {
-    let path = out.join("jobs").join(definition.file_name(world));
-    if let Some(job) = read_job::<SearchJob>(&path)?
-        && job.definition == *definition
-    {
+    if let Some(found) = finished_search(world, definition, out)? {
         progress.finished(0);
-        return Ok(job.search);
+        return Ok(found);
     }
+    let path = out.join("jobs").join(definition.file_name(world));
     let search = definition.run(task)?;
     let job = SearchJob {
         definition: definition.clone(),
@@ -295,6 +431,33 @@ fn search(
     write_atomic(&path, serde_json::to_string(&job)?.as_bytes(), true)?;
     progress.finished(0);
     Ok(job.search)
+}
+
+/// The run of `definition` kept in `out`'s `jobs/`, if it finished with that definition.
+fn finished_evolution(definition: &EvolutionDef, out: &Path) -> anyhow::Result<Option<SeedRun>> {
+    let path = out.join("jobs").join(definition.file_name());
+    match read_job::<EvolutionJob>(&path)? {
+        Some(job) if job.definition == *definition => {
+            if let Err(e) = job.run.best_pla() {
+                return bad(path.display(), format!("run.best: {e}"));
+            }
+            Ok(Some(job.run))
+        }
+        _ => Ok(None),
+    }
+}
+
+/// The search of `definition` in `world` kept in `out`'s `jobs/`, if it finished with that
+/// definition.
+fn finished_search(
+    world: &str,
+    definition: &SearchDef,
+    out: &Path,
+) -> anyhow::Result<Option<RandomSearch>> {
+    let path = out.join("jobs").join(definition.file_name(world));
+    Ok(read_job::<SearchJob>(&path)?
+        .filter(|job| job.definition == *definition)
+        .map(|job| job.search))
 }
 
 /// A job file if there is one; a file that does not parse is bad input.

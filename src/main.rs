@@ -14,6 +14,7 @@ macro_rules! outln {
 mod args;
 mod cmd_assess;
 mod cmd_bench;
+mod cmd_cluster;
 mod cmd_evolve;
 mod cmd_export;
 mod cmd_import;
@@ -79,6 +80,8 @@ fn run() -> anyhow::Result<ExitCode> {
         Command::Minimize(a) => cmd_minimize::minimize(&a),
         Command::Import(a) => cmd_import::import(&a),
         Command::Reproduce(a) => cmd_reproduce::reproduce(&a),
+        Command::Job(a) => cmd_cluster::job(&a),
+        Command::Slurm(a) => cmd_cluster::slurm(&a),
     }?;
     Ok(ExitCode::SUCCESS)
 }

@@ -4,6 +4,7 @@ mod assess;
 mod bad_input;
 mod bad_input_corpus;
 mod bench;
+mod cluster;
 mod common;
 mod evolve;
 mod export_cli;

@@ -113,6 +113,12 @@ impl SearchDef {
         }
     }
 
+    /// Random search in `world` on the budget of robot steps `run` (its evolution of the
+    /// same seed there) spent, with the GA's default way of drawing an individual.
+    pub fn after(world: &str, run: &SeedRun) -> Self {
+        Self::of(world, &GaParams::default(), run.seed, run.training_steps)
+    }
+
     /// Runs the search in `task`, the task of its world.
     pub fn run(&self, task: &Task) -> Result<RandomSearch, ParamError> {
         reproduce::random_search(task, &self.ga, self.seed, self.budget)
@@ -127,6 +133,64 @@ pub struct SearchJob {
     pub definition: SearchDef,
     /// What it found.
     pub search: RandomSearch,
+}
+
+/// One job of a plan, as `gatebot job DIR INDEX` runs it: an evolution, or a random search,
+/// which runs on the budget of robot steps its world's evolution of the same seed spent.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Job {
+    /// An evolution.
+    Evolution(EvolutionDef),
+    /// Random search in `world` with `seed`, after job `after` (that evolution) finished.
+    Search {
+        /// A [`TRAINING`] world.
+        world: &'static str,
+        /// The seed.
+        seed: u64,
+        /// The index of the evolution whose budget it spends.
+        after: usize,
+    },
+}
+
+impl Job {
+    /// Its result's file name in `jobs/`.
+    pub fn file_name(&self) -> String {
+        match self {
+            Job::Evolution(definition) => definition.file_name(),
+            Job::Search { world, seed, .. } => format!("random-{world}-seed{seed}.json"),
+        }
+    }
+
+    /// The job it waits for, if any.
+    pub fn after(&self) -> Option<usize> {
+        match self {
+            Job::Evolution(_) => None,
+            Job::Search { after, .. } => Some(*after),
+        }
+    }
+}
+
+/// Every job of `plan`, numbered as a job array numbers them: its [`evolutions`], then one
+/// random search per [`TRAINING`] world and seed (in the order [`searches`] gives them).
+pub fn all(plan: &Plan) -> Vec<Job> {
+    let evolutions = evolutions(plan);
+    let mut searches = Vec::new();
+    for world in TRAINING {
+        for (after, e) in evolutions.iter().enumerate() {
+            if e.experiment.name == world {
+                searches.push(Job::Search {
+                    world,
+                    seed: e.seed,
+                    after,
+                });
+            }
+        }
+    }
+    evolutions
+        .into_iter()
+        .map(Job::Evolution)
+        .chain(searches)
+        .collect()
 }
 
 /// Every evolution of `plan`: each experiment with each of its seeds, in order.
@@ -153,7 +217,6 @@ pub fn runs_by_experiment(plan: &Plan, runs: Vec<SeedRun>) -> Vec<(Experiment, V
 /// one a seed, on the budget of robot steps the GA spent on that seed there; with the world's
 /// name.
 pub fn searches(runs: &[(Experiment, Vec<SeedRun>)]) -> Vec<(&'static str, SearchDef)> {
-    let ga = GaParams::default();
     TRAINING
         .iter()
         .flat_map(|&w| {
@@ -161,7 +224,7 @@ pub fn searches(runs: &[(Experiment, Vec<SeedRun>)]) -> Vec<(&'static str, Searc
             seed_runs
                 .into_iter()
                 .flatten()
-                .map(move |r| (w, SearchDef::of(w, &ga, r.seed, r.training_steps)))
+                .map(move |r| (w, SearchDef::after(w, r)))
         })
         .collect()
 }
@@ -192,5 +255,50 @@ impl SearchDef {
     /// Its job file's name in `jobs/`, for the search in `world`.
     pub fn file_name(&self, world: &str) -> String {
         format!("random-{world}-seed{}.json", self.seed)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_job_list_is_the_evolutions_then_the_searches_in_their_order() {
+        let plan = Plan::new(3, Some(5), false);
+        let jobs = all(&plan);
+        let evolutions = evolutions(&plan);
+        assert_eq!(jobs.len(), evolutions.len() + TRAINING.len() * 3);
+        for (job, e) in jobs.iter().zip(&evolutions) {
+            assert_eq!(job, &Job::Evolution(e.clone()));
+            assert_eq!(job.file_name(), e.file_name());
+            assert_eq!(job.after(), None);
+        }
+        // the searches as `searches` makes them from finished runs, with the same files
+        let runs: Vec<SeedRun> = evolutions
+            .iter()
+            .map(|e| SeedRun {
+                experiment: e.experiment.name.clone(),
+                seed: e.seed,
+                solved_at: None,
+                generations: 1,
+                reaches: 0,
+                steps: 0,
+                outcome: "hit".into(),
+                fitness: 0.0,
+                training_steps: 1000 + e.seed,
+                best: String::new(),
+                history: Vec::new(),
+            })
+            .collect();
+        let grouped = runs_by_experiment(&plan, runs);
+        let defs = searches(&grouped);
+        let listed = &jobs[evolutions.len()..];
+        assert_eq!(listed.len(), defs.len());
+        for (job, (world, def)) in listed.iter().zip(&defs) {
+            assert_eq!(job.file_name(), def.file_name(world));
+            let after = job.after().unwrap();
+            assert_eq!(evolutions[after].experiment.name, *world);
+            assert_eq!(evolutions[after].seed, def.seed);
+        }
     }
 }

@@ -1,0 +1,308 @@
+//! A reproduction run as separate jobs (`reproduce --plan-only`, `gatebot job`, `reproduce
+//! --resume --collect-only`, `gatebot slurm`): the fast tier checks the plan, the job list, the
+//! scripts and the refusals; the slow tier runs every job of a plan one by one, and the whole
+//! plan on a real single-node Slurm (started by `scripts/slurm-local`; SKIPPED where it is
+//! not running, failing under `CI=true`), each against a local run, byte for byte but for
+//! the timing fields.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+use serde_json::Value;
+
+use crate::common::{assert_ok, assert_one_line_error, command, gatebot, read_json, stdout};
+
+/// The tiny plan of the reproduction tests: seed 1, 2 generations.
+const TINY: [&str; 4] = ["--seeds", "1", "--generations", "2"];
+
+/// `reproduce.json` without the fields that differ between runs of the same plan.
+fn results(mut r: Value) -> Value {
+    for key in ["seconds", "resumed", "threads", "machine"] {
+        r.as_object_mut().unwrap().remove(key);
+    }
+    r
+}
+
+/// Writes the plan of `plan` into `dir/out` and returns its job list.
+fn plan_only(dir: &Path, out: &str, plan: &[&str]) -> Vec<Value> {
+    let o = gatebot(
+        dir,
+        &[&["reproduce", "--plan-only", "--out", out], plan].concat(),
+    );
+    assert_ok(&o);
+    let list = read_json(&dir.join(out).join("job-list.json"));
+    let jobs = list["jobs"].as_array().unwrap().clone();
+    assert!(
+        stdout(&o).starts_with(&format!("{} jobs: ", jobs.len())),
+        "{}",
+        stdout(&o)
+    );
+    jobs
+}
+
+#[test]
+fn a_plan_lists_its_jobs_and_runs_none() {
+    let tmp = tempfile::tempdir().unwrap();
+    let jobs = plan_only(tmp.path(), "p", &TINY);
+    let dir = tmp.path().join("p");
+    assert!(dir.join("plan.json").exists());
+    assert_eq!(std::fs::read_dir(dir.join("jobs")).unwrap().count(), 0);
+    assert!(!dir.join("reproduction.json").exists());
+    for (i, job) in jobs.iter().enumerate() {
+        assert_eq!(job["index"], i);
+        let file = job["file"].as_str().unwrap();
+        assert!(
+            file.starts_with("jobs/") && file.ends_with(".json"),
+            "{job}"
+        );
+    }
+    // the evolutions first, then a random search in convex and concave, each after its own
+    let searches: Vec<&Value> = jobs.iter().filter(|j| !j["after"].is_null()).collect();
+    assert_eq!(searches.len(), 2);
+    assert_eq!(
+        jobs.len() - 2,
+        jobs.iter().position(|j| !j["after"].is_null()).unwrap()
+    );
+    for s in searches {
+        let after = &jobs[s["after"].as_u64().unwrap() as usize];
+        let world = after["file"].as_str().unwrap().trim_start_matches("jobs/");
+        assert_eq!(
+            s["file"].as_str().unwrap(),
+            format!("jobs/random-{world}"),
+            "{s}"
+        );
+    }
+}
+
+#[test]
+fn a_job_out_of_order_or_range_is_refused_in_one_line() {
+    let tmp = tempfile::tempdir().unwrap();
+    let jobs = plan_only(tmp.path(), "p", &TINY);
+    let last = jobs.len() - 1;
+    let o = gatebot(tmp.path(), &["job", "p", &(last + 1).to_string()]);
+    assert_one_line_error(&o, 2, &["INDEX", &format!("jobs 0 to {last}")]);
+    let search = jobs.iter().find(|j| !j["after"].is_null()).unwrap();
+    let o = gatebot(tmp.path(), &["job", "p", &search["index"].to_string()]);
+    let after = search["after"].to_string();
+    assert_one_line_error(&o, 2, &["needs job", &after, "finished first"]);
+    let o = command(tmp.path())
+        .args(["job", "p"])
+        .env_remove("SLURM_ARRAY_TASK_ID")
+        .output()
+        .unwrap();
+    assert_one_line_error(&o, 2, &["INDEX", "SLURM_ARRAY_TASK_ID"]);
+    let o = command(tmp.path())
+        .args(["job", "p"])
+        .env("SLURM_ARRAY_TASK_ID", "x1")
+        .output()
+        .unwrap();
+    assert_one_line_error(&o, 2, &["SLURM_ARRAY_TASK_ID", "x1"]);
+    let o = gatebot(tmp.path(), &["job", "none", "0"]);
+    assert_one_line_error(&o, 2, &["none", "plan.json"]);
+    // collecting before the jobs finished names how many are missing, and writes nothing
+    let o = gatebot(
+        tmp.path(),
+        &["reproduce", "--resume", "p", "--collect-only"],
+    );
+    assert_one_line_error(&o, 2, &[&format!("{} of {} jobs", jobs.len(), jobs.len())]);
+    assert!(!tmp.path().join("p/reproduction.json").exists());
+}
+
+#[test]
+fn slurm_writes_two_arrays_and_a_collect_job_after_them() {
+    let tmp = tempfile::tempdir().unwrap();
+    let jobs = plan_only(tmp.path(), "p", &TINY);
+    let args = [
+        "slurm",
+        "p",
+        "--partition",
+        "short",
+        "--time",
+        "0:30:00",
+        "--cpus-per-task",
+        "3",
+        "--max-parallel",
+        "4",
+    ];
+    assert_ok(&gatebot(tmp.path(), &args));
+    let slurm = tmp.path().join("p/slurm");
+    let read = |f: &str| std::fs::read_to_string(slurm.join(f)).unwrap();
+    let evolutions = jobs.iter().filter(|j| j["after"].is_null()).count();
+    let e = read("evolutions.sbatch");
+    for line in [
+        "#SBATCH --partition=short",
+        "#SBATCH --time=0:30:00",
+        "#SBATCH --cpus-per-task=3",
+        &format!("#SBATCH --array=0-{}%4", evolutions - 1),
+        "\"$SLURM_ARRAY_TASK_ID\" --threads 3",
+    ] {
+        assert!(e.contains(line), "{line}: {e}");
+    }
+    let s = read("searches.sbatch");
+    assert!(
+        s.contains(&format!(
+            "#SBATCH --array={evolutions}-{}%4",
+            jobs.len() - 1
+        )),
+        "{s}"
+    );
+    assert!(read("collect.sbatch").contains("--collect-only"));
+    let submit = read("submit.sh");
+    assert!(submit.contains("--dependency=afterok"), "{submit}");
+    for bad in [["--time", "1:00\n#SBATCH --x"], ["--partition", "a b"]] {
+        let o = gatebot(tmp.path(), &[&["slurm", "p"], &bad[..]].concat());
+        assert_one_line_error(&o, 2, &[bad[0]]);
+    }
+}
+
+/// Every job of the tiny plan run by index (one of them twice), then collected: the report of
+/// a local run.
+#[test]
+#[ignore = "slow tier (two tiny reproductions, about 2 min on 2 cores): cargo test -- --ignored"]
+fn jobs_run_one_by_one_then_collected_make_the_local_report() {
+    let tmp = tempfile::tempdir().unwrap();
+    let jobs = plan_only(tmp.path(), "p", &TINY);
+    for i in 0..jobs.len() {
+        assert_ok(&gatebot(
+            tmp.path(),
+            &["job", "p", &i.to_string(), "--threads", "1"],
+        ));
+    }
+    let again = gatebot(tmp.path(), &["job", "p", "0"]);
+    assert!(
+        stdout(&again).contains("nothing to do"),
+        "{}",
+        stdout(&again)
+    );
+    let collect = ["reproduce", "--resume", "p", "--collect-only"];
+    assert_ok(&gatebot(tmp.path(), &collect));
+    assert_ok(&gatebot(
+        tmp.path(),
+        &[&["reproduce", "--out", "local"], &TINY[..]].concat(),
+    ));
+    let read = |d: &str| results(read_json(&tmp.path().join(d).join("reproduction.json")));
+    assert_eq!(read("p"), read("local"));
+}
+
+/// The single-node Slurm `scripts/slurm-local` starts, if it runs: `SLURM_CONF` set and
+/// `sinfo` answering. Under `CI=true` it must.
+fn slurm_running() -> bool {
+    let up = std::env::var_os("SLURM_CONF").is_some()
+        && Command::new("sinfo")
+            .arg("-h")
+            .output()
+            .is_ok_and(|o| o.status.success());
+    if !up {
+        assert!(
+            std::env::var("CI").as_deref() != Ok("true"),
+            "CI=true but no Slurm answers: .ci/run starts one with scripts/slurm-local"
+        );
+        eprintln!(
+            "SKIPPED: no Slurm is running (start one with `scripts/slurm-local start DIR` and \
+             export SLURM_CONF=DIR/slurm.conf)"
+        );
+    }
+    up
+}
+
+/// Our jobs still in the queue, by the names `gatebot slurm` gives them.
+fn queued() -> Vec<String> {
+    let o = Command::new("squeue")
+        .args([
+            "-h",
+            "-o",
+            "%i %T",
+            "--name=gatebot-evolutions,gatebot-searches,gatebot-collect",
+        ])
+        .output()
+        .expect("squeue runs");
+    String::from_utf8_lossy(&o.stdout)
+        .lines()
+        .map(str::to_string)
+        .collect()
+}
+
+/// Waits until none of our jobs is queued or running.
+fn wait_for_queue(limit: Duration) {
+    let start = Instant::now();
+    while !queued().is_empty() {
+        assert!(start.elapsed() < limit, "still queued: {:?}", queued());
+        std::thread::sleep(Duration::from_secs(2));
+    }
+}
+
+/// `gatebot slurm --submit` on a plan, and the reproduction.json it collects.
+fn submit(dir: &Path, out: &str) -> PathBuf {
+    let o = gatebot(
+        dir,
+        &[
+            "slurm",
+            out,
+            "--submit",
+            "--cpus-per-task",
+            "1",
+            "--time",
+            "30",
+        ],
+    );
+    assert_ok(&o);
+    assert!(stdout(&o).starts_with("Submitted "), "{}", stdout(&o));
+    dir.join(out).join("reproduction.json")
+}
+
+/// The quick reproduction through a real Slurm is the local one; a plan whose jobs were
+/// cancelled half-way and submitted again ends the same too.
+#[test]
+#[ignore = "slow tier (a quick reproduction on Slurm and locally, about 4 min on 2 cores): cargo test -- --ignored"]
+fn a_reproduction_on_slurm_is_the_local_one_even_after_scancel() {
+    if !slurm_running() {
+        return;
+    }
+    assert!(
+        queued().is_empty(),
+        "other gatebot jobs queued: {:?}",
+        queued()
+    );
+    let tmp = tempfile::tempdir().unwrap();
+    plan_only(tmp.path(), "slurm", &["--quick"]);
+    let report = submit(tmp.path(), "slurm");
+    assert_ok(&gatebot(
+        tmp.path(),
+        &["reproduce", "--quick", "--out", "local"],
+    ));
+    wait_for_queue(Duration::from_secs(900));
+    let read = |p: &Path| results(read_json(p));
+    let local = tmp.path().join("local/reproduction.json");
+    assert!(report.exists(), "the collect job wrote no report");
+    assert_eq!(read(&report), read(&local));
+
+    // cancelled once some jobs finished: the rest run when submitted again
+    plan_only(tmp.path(), "cancelled", &TINY);
+    let report = submit(tmp.path(), "cancelled");
+    let jobs = tmp.path().join("cancelled/jobs");
+    let start = Instant::now();
+    while std::fs::read_dir(&jobs).unwrap().count() < 2 {
+        assert!(
+            start.elapsed() < Duration::from_secs(300),
+            "no job finished"
+        );
+        std::thread::sleep(Duration::from_millis(500));
+    }
+    for name in ["gatebot-evolutions", "gatebot-searches", "gatebot-collect"] {
+        let cancel = Command::new("scancel").args(["--name", name]).status();
+        assert!(cancel.unwrap().success(), "scancel --name {name}");
+    }
+    wait_for_queue(Duration::from_secs(60));
+    assert!(!report.exists(), "cancelled before the collect job ran");
+    let report = submit(tmp.path(), "cancelled");
+    assert_ok(&gatebot(
+        tmp.path(),
+        &[&["reproduce", "--out", "tiny-local"], &TINY[..]].concat(),
+    ));
+    wait_for_queue(Duration::from_secs(600));
+    assert_eq!(
+        read(&report),
+        read(&tmp.path().join("tiny-local/reproduction.json"))
+    );
+}
