@@ -39,10 +39,14 @@ pub enum Command {
     /// Reproduce the paper's experiments over many seeds, with baselines and ablations;
     /// writes reproduction.json, reproduction.md, reproduction.html and figures/.
     Reproduce(ReproduceArgs),
-    /// Run one job of a reproduction's plan (a Slurm array task), writing only its result.
+    /// Evolve over seeds × worlds × every combination of the [model] and [ga] values a grid
+    /// file lists; writes sweep.csv, sweep.json and a figure per parameter.
+    Sweep(SweepArgs),
+    /// Run one job of a reproduction's or a sweep's plan (a Slurm array task), writing only
+    /// its result.
     Job(JobArgs),
-    /// Write (and with --submit, submit) Slurm job arrays for a reproduction's plan and a
-    /// collect job after them.
+    /// Write (and with --submit, submit) Slurm job arrays for a reproduction's or a sweep's
+    /// plan and a collect job after them.
     Slurm(SlurmArgs),
 }
 
@@ -343,8 +347,34 @@ pub struct ReproduceArgs {
 }
 
 #[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// The grid: `seeds`, `worlds`, optional `generations`, and `[model]`/`[ga]` keys each
+    /// with a list of values (see `docs/experiments.md`).
+    #[arg(long, value_name = "FILE", conflicts_with = "resume")]
+    pub config_grid: Option<PathBuf>,
+    /// Output directory (default: runs/sweep/).
+    #[arg(long, value_name = "DIR", conflicts_with = "resume")]
+    pub out: Option<PathBuf>,
+    /// Worker threads (default: one per core). Results do not depend on it.
+    #[arg(long, value_parser = thread_count)]
+    pub threads: Option<usize>,
+    /// Continue the sweep in DIR: finished runs are kept, the rest are run.
+    #[arg(long, value_name = "DIR")]
+    pub resume: Option<PathBuf>,
+    /// Replace an existing plan in the output directory.
+    #[arg(long, conflicts_with = "resume")]
+    pub force: bool,
+    /// Only write the plan (plan.json, job-list.json) for `gatebot job` or `gatebot slurm`.
+    #[arg(long, conflicts_with = "resume")]
+    pub plan_only: bool,
+    /// With --resume: write the results from the finished jobs, running none.
+    #[arg(long, requires = "resume")]
+    pub collect_only: bool,
+}
+
+#[derive(Debug, Args)]
 pub struct JobArgs {
-    /// A reproduction's directory (from `gatebot reproduce --plan-only`).
+    /// A reproduction's or a sweep's directory (from `--plan-only`).
     pub dir: PathBuf,
     /// The job's index, 0 to one less than the plan's jobs (default: $SLURM_ARRAY_TASK_ID).
     pub index: Option<usize>,
@@ -355,7 +385,7 @@ pub struct JobArgs {
 
 #[derive(Debug, Args)]
 pub struct SlurmArgs {
-    /// A reproduction's directory (from `gatebot reproduce --plan-only`).
+    /// A reproduction's or a sweep's directory (from `--plan-only`).
     pub dir: PathBuf,
     /// The partition to run in (default: the cluster's default).
     #[arg(long)]

@@ -1,33 +1,73 @@
-//! `gatebot job` and `gatebot slurm`: a reproduction's plan (`gatebot reproduce --plan-only`)
-//! run as separate jobs. `job` runs one job of the plan and writes only its result file,
-//! atomically; `slurm` writes the plan as two Slurm job arrays — the evolutions, then the
-//! random searches that spend their budgets — and a collect job after them
-//! (`reproduce --resume DIR --collect-only`), and submits them with `--submit`.
+//! `gatebot job` and `gatebot slurm`: a reproduction's or a sweep's plan (`--plan-only`) run
+//! as separate jobs. `job` runs one job of the plan and writes only its result file,
+//! atomically; `slurm` writes the plan as Slurm job arrays — for a reproduction the
+//! evolutions, then the random searches that spend their budgets; for a sweep its runs — and
+//! a collect job after them (`reproduce`/`sweep --resume DIR --collect-only`), and submits
+//! them with `--submit`.
 
 use std::path::Path;
 use std::process::Command;
 
 use anyhow::Context;
 use gatebot_core::experiments::jobs;
+use gatebot_core::experiments::plan::Plan;
+use gatebot_core::experiments::sweep::{Grid, SweepPlan};
 
 use crate::args::{JobArgs, SlurmArgs};
-use crate::cmd_reproduce::{Ran, read_plan, run_job};
+use crate::cmd_reproduce::{self, PLAN};
+use crate::cmd_sweep;
 use crate::files::{create_dir, write_atomic};
-use crate::input::bad;
+use crate::input::{bad, read_json};
+
+/// What one job did: ran, or found its result already there.
+pub(crate) enum Ran {
+    Now,
+    Before,
+}
+
+/// The plan in a directory: a reproduction's or a sweep's.
+enum PlanIn {
+    Reproduction(Plan),
+    Sweep(Grid),
+}
+
+/// The plan in `dir`, by the `format` of its `plan.json`.
+fn read_any_plan(dir: &Path) -> anyhow::Result<PlanIn> {
+    let path = dir.join(PLAN);
+    if !path.exists() {
+        return bad(
+            dir.display(),
+            format!(
+                "no {PLAN}: make one with `gatebot reproduce --plan-only` or `gatebot sweep \
+                 --plan-only`"
+            ),
+        );
+    }
+    let plan: serde_json::Value = read_json(&path)?;
+    if plan["format"] == SweepPlan::FORMAT {
+        Ok(PlanIn::Sweep(cmd_sweep::read_plan(dir)?))
+    } else {
+        Ok(PlanIn::Reproduction(cmd_reproduce::read_plan(dir)?))
+    }
+}
 
 pub fn job(args: &JobArgs) -> anyhow::Result<()> {
     let index = match args.index {
         Some(index) => index,
         None => array_task_id()?,
     };
-    let plan = read_plan(&args.dir)?;
+    let plan = read_any_plan(&args.dir)?;
     let pool = crate::worker_pool(args.threads)?;
-    let (job, ran) = pool.install(|| run_job(&plan, &args.dir, index))?;
+    let (file, ran) = pool.install(|| match &plan {
+        PlanIn::Reproduction(plan) => cmd_reproduce::run_job(plan, &args.dir, index)
+            .map(|(job, ran)| (job.file_name(), ran)),
+        PlanIn::Sweep(grid) => cmd_sweep::run_job(grid, &args.dir, index),
+    })?;
     let what = match ran {
         Ran::Now => "finished",
         Ran::Before => "was finished already: nothing to do",
     };
-    outln!("job {index} (jobs/{}) {what}.", job.file_name())?;
+    outln!("job {index} (jobs/{file}) {what}.")?;
     Ok(())
 }
 
@@ -45,22 +85,35 @@ fn array_task_id() -> anyhow::Result<usize> {
     }
 }
 
-/// The scripts `gatebot slurm` writes into `DIR/slurm/`, in the order they are submitted.
-const SCRIPTS: [&str; 3] = ["evolutions.sbatch", "searches.sbatch", "collect.sbatch"];
+/// One job array: its name (`gatebot-NAME`, `NAME.sbatch`) and its first and last job.
+type Array = (&'static str, usize, usize);
 
 pub fn slurm(args: &SlurmArgs) -> anyhow::Result<()> {
     check_slurm_word("--time", &args.time)?;
     if let Some(p) = &args.partition {
         check_slurm_word("--partition", p)?;
     }
-    let plan = read_plan(&args.dir)?;
+    let plan = read_any_plan(&args.dir)?;
     let dir = args
         .dir
         .canonicalize()
         .with_context(|| format!("cannot resolve {}", args.dir.display()))?;
     let exe = std::env::current_exe().context("cannot find the gatebot executable")?;
-    let all = jobs::all(&plan);
-    let evolutions = all.iter().filter(|j| j.after().is_none()).count();
+    // the arrays in the order they run, each after the one before, and the collect command
+    let (arrays, collect): (Vec<Array>, &str) = match &plan {
+        PlanIn::Reproduction(plan) => {
+            let all = jobs::all(plan);
+            let evolutions = all.iter().filter(|j| j.after().is_none()).count();
+            (
+                vec![
+                    ("evolutions", 0, evolutions - 1),
+                    ("searches", evolutions, all.len() - 1),
+                ],
+                "reproduce",
+            )
+        }
+        PlanIn::Sweep(grid) => (vec![("runs", 0, grid.runs() - 1)], "sweep"),
+    };
     let scripts = dir.join("slurm");
     create_dir(&scripts)?;
     create_dir(&scripts.join("logs"))?;
@@ -69,46 +122,47 @@ pub fn slurm(args: &SlurmArgs) -> anyhow::Result<()> {
         dir: &dir,
         args,
     };
-    let texts = [
-        batch.array("evolutions", 0, evolutions - 1),
-        batch.array("searches", evolutions, all.len() - 1),
-        batch.collect(),
-    ];
-    for (file, text) in SCRIPTS.iter().zip(&texts) {
-        write_atomic(&scripts.join(file), text.as_bytes(), true)?;
+    let mut files = Vec::new();
+    for &(name, first, last) in &arrays {
+        let file = format!("{name}.sbatch");
+        write_atomic(&scripts.join(&file), batch.array(name, first, last).as_bytes(), true)?;
+        files.push(file);
     }
-    write_atomic(&scripts.join("submit.sh"), submit_script().as_bytes(), true)?;
+    write_atomic(&scripts.join("collect.sbatch"), batch.collect(collect).as_bytes(), true)?;
+    files.push("collect.sbatch".into());
+    write_atomic(&scripts.join("submit.sh"), submit_script(&files).as_bytes(), true)?;
+    let jobs = arrays.last().map_or(0, |a| a.2 + 1);
+    let listed: Vec<String> = arrays
+        .iter()
+        .map(|(name, first, last)| format!("{name}.sbatch (jobs {first}–{last})"))
+        .collect();
     if !args.submit {
         outln!(
-            "Wrote {}/: {} (jobs 0–{}), {} (jobs {}–{}) and {}, and submit.sh, which submits \
-             them each after the one before. Submit with `gatebot slurm {} --submit` or `sh \
+            "Wrote {}/: {} and collect.sbatch, each to run after the one before, and \
+             submit.sh, which submits them so. Submit with `gatebot slurm {} --submit` or `sh \
              {}/submit.sh`.",
             scripts.display(),
-            SCRIPTS[0],
-            evolutions - 1,
-            SCRIPTS[1],
-            evolutions,
-            all.len() - 1,
-            SCRIPTS[2],
+            listed.join(", "),
             args.dir.display(),
             scripts.display()
         )?;
         return Ok(());
     }
     let mut ids: Vec<String> = Vec::new();
-    for file in SCRIPTS {
+    for file in &files {
         let id = sbatch(&scripts, file, ids.last().map(String::as_str))?;
         ids.push(id);
     }
+    let names: Vec<String> = files
+        .iter()
+        .map(|f| format!("gatebot-{}", f.trim_end_matches(".sbatch")))
+        .collect();
+    let submitted: Vec<String> = names.iter().zip(&ids).map(|(n, id)| format!("{n} {id}")).collect();
     outln!(
-        "Submitted {} jobs: evolutions {}, random searches {} (after them), collect {} (after \
-         those), which writes {}/reproduction.json. Watch with `squeue --name=gatebot-evolutions,\
-         gatebot-searches,gatebot-collect`; logs are in {}/logs/.",
-        all.len(),
-        ids[0],
-        ids[1],
-        ids[2],
-        dir.display(),
+        "Submitted {jobs} jobs and a collect job, each array after the one before: {}. Watch \
+         with `squeue --name={}`; logs are in {}/logs/.",
+        submitted.join(", "),
+        names.join(","),
         scripts.display()
     )?;
     Ok(())
@@ -171,11 +225,12 @@ impl Batch<'_> {
         text
     }
 
-    /// The script that writes the report once every job has finished.
-    fn collect(&self) -> String {
+    /// The script that writes the report once every job has finished: `gatebot COMMAND
+    /// --resume DIR --collect-only`.
+    fn collect(&self, command: &str) -> String {
         let mut text = self.header("collect", "collect.out");
         text.push_str(&format!(
-            "# Made by `gatebot slurm`: the report from the finished jobs.\nexec {} reproduce \
+            "# Made by `gatebot slurm`: the report from the finished jobs.\nexec {} {command} \
              --resume {} --collect-only --threads {}\n",
             quoted(self.exe),
             quoted(self.dir),
@@ -185,17 +240,22 @@ impl Batch<'_> {
     }
 }
 
-/// `submit.sh`: the three scripts submitted by hand, each after the one before.
-fn submit_script() -> String {
-    format!(
-        "#!/bin/sh\n# Made by `gatebot slurm`: submits the plan's jobs, each array after the \
-         one before.\nset -e\ncd \"$(dirname \"$0\")\"\nevolutions=$(sbatch --parsable {})\n\
-         searches=$(sbatch --parsable --dependency=afterok:\"${{evolutions%%;*}}\" {})\n\
-         collect=$(sbatch --parsable --dependency=afterok:\"${{searches%%;*}}\" {})\n\
-         echo \"submitted: evolutions $evolutions, random searches $searches, collect \
-         $collect\"\n",
-        SCRIPTS[0], SCRIPTS[1], SCRIPTS[2]
-    )
+/// `submit.sh`: the scripts `files` submitted by hand, each after the one before.
+fn submit_script(files: &[String]) -> String {
+    let mut text = String::from(
+        "#!/bin/sh\n# Made by `gatebot slurm`: submits the plan's jobs, each script after the \
+         one before.\nset -e\ncd \"$(dirname \"$0\")\"\n",
+    );
+    let mut after = None;
+    for (k, file) in files.iter().enumerate() {
+        let dependency = after.map_or(String::new(), |a: usize| {
+            format!(" --dependency=afterok:\"${{job{a}%%;*}}\"")
+        });
+        text.push_str(&format!("job{k}=$(sbatch --parsable{dependency} {file})\n"));
+        text.push_str(&format!("echo \"{file}: job $job{k}\"\n"));
+        after = Some(k);
+    }
+    text
 }
 
 /// `path` in single quotes for a shell.

@@ -29,11 +29,12 @@ use rayon::prelude::*;
 use serde::de::DeserializeOwned;
 
 use crate::args::ReproduceArgs;
+use crate::cmd_cluster::Ran;
 use crate::files::{OutDir, create_dir, write_atomic};
 use crate::input::{bad, read_json};
 
-/// The plan file in a reproduction directory.
-const PLAN: &str = "plan.json";
+/// The plan file in a reproduction's (or a sweep's) directory.
+pub(crate) const PLAN: &str = "plan.json";
 
 pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
     let (plan, held) = match &args.resume {
@@ -126,10 +127,7 @@ fn write_job_list(plan: &Plan, out: &Path) -> anyhow::Result<()> {
             })
         })
         .collect();
-    let json = serde_json::json!({"format": "gatebot-job-list", "version": 1, "jobs": list});
-    let mut text = serde_json::to_string_pretty(&json)?;
-    text.push('\n');
-    write_atomic(&out.join(JOB_LIST), text.as_bytes(), true)?;
+    write_list(out, list)?;
     let searches = all.iter().filter(|j| j.after().is_some()).count();
     outln!(
         "{} jobs: {} evolutions (0–{}), then {searches} random searches, each after its \
@@ -141,6 +139,14 @@ fn write_job_list(plan: &Plan, out: &Path) -> anyhow::Result<()> {
         dir = out.display()
     )?;
     Ok(())
+}
+
+/// Writes `job-list.json` of the jobs `list` (each with its `index` and `file`) into `out`.
+pub(crate) fn write_list(out: &Path, list: Vec<serde_json::Value>) -> anyhow::Result<()> {
+    let json = serde_json::json!({"format": "gatebot-job-list", "version": 1, "jobs": list});
+    let mut text = serde_json::to_string_pretty(&json)?;
+    text.push('\n');
+    write_atomic(&out.join(JOB_LIST), text.as_bytes(), true)
 }
 
 /// The files of the jobs of `plan` not finished in `out` (finished for another definition
@@ -166,12 +172,6 @@ fn missing_jobs(plan: &Plan, out: &Path) -> anyhow::Result<Vec<String>> {
         }
     }
     Ok(missing)
-}
-
-/// What one job did: ran, or found its result already there.
-pub(crate) enum Ran {
-    Now,
-    Before,
 }
 
 /// Runs job `index` of `plan` in `out`, unless it finished before; a search whose evolution
@@ -279,14 +279,17 @@ fn in_reality(findings: &Findings) -> anyhow::Result<Option<SimToReal>> {
 
 /// Claims the output directory: refuses an earlier reproduction unless `force`, which clears
 /// its runs; writes the plan.
-fn prepare_out_dir(out: &Path, plan: &Plan, force: bool) -> anyhow::Result<OutDir> {
+pub(crate) fn prepare_out_dir(
+    out: &Path,
+    plan: &impl serde::Serialize,
+    force: bool,
+) -> anyhow::Result<OutDir> {
     let held = OutDir::lock(out)?;
     if out.join(PLAN).exists() {
         if !force {
             return bad(
                 out.display(),
-                "holds a reproduction already; use --resume to continue it or --force to \
-                 replace it",
+                "holds a plan already; use --resume to continue it or --force to replace it",
             );
         }
         let jobs = out.join("jobs");
@@ -350,15 +353,15 @@ fn run_plan(plan: &Plan, tasks: &BTreeMap<String, Task>, out: &Path) -> anyhow::
 
 /// One bar over the whole plan, counted in generations; a random search counts as one
 /// evolution's worth.
-struct Progress {
-    bar: ProgressBar,
+pub(crate) struct Progress {
+    pub(crate) bar: ProgressBar,
     generations: u64,
     runs: usize,
     done: AtomicUsize,
 }
 
 impl Progress {
-    fn new(runs: usize, generations: u32) -> Self {
+    pub(crate) fn new(runs: usize, generations: u32) -> Self {
         let generations = u64::from(generations);
         let bar = ProgressBar::new(runs as u64 * generations);
         bar.set_style(
@@ -378,7 +381,7 @@ impl Progress {
     }
 
     /// A run finished after showing `shown` of its generations.
-    fn finished(&self, shown: u64) {
+    pub(crate) fn finished(&self, shown: u64) {
         self.bar.inc(self.generations.saturating_sub(shown));
         let n = self.done.fetch_add(1, Ordering::Relaxed) + 1;
         self.bar.set_message(format!("{n}/{} runs", self.runs));
@@ -461,7 +464,7 @@ fn finished_search(
 }
 
 /// A job file if there is one; a file that does not parse is bad input.
-fn read_job<T: DeserializeOwned>(path: &Path) -> anyhow::Result<Option<T>> {
+pub(crate) fn read_job<T: DeserializeOwned>(path: &Path) -> anyhow::Result<Option<T>> {
     if !path.exists() {
         return Ok(None);
     }

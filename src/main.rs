@@ -22,6 +22,7 @@ mod cmd_map;
 mod cmd_minimize;
 mod cmd_reproduce;
 mod cmd_run;
+mod cmd_sweep;
 mod cmd_worlds;
 mod figures;
 mod files;
@@ -80,6 +81,7 @@ fn run() -> anyhow::Result<ExitCode> {
         Command::Minimize(a) => cmd_minimize::minimize(&a),
         Command::Import(a) => cmd_import::import(&a),
         Command::Reproduce(a) => cmd_reproduce::reproduce(&a),
+        Command::Sweep(a) => cmd_sweep::sweep(&a),
         Command::Job(a) => cmd_cluster::job(&a),
         Command::Slurm(a) => cmd_cluster::slurm(&a),
     }?;

@@ -45,6 +45,10 @@ pub struct CurveFigure {
     pub points: Vec<CurvePoint>,
     /// Horizontal reference lines: label and percent.
     pub references: Vec<(String, f64)>,
+    /// What the settings are, below the axis.
+    pub x_label: String,
+    /// What the percent is, above the axis.
+    pub y_label: String,
 }
 
 impl CurveFigure {
@@ -80,12 +84,12 @@ impl Figure for CurveFigure {
         c.line((x0, y0), (x0, y1), &Style::stroke(INK, 1.2).class("axis"));
         c.text(
             ((x0 + x1) / 2.0, y0 + 44.0),
-            "trained in (generated worlds)",
+            &self.x_label,
             &TextStyle::new(13.0, INK).middle(),
         );
         c.text(
             (x0 - 8.0, y1 - 14.0),
-            "legs completed in worlds never trained in",
+            &self.y_label,
             &TextStyle::new(12.0, MUTED),
         );
         for (k, (label, v)) in self.references.iter().enumerate() {
@@ -156,6 +160,8 @@ mod tests {
                 },
             ],
             references: vec![("hand-coded".into(), 88.0)],
+            x_label: "x".into(),
+            y_label: "y".into(),
         };
         let r = crate::record(&figure);
         assert_eq!(r.with_class("seed").count(), 5);

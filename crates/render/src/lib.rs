@@ -9,10 +9,11 @@
 //! | [`EvolutionFigure`] | Fig. 8: fitness and steps of the best individual per generation | [`evolution`] |
 //! | [`MapFigure`], [`TableFigure`] | Fig. 7: the sensor→motion map, 48 states and all 256 | [`map`] |
 //! | [`report_html`] | all of them in one self-contained HTML page with an animation | [`report`] |
-//! | [`CurveFigure`] | beyond the paper: the generalisation curve | [`curve`] |
+//! | [`CurveFigure`] | beyond the paper: the generalisation curve, and a sweep's figures | [`curve`], [`sweep`] |
 //!
 //! Beside the figures it prints every report: [`document`] is a document of blocks printed as
-//! Markdown and as HTML, [`reproduction`] writes a reproduction up with it (and as JSON), and
+//! Markdown and as HTML, [`reproduction`] writes a reproduction up with it (and as JSON),
+//! [`sweep`] a parameter sweep's results (CSV, JSON, a figure per parameter), and
 //! [`text`] holds what the commands print on a terminal, as text and as JSON. HTML is written
 //! with maud, which escapes every value by default.
 //!
@@ -54,6 +55,7 @@ pub mod report;
 pub mod reproduction;
 pub mod scaling;
 pub mod svg;
+pub mod sweep;
 pub mod text;
 pub mod trajectory;
 pub mod transfer;

@@ -17,4 +17,5 @@ pub mod plan;
 pub mod replays;
 pub mod reproduce;
 pub mod sim_to_real;
+pub mod sweep;
 pub mod transfer;

@@ -62,6 +62,8 @@ pub fn figure(curve: &Curve) -> FigureFile {
             ),
             (format!("{TRAINED_ON} alone"), curve.one_world_share(false)),
         ],
+        x_label: "trained in (generated worlds)".into(),
+        y_label: "legs completed in worlds never trained in".into(),
     };
     FigureFile {
         file: FIGURE.into(),
