@@ -324,23 +324,30 @@ pub struct ReproduceArgs {
     /// A smoke test: 2 seeds and 60 generations.
     #[arg(long, conflicts_with = "resume")]
     pub quick: bool,
-    /// Output directory (default: runs/reproduce/).
+    #[command(flatten)]
+    pub plan: PlanFlags,
+}
+
+/// The flags of a command that runs a plan of jobs (`reproduce`, `sweep`).
+#[derive(Debug, Args)]
+pub struct PlanFlags {
+    /// Output directory (default: runs/reproduce/ or runs/sweep/).
     #[arg(long, value_name = "DIR", conflicts_with = "resume")]
     pub out: Option<PathBuf>,
     /// Worker threads (default: one per core). Results do not depend on it.
     #[arg(long, value_parser = thread_count)]
     pub threads: Option<usize>,
-    /// Continue the reproduction in DIR: finished runs are kept, the rest are run.
+    /// Continue the plan in DIR: finished runs are kept, the rest are run.
     #[arg(long, value_name = "DIR")]
     pub resume: Option<PathBuf>,
-    /// Replace an existing reproduction in the output directory.
+    /// Replace an existing plan in the output directory.
     #[arg(long, conflicts_with = "resume")]
     pub force: bool,
     /// Only write the plan (plan.json, job-list.json, an empty jobs/) and say how many jobs
     /// it has, for `gatebot job` or `gatebot slurm` to run.
     #[arg(long, conflicts_with = "resume")]
     pub plan_only: bool,
-    /// With --resume: write the report from the finished jobs, running none; an error when
+    /// With --resume: write the results from the finished jobs, running none; an error when
     /// some are not finished.
     #[arg(long, requires = "resume")]
     pub collect_only: bool,
@@ -352,24 +359,8 @@ pub struct SweepArgs {
     /// with a list of values (see `docs/experiments.md`).
     #[arg(long, value_name = "FILE", conflicts_with = "resume")]
     pub config_grid: Option<PathBuf>,
-    /// Output directory (default: runs/sweep/).
-    #[arg(long, value_name = "DIR", conflicts_with = "resume")]
-    pub out: Option<PathBuf>,
-    /// Worker threads (default: one per core). Results do not depend on it.
-    #[arg(long, value_parser = thread_count)]
-    pub threads: Option<usize>,
-    /// Continue the sweep in DIR: finished runs are kept, the rest are run.
-    #[arg(long, value_name = "DIR")]
-    pub resume: Option<PathBuf>,
-    /// Replace an existing plan in the output directory.
-    #[arg(long, conflicts_with = "resume")]
-    pub force: bool,
-    /// Only write the plan (plan.json, job-list.json) for `gatebot job` or `gatebot slurm`.
-    #[arg(long, conflicts_with = "resume")]
-    pub plan_only: bool,
-    /// With --resume: write the results from the finished jobs, running none.
-    #[arg(long, requires = "resume")]
-    pub collect_only: bool,
+    #[command(flatten)]
+    pub plan: PlanFlags,
 }
 
 #[derive(Debug, Args)]

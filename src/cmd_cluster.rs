@@ -59,8 +59,9 @@ pub fn job(args: &JobArgs) -> anyhow::Result<()> {
     let plan = read_any_plan(&args.dir)?;
     let pool = crate::worker_pool(args.threads)?;
     let (file, ran) = pool.install(|| match &plan {
-        PlanIn::Reproduction(plan) => cmd_reproduce::run_job(plan, &args.dir, index)
-            .map(|(job, ran)| (job.file_name(), ran)),
+        PlanIn::Reproduction(plan) => {
+            cmd_reproduce::run_job(plan, &args.dir, index).map(|(job, ran)| (job.file_name(), ran))
+        }
         PlanIn::Sweep(grid) => cmd_sweep::run_job(grid, &args.dir, index),
     })?;
     let what = match ran {
@@ -125,12 +126,24 @@ pub fn slurm(args: &SlurmArgs) -> anyhow::Result<()> {
     let mut files = Vec::new();
     for &(name, first, last) in &arrays {
         let file = format!("{name}.sbatch");
-        write_atomic(&scripts.join(&file), batch.array(name, first, last).as_bytes(), true)?;
+        write_atomic(
+            &scripts.join(&file),
+            batch.array(name, first, last).as_bytes(),
+            true,
+        )?;
         files.push(file);
     }
-    write_atomic(&scripts.join("collect.sbatch"), batch.collect(collect).as_bytes(), true)?;
+    write_atomic(
+        &scripts.join("collect.sbatch"),
+        batch.collect(collect).as_bytes(),
+        true,
+    )?;
     files.push("collect.sbatch".into());
-    write_atomic(&scripts.join("submit.sh"), submit_script(&files).as_bytes(), true)?;
+    write_atomic(
+        &scripts.join("submit.sh"),
+        submit_script(&files).as_bytes(),
+        true,
+    )?;
     let jobs = arrays.last().map_or(0, |a| a.2 + 1);
     let listed: Vec<String> = arrays
         .iter()
@@ -157,7 +170,11 @@ pub fn slurm(args: &SlurmArgs) -> anyhow::Result<()> {
         .iter()
         .map(|f| format!("gatebot-{}", f.trim_end_matches(".sbatch")))
         .collect();
-    let submitted: Vec<String> = names.iter().zip(&ids).map(|(n, id)| format!("{n} {id}")).collect();
+    let submitted: Vec<String> = names
+        .iter()
+        .zip(&ids)
+        .map(|(n, id)| format!("{n} {id}"))
+        .collect();
     outln!(
         "Submitted {jobs} jobs and a collect job, each array after the one before: {}. Watch \
          with `squeue --name={}`; logs are in {}/logs/.",

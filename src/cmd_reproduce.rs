@@ -37,7 +37,7 @@ use crate::input::{bad, read_json};
 pub(crate) const PLAN: &str = "plan.json";
 
 pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
-    let (plan, held) = match &args.resume {
+    let (plan, held) = match &args.plan.resume {
         Some(dir) => {
             let held = OutDir::lock(dir)?;
             (read_plan(dir)?, held)
@@ -47,19 +47,23 @@ pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
                 return bad("--seeds", format!("must be 1 to {MAX_SEEDS}"));
             }
             let plan = Plan::new(args.seeds, args.generations, args.quick);
-            let out = args.out.clone().unwrap_or(PathBuf::from("runs/reproduce"));
+            let out = args
+                .plan
+                .out
+                .clone()
+                .unwrap_or(PathBuf::from("runs/reproduce"));
             if let Err(e) = plan.check() {
                 return bad("--generations", e);
             }
-            let held = prepare_out_dir(&out, &plan, args.force)?;
+            let held = prepare_out_dir(&out, &plan, args.plan.force)?;
             (plan, held)
         }
     };
     let out = held.path();
-    if args.plan_only {
+    if args.plan.plan_only {
         return write_job_list(&plan, out);
     }
-    if args.collect_only {
+    if args.plan.collect_only {
         let missing = missing_jobs(&plan, out)?;
         if !missing.is_empty() {
             let total = jobs::all(&plan).len();
@@ -75,7 +79,7 @@ pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
             );
         }
     }
-    let pool = crate::worker_pool(args.threads)?;
+    let pool = crate::worker_pool(args.plan.threads)?;
     let started = Instant::now();
     let tasks = reproduction_tasks()?;
     let (runs, random) = pool.install(|| run_plan(&plan, &tasks, out))?;
@@ -85,7 +89,7 @@ pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
         random,
         tasks,
         seconds: started.elapsed().as_secs_f64(),
-        resumed: args.resume.is_some(),
+        resumed: args.plan.resume.is_some(),
         threads: pool.current_num_threads(),
         machine: machine(),
     };
@@ -195,7 +199,7 @@ pub(crate) fn run_job(plan: &Plan, out: &Path, index: usize) -> anyhow::Result<(
             if finished_evolution(definition, out)?.is_some() {
                 Ran::Before
             } else {
-                evolve(definition.clone(), &tasks, out, &progress)?;
+                evolve(definition.as_ref().clone(), &tasks, out, &progress)?;
                 Ran::Now
             }
         }

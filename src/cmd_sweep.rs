@@ -17,7 +17,7 @@ use crate::files::{OutDir, create_dir, write_atomic};
 use crate::input::{bad, read_json, read_text};
 
 pub fn sweep(args: &SweepArgs) -> anyhow::Result<()> {
-    let (grid, held) = match (&args.resume, &args.config_grid) {
+    let (grid, held) = match (&args.plan.resume, &args.config_grid) {
         (Some(dir), _) => {
             let held = OutDir::lock(dir)?;
             (read_plan(dir)?, held)
@@ -25,15 +25,15 @@ pub fn sweep(args: &SweepArgs) -> anyhow::Result<()> {
         (None, Some(file)) => {
             let text = read_text(file)?;
             let grid = parse_grid(&text, &file.display().to_string())?;
-            let out = args.out.clone().unwrap_or(PathBuf::from("runs/sweep"));
-            let held = prepare_out_dir(&out, &SweepPlan::new(&text), args.force)?;
+            let out = args.plan.out.clone().unwrap_or(PathBuf::from("runs/sweep"));
+            let held = prepare_out_dir(&out, &SweepPlan::new(&text), args.plan.force)?;
             (grid, held)
         }
         (None, None) => return bad("--config-grid", "give a grid file, or --resume DIR"),
     };
     let out = held.path();
     let jobs = grid_jobs(&grid)?;
-    if args.plan_only {
+    if args.plan.plan_only {
         let list = jobs
             .iter()
             .enumerate()
@@ -54,7 +54,7 @@ pub fn sweep(args: &SweepArgs) -> anyhow::Result<()> {
         )?;
         return Ok(());
     }
-    if args.collect_only {
+    if args.plan.collect_only {
         let mut missing = Vec::new();
         for def in &jobs {
             if finished(def, out)?.is_none() {
@@ -74,7 +74,7 @@ pub fn sweep(args: &SweepArgs) -> anyhow::Result<()> {
             );
         }
     }
-    let pool = crate::worker_pool(args.threads)?;
+    let pool = crate::worker_pool(args.plan.threads)?;
     let generations = jobs.first().map_or(0, |d| d.ga.generations);
     let progress = Progress::new(jobs.len(), generations);
     let runs: Vec<(SweepDef, SeedRun)> = pool.install(|| {
@@ -122,7 +122,11 @@ pub(crate) fn run_job(grid: &Grid, out: &Path, index: usize) -> anyhow::Result<(
     let Some(def) = jobs.get(index) else {
         return bad(
             "INDEX",
-            format!("the plan in {} has jobs 0 to {}", out.display(), jobs.len() - 1),
+            format!(
+                "the plan in {} has jobs 0 to {}",
+                out.display(),
+                jobs.len() - 1
+            ),
         );
     };
     let progress = Progress::new(1, def.ga.generations);
@@ -162,8 +166,16 @@ fn finished(def: &SweepDef, out: &Path) -> anyhow::Result<Option<SeedRun>> {
 
 /// `sweep.csv`, `sweep.json` and `figures/sweep-AXIS.svg`.
 fn write_results(grid: &Grid, runs: &[(SweepDef, SeedRun)], out: &Path) -> anyhow::Result<()> {
-    write_atomic(&out.join("sweep.csv"), sweep::csv(grid, runs).as_bytes(), true)?;
-    write_atomic(&out.join("sweep.json"), sweep::json(grid, runs).as_bytes(), true)?;
+    write_atomic(
+        &out.join("sweep.csv"),
+        sweep::csv(grid, runs).as_bytes(),
+        true,
+    )?;
+    write_atomic(
+        &out.join("sweep.json"),
+        sweep::json(grid, runs).as_bytes(),
+        true,
+    )?;
     let figures = sweep::figures(grid, runs);
     create_dir(&out.join("figures"))?;
     for f in &figures {

@@ -308,7 +308,8 @@ fn a_reproduction_on_slurm_is_the_local_one_even_after_scancel() {
 }
 
 /// A grid of two points in one world with one seed, two generations each.
-const GRID: &str = "seeds = 1\nworlds = [\"convex\"]\ngenerations = 2\n[ga]\npopulation = [10, 12]\n";
+const GRID: &str =
+    "seeds = 1\nworlds = [\"convex\"]\ngenerations = 2\n[ga]\npopulation = [10, 12]\n";
 
 #[test]
 fn a_sweep_run_job_by_job_is_the_sweep_run_at_once() {
@@ -321,13 +322,28 @@ fn a_sweep_run_job_by_job_is_the_sweep_run_at_once() {
     let csv = std::fs::read_to_string(tmp.path().join("once/sweep.csv")).unwrap();
     assert_eq!(csv.lines().count(), 3, "{csv}");
     assert!(csv.starts_with("job,world,seed,ga.population,"), "{csv}");
-    assert!(tmp.path().join("once/figures/sweep-ga.population.svg").exists());
+    assert!(
+        tmp.path()
+            .join("once/figures/sweep-ga.population.svg")
+            .exists()
+    );
     let json = read_json(&tmp.path().join("once/sweep.json"));
     assert_eq!(json["runs"].as_array().unwrap().len(), 2);
 
-    let plan = ["sweep", "--config-grid", &grid, "--out", "jobs", "--plan-only"];
+    let plan = [
+        "sweep",
+        "--config-grid",
+        &grid,
+        "--out",
+        "jobs",
+        "--plan-only",
+    ];
     let o = gatebot(tmp.path(), &plan);
-    assert!(stdout(&o).starts_with("2 jobs (2 points × 1 worlds × 1 seeds)"), "{}", stdout(&o));
+    assert!(
+        stdout(&o).starts_with("2 jobs (2 points × 1 worlds × 1 seeds)"),
+        "{}",
+        stdout(&o)
+    );
     let collect = ["sweep", "--resume", "jobs", "--collect-only"];
     assert_one_line_error(&gatebot(tmp.path(), &collect), 2, &["2 of 2 jobs"]);
     for i in ["1", "0"] {
@@ -337,7 +353,10 @@ fn a_sweep_run_job_by_job_is_the_sweep_run_at_once() {
     let read = |d: &str| std::fs::read(tmp.path().join(d).join("sweep.csv")).unwrap();
     assert_eq!(read("once"), read("jobs"));
     // one array of its runs and a collect job after it
-    assert_ok(&gatebot(tmp.path(), &["slurm", "jobs", "--cpus-per-task", "1"]));
+    assert_ok(&gatebot(
+        tmp.path(),
+        &["slurm", "jobs", "--cpus-per-task", "1"],
+    ));
     let runs = std::fs::read_to_string(tmp.path().join("jobs/slurm/runs.sbatch")).unwrap();
     assert!(runs.contains("#SBATCH --array=0-1\n"), "{runs}");
     let collect = std::fs::read_to_string(tmp.path().join("jobs/slurm/collect.sbatch")).unwrap();
@@ -348,14 +367,23 @@ fn a_sweep_run_job_by_job_is_the_sweep_run_at_once() {
 fn a_bad_grid_is_one_line_naming_the_file_and_the_field() {
     let tmp = tempfile::tempdir().unwrap();
     let cases = [
-        ("seeds = 1\nworlds = [\"convex\"]\n[ga]\npopulation = [10, 0]\n", "ga.population"),
+        (
+            "seeds = 1\nworlds = [\"convex\"]\n[ga]\npopulation = [10, 0]\n",
+            "ga.population",
+        ),
         ("seeds = 1\nworlds = [\"atlantis\"]\n", "worlds[0]"),
-        ("seeds = 1\nworlds = [\"convex\"]\n[model]\nir_range = 0.3\n", "model.ir_range"),
+        (
+            "seeds = 1\nworlds = [\"convex\"]\n[model]\nir_range = 0.3\n",
+            "model.ir_range",
+        ),
         ("seeds = 1\n", "grid"),
     ];
     for (text, field) in cases {
         let grid = crate::common::write(tmp.path(), "grid.toml", text);
-        let o = gatebot(tmp.path(), &["sweep", "--config-grid", &grid, "--out", "s", "--force"]);
+        let o = gatebot(
+            tmp.path(),
+            &["sweep", "--config-grid", &grid, "--out", "s", "--force"],
+        );
         assert_one_line_error(&o, 2, &["grid.toml", field]);
         assert!(!tmp.path().join("s/plan.json").exists(), "{text}");
     }

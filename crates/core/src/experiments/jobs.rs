@@ -140,7 +140,7 @@ pub struct SearchJob {
 #[derive(Debug, Clone, PartialEq)]
 pub enum Job {
     /// An evolution.
-    Evolution(EvolutionDef),
+    Evolution(Box<EvolutionDef>),
     /// Random search in `world` with `seed`, after job `after` (that evolution) finished.
     Search {
         /// A [`TRAINING`] world.
@@ -188,7 +188,7 @@ pub fn all(plan: &Plan) -> Vec<Job> {
     }
     evolutions
         .into_iter()
-        .map(Job::Evolution)
+        .map(|e| Job::Evolution(Box::new(e)))
         .chain(searches)
         .collect()
 }
@@ -269,7 +269,7 @@ mod tests {
         let evolutions = evolutions(&plan);
         assert_eq!(jobs.len(), evolutions.len() + TRAINING.len() * 3);
         for (job, e) in jobs.iter().zip(&evolutions) {
-            assert_eq!(job, &Job::Evolution(e.clone()));
+            assert_eq!(job, &Job::Evolution(Box::new(e.clone())));
             assert_eq!(job.file_name(), e.file_name());
             assert_eq!(job.after(), None);
         }

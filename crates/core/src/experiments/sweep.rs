@@ -77,9 +77,8 @@ impl Grid {
     /// Reads a grid file: every field checked, every point's configuration read as
     /// `--config` reads one.
     pub fn from_toml(text: &str) -> Result<Self, FieldError> {
-        let file: GridFile = toml::from_str(text).map_err(|e| {
-            FieldError::new("grid", e.message().trim().replace('\n', " "))
-        })?;
+        let file: GridFile = toml::from_str(text)
+            .map_err(|e| FieldError::new("grid", e.message().trim().replace('\n', " ")))?;
         let seeds = match file.seeds {
             Seeds::Count(n) if (1..=1000).contains(&n) => (1..=n).collect(),
             Seeds::Count(_) => return Err(FieldError::new("seeds", "must be 1 to 1000")),
@@ -89,10 +88,16 @@ impl Grid {
         distinct.sort_unstable();
         distinct.dedup();
         if seeds.is_empty() || distinct.len() != seeds.len() {
-            return Err(FieldError::new("seeds", "must be one or more different seeds"));
+            return Err(FieldError::new(
+                "seeds",
+                "must be one or more different seeds",
+            ));
         }
         if file.worlds.is_empty() {
-            return Err(FieldError::new("worlds", "must name one or more built-in worlds"));
+            return Err(FieldError::new(
+                "worlds",
+                "must name one or more built-in worlds",
+            ));
         }
         for (k, w) in file.worlds.iter().enumerate() {
             if world::builtin(w).is_none() {
@@ -184,7 +189,9 @@ impl Grid {
         RunConfig::from_toml(&format!("{model}{ga}")).map_err(|e| {
             let what = point_text(self, point);
             match e {
-                ConfigError::Param(p) => FieldError::new(p.field, format!("{} (at {what})", p.reason)),
+                ConfigError::Param(p) => {
+                    FieldError::new(p.field, format!("{} (at {what})", p.reason))
+                }
                 other => FieldError::new(what, other.to_string()),
             }
         })
@@ -354,9 +361,18 @@ mod tests {
             ("seeds = 0\nworlds = [\"convex\"]\n", "seeds"),
             ("seeds = [1, 1]\nworlds = [\"convex\"]\n", "seeds"),
             ("seeds = 1\nworlds = [\"nowhere\"]\n", "worlds[0]"),
-            ("seeds = 1\nworlds = [\"convex\"]\n[ga]\npopulation = 20\n", "ga.population"),
-            ("seeds = 1\nworlds = [\"convex\"]\n[ga]\npopulation = [20, 0]\n", "ga.population"),
-            ("seeds = 1\nworlds = [\"convex\"]\n[ga]\nfrob = [1]\n", "ga.frob"),
+            (
+                "seeds = 1\nworlds = [\"convex\"]\n[ga]\npopulation = 20\n",
+                "ga.population",
+            ),
+            (
+                "seeds = 1\nworlds = [\"convex\"]\n[ga]\npopulation = [20, 0]\n",
+                "ga.population",
+            ),
+            (
+                "seeds = 1\nworlds = [\"convex\"]\n[ga]\nfrob = [1]\n",
+                "ga.frob",
+            ),
             ("seeds = 1\nworld = [\"convex\"]\n", "grid"),
         ];
         for (text, field) in cases {
