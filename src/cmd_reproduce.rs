@@ -114,7 +114,7 @@ pub(crate) fn reproduction_tasks() -> anyhow::Result<BTreeMap<String, Task>> {
 }
 
 /// The job list of a plan: `job-list.json`, for scripts and job arrays.
-pub(crate) const JOB_LIST: &str = "job-list.json";
+const JOB_LIST: &str = "job-list.json";
 
 /// `--plan-only`: writes `job-list.json` beside the plan and says how to run the jobs.
 fn write_job_list(plan: &Plan, out: &Path) -> anyhow::Result<()> {
@@ -161,14 +161,11 @@ fn missing_jobs(plan: &Plan, out: &Path) -> anyhow::Result<Vec<String>> {
     for job in &all {
         let done = match job {
             Job::Evolution(definition) => finished_evolution(definition, out)?.is_some(),
-            Job::Search { world, after, .. } => match &all[*after] {
-                Job::Evolution(e) => match finished_evolution(e, out)? {
-                    Some(run) => {
-                        finished_search(world, &SearchDef::after(world, &run), out)?.is_some()
-                    }
-                    None => false,
-                },
-                Job::Search { .. } => unreachable!("a search waits for an evolution"),
+            Job::Search {
+                world, evolution, ..
+            } => match finished_evolution(evolution, out)? {
+                Some(run) => finished_search(world, &SearchDef::after(world, &run), out)?.is_some(),
+                None => false,
             },
         };
         if !done {
@@ -203,10 +200,11 @@ pub(crate) fn run_job(plan: &Plan, out: &Path, index: usize) -> anyhow::Result<(
                 Ran::Now
             }
         }
-        Job::Search { world, after, .. } => {
-            let Job::Evolution(e) = &all[*after] else {
-                unreachable!("a search waits for an evolution")
-            };
+        Job::Search {
+            world,
+            after,
+            evolution: e,
+        } => {
             let Some(run) = finished_evolution(e, out)? else {
                 return bad(
                     format!("job {index}"),

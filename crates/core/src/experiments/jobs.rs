@@ -141,14 +141,15 @@ pub struct SearchJob {
 pub enum Job {
     /// An evolution.
     Evolution(Box<EvolutionDef>),
-    /// Random search in `world` with `seed`, after job `after` (that evolution) finished.
+    /// Random search in `world`, after job `after`, the evolution of the same seed there,
+    /// finished.
     Search {
         /// A [`TRAINING`] world.
         world: &'static str,
-        /// The seed.
-        seed: u64,
         /// The index of the evolution whose budget it spends.
         after: usize,
+        /// That evolution.
+        evolution: Box<EvolutionDef>,
     },
 }
 
@@ -157,7 +158,9 @@ impl Job {
     pub fn file_name(&self) -> String {
         match self {
             Job::Evolution(definition) => definition.file_name(),
-            Job::Search { world, seed, .. } => format!("random-{world}-seed{seed}.json"),
+            Job::Search {
+                world, evolution, ..
+            } => format!("random-{world}-seed{}.json", evolution.seed),
         }
     }
 
@@ -180,8 +183,8 @@ pub fn all(plan: &Plan) -> Vec<Job> {
             if e.experiment.name == world {
                 searches.push(Job::Search {
                     world,
-                    seed: e.seed,
                     after,
+                    evolution: Box::new(e.clone()),
                 });
             }
         }
