@@ -100,50 +100,14 @@ pub fn slurm(args: &SlurmArgs) -> anyhow::Result<()> {
         .canonicalize()
         .with_context(|| format!("cannot resolve {}", args.dir.display()))?;
     let exe = std::env::current_exe().context("cannot find the gatebot executable")?;
-    // the arrays in the order they run, each after the one before, and the collect command
-    let (arrays, collect): (Vec<Array>, &str) = match &plan {
-        PlanIn::Reproduction(plan) => {
-            let all = jobs::all(plan);
-            let evolutions = all.iter().filter(|j| j.after().is_none()).count();
-            (
-                vec![
-                    ("evolutions", 0, evolutions - 1),
-                    ("searches", evolutions, all.len() - 1),
-                ],
-                "reproduce",
-            )
-        }
-        PlanIn::Sweep(grid) => (vec![("runs", 0, grid.runs() - 1)], "sweep"),
-    };
+    let (arrays, collect) = arrays_of(&plan);
     let scripts = dir.join("slurm");
-    create_dir(&scripts)?;
-    create_dir(&scripts.join("logs"))?;
     let batch = Batch {
         exe: &exe,
         dir: &dir,
         args,
     };
-    let mut files = Vec::new();
-    for &(name, first, last) in &arrays {
-        let file = format!("{name}.sbatch");
-        write_atomic(
-            &scripts.join(&file),
-            batch.array(name, first, last).as_bytes(),
-            true,
-        )?;
-        files.push(file);
-    }
-    write_atomic(
-        &scripts.join("collect.sbatch"),
-        batch.collect(collect).as_bytes(),
-        true,
-    )?;
-    files.push("collect.sbatch".into());
-    write_atomic(
-        &scripts.join("submit.sh"),
-        submit_script(&files).as_bytes(),
-        true,
-    )?;
+    let files = write_scripts(&batch, &arrays, collect, &scripts)?;
     let jobs = arrays.last().map_or(0, |a| a.2 + 1);
     let listed: Vec<String> = arrays
         .iter()
@@ -161,11 +125,7 @@ pub fn slurm(args: &SlurmArgs) -> anyhow::Result<()> {
         )?;
         return Ok(());
     }
-    let mut ids: Vec<String> = Vec::new();
-    for file in &files {
-        let id = sbatch(&scripts, file, ids.last().map(String::as_str))?;
-        ids.push(id);
-    }
+    let ids = submit_all(&scripts, &files)?;
     let names: Vec<String> = files
         .iter()
         .map(|f| format!("gatebot-{}", f.trim_end_matches(".sbatch")))
@@ -183,6 +143,63 @@ pub fn slurm(args: &SlurmArgs) -> anyhow::Result<()> {
         scripts.display()
     )?;
     Ok(())
+}
+
+/// The job arrays of `plan` in the order they run, each after the one before, and the
+/// command whose `--resume DIR --collect-only` writes the report after them.
+fn arrays_of(plan: &PlanIn) -> (Vec<Array>, &'static str) {
+    match plan {
+        PlanIn::Reproduction(plan) => {
+            let all = jobs::all(plan);
+            let evolutions = all.iter().filter(|j| j.after().is_none()).count();
+            (
+                vec![
+                    ("evolutions", 0, evolutions - 1),
+                    ("searches", evolutions, all.len() - 1),
+                ],
+                "reproduce",
+            )
+        }
+        PlanIn::Sweep(grid) => (vec![("runs", 0, grid.runs() - 1)], "sweep"),
+    }
+}
+
+/// Writes the array scripts, `collect.sbatch` and `submit.sh` into `scripts`; returns the
+/// scripts in the order they are submitted.
+fn write_scripts(
+    batch: &Batch,
+    arrays: &[Array],
+    collect: &str,
+    scripts: &Path,
+) -> anyhow::Result<Vec<String>> {
+    create_dir(scripts)?;
+    create_dir(&scripts.join("logs"))?;
+    let mut files = Vec::new();
+    for &(name, first, last) in arrays {
+        let file = format!("{name}.sbatch");
+        let text = batch.array(name, first, last);
+        write_atomic(&scripts.join(&file), text.as_bytes(), true)?;
+        files.push(file);
+    }
+    let text = batch.collect(collect);
+    write_atomic(&scripts.join("collect.sbatch"), text.as_bytes(), true)?;
+    files.push("collect.sbatch".into());
+    write_atomic(
+        &scripts.join("submit.sh"),
+        submit_script(&files).as_bytes(),
+        true,
+    )?;
+    Ok(files)
+}
+
+/// Submits `files` in `scripts` in turn, each after the one before; returns their job ids.
+fn submit_all(scripts: &Path, files: &[String]) -> anyhow::Result<Vec<String>> {
+    let mut ids: Vec<String> = Vec::new();
+    for file in files {
+        let id = sbatch(scripts, file, ids.last().map(String::as_str))?;
+        ids.push(id);
+    }
+    Ok(ids)
 }
 
 /// A value written into a script: letters, digits and `-_.,:` only, so it cannot break out
