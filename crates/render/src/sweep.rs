@@ -31,7 +31,7 @@ pub fn csv(grid: &Grid, runs: &[(SweepDef, SeedRun)]) -> String {
     text.push('\n');
     for (k, (def, run)) in runs.iter().enumerate() {
         let mut row = vec![k.to_string(), def.world.clone(), def.seed.to_string()];
-        row.extend(def.values.iter().map(|(_, v)| csv_field(v)));
+        row.extend(def.values.iter().map(|(_, v)| csv_field(plain(v))));
         row.extend([
             run.solved_at.map_or(String::new(), |g| g.to_string()),
             run.generations.to_string(),
@@ -45,6 +45,14 @@ pub fn csv(grid: &Grid, runs: &[(SweepDef, SeedRun)]) -> String {
         text.push('\n');
     }
     text
+}
+
+/// A value as its TOML text gives it, a string without its quotes: `"paper"` is `paper`.
+fn plain(value: &str) -> &str {
+    value
+        .strip_prefix('"')
+        .and_then(|v| v.strip_suffix('"'))
+        .unwrap_or(value)
 }
 
 /// A value as a CSV field: quoted, with quotes doubled, when it holds a comma or a quote.
@@ -93,7 +101,7 @@ pub fn figures(grid: &Grid, runs: &[(SweepDef, SeedRun)]) -> Vec<FigureFile> {
                 .iter()
                 .enumerate()
                 .map(|(v, value)| CurvePoint {
-                    label: value.clone(),
+                    label: plain(value).to_string(),
                     values: runs
                         .iter()
                         .filter(|(def, _)| def.point[a] == v)
@@ -156,5 +164,7 @@ mod tests {
         assert_eq!(figures[0].file, "sweep-ga.population.svg");
         assert!(figures[0].svg.contains("ga.population"));
         assert_eq!(csv_field("a,\"b\""), "\"a,\"\"b\"\"\"");
+        assert_eq!(plain("\"paper\""), "paper");
+        assert_eq!(plain("0.3"), "0.3");
     }
 }
