@@ -39,7 +39,7 @@ pub enum Command {
     /// Reproduce the paper's experiments over many seeds, with baselines and ablations;
     /// writes reproduction.json, reproduction.md, reproduction.html and figures/.
     Reproduce(ReproduceArgs),
-    /// Evolve over seeds × worlds × every combination of the [model] and [ga] values a grid
+    /// Evolve over seeds × worlds × every combination of the `[model]` and `[ga]` values a grid
     /// file lists; writes sweep.csv, sweep.json and a figure per parameter.
     Sweep(SweepArgs),
     /// Run one job of a reproduction's or a sweep's plan (a Slurm array task), writing only
