@@ -64,20 +64,7 @@ pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
         return write_job_list(&plan, out);
     }
     if args.plan.collect_only {
-        let missing = missing_jobs(&plan, out)?;
-        if !missing.is_empty() {
-            let total = jobs::all(&plan).len();
-            return bad(
-                out.display(),
-                format!(
-                    "{} of {total} jobs are not finished (first: {}); run them with `gatebot \
-                     job {} INDEX`, or resume without --collect-only",
-                    missing.len(),
-                    missing[0],
-                    out.display()
-                ),
-            );
-        }
+        refuse_unfinished(out, &missing_jobs(&plan, out)?, jobs::all(&plan).len())?;
     }
     let pool = crate::worker_pool(args.plan.threads)?;
     let started = Instant::now();
@@ -308,22 +295,54 @@ pub(crate) fn prepare_out_dir(
 }
 
 pub(crate) fn read_plan(dir: &Path) -> anyhow::Result<Plan> {
+    let (plan, path) = read_plan_file(dir, Plan::FORMAT, |p: &Plan| (p.format.clone(), p.version))?;
+    if let Err(e) = plan.check() {
+        return bad(path.display(), e);
+    }
+    Ok(plan)
+}
+
+/// The plan of kind `format` (version 1) in `dir`'s `plan.json`, and its path; makes `jobs/`
+/// if it is missing.
+pub(crate) fn read_plan_file<T: DeserializeOwned>(
+    dir: &Path,
+    format: &str,
+    stamp: impl Fn(&T) -> (String, u32),
+) -> anyhow::Result<(T, PathBuf)> {
     let path = dir.join(PLAN);
     if !path.exists() {
         return bad(dir.display(), format!("no {PLAN} to resume from"));
     }
-    let plan: Plan = read_json(&path)?;
-    if plan.format != Plan::FORMAT || plan.version != 1 {
+    let plan: T = read_json(&path)?;
+    if stamp(&plan) != (format.to_string(), 1) {
         return bad(
             path.display(),
-            format!("format: expected {} version 1", Plan::FORMAT),
+            format!("format: expected {format} version 1"),
         );
     }
-    if let Err(e) = plan.check() {
-        return bad(path.display(), e);
-    }
     create_dir(&dir.join("jobs"))?;
-    Ok(plan)
+    Ok((plan, path))
+}
+
+/// `--collect-only` with jobs `missing` of `total` in `out`: refused, naming how many and the
+/// first.
+pub(crate) fn refuse_unfinished(
+    out: &Path,
+    missing: &[String],
+    total: usize,
+) -> anyhow::Result<()> {
+    match missing.first() {
+        None => Ok(()),
+        Some(first) => bad(
+            out.display(),
+            format!(
+                "{} of {total} jobs are not finished (first: {first}); run them with `gatebot \
+                 job {} INDEX`, or resume without --collect-only",
+                missing.len(),
+                out.display()
+            ),
+        ),
+    }
 }
 
 type Runs = (

@@ -12,9 +12,11 @@ use rayon::prelude::*;
 
 use crate::args::SweepArgs;
 use crate::cmd_cluster::Ran;
-use crate::cmd_reproduce::{PLAN, Progress, prepare_out_dir, read_job, write_list};
+use crate::cmd_reproduce::{
+    Progress, prepare_out_dir, read_job, read_plan_file, refuse_unfinished, write_list,
+};
 use crate::files::{OutDir, create_dir, write_atomic};
-use crate::input::{bad, read_json, read_text};
+use crate::input::{bad, read_text};
 
 pub fn sweep(args: &SweepArgs) -> anyhow::Result<()> {
     let (grid, held) = match (&args.plan.resume, &args.config_grid) {
@@ -61,18 +63,7 @@ pub fn sweep(args: &SweepArgs) -> anyhow::Result<()> {
                 missing.push(def.file_name());
             }
         }
-        if let Some(first) = missing.first() {
-            return bad(
-                out.display(),
-                format!(
-                    "{} of {} jobs are not finished (first: {first}); run them with `gatebot \
-                     job {} INDEX`, or resume without --collect-only",
-                    missing.len(),
-                    jobs.len(),
-                    out.display()
-                ),
-            );
-        }
+        refuse_unfinished(out, &missing, jobs.len())?;
     }
     let pool = crate::worker_pool(args.plan.threads)?;
     let generations = jobs.first().map_or(0, |d| d.ga.generations);
@@ -101,18 +92,8 @@ fn grid_jobs(grid: &Grid) -> anyhow::Result<Vec<SweepDef>> {
 
 /// The grid of the sweep in `dir`, from its `plan.json`.
 pub(crate) fn read_plan(dir: &Path) -> anyhow::Result<Grid> {
-    let path = dir.join(PLAN);
-    if !path.exists() {
-        return bad(dir.display(), format!("no {PLAN} to resume from"));
-    }
-    let plan: SweepPlan = read_json(&path)?;
-    if plan.format != SweepPlan::FORMAT || plan.version != 1 {
-        return bad(
-            path.display(),
-            format!("format: expected {} version 1", SweepPlan::FORMAT),
-        );
-    }
-    create_dir(&dir.join("jobs"))?;
+    let stamp = |p: &SweepPlan| (p.format.clone(), p.version);
+    let (plan, path) = read_plan_file(dir, SweepPlan::FORMAT, stamp)?;
     parse_grid(&plan.grid, &format!("{}: grid", path.display()))
 }
 

@@ -160,7 +160,7 @@ impl Job {
             Job::Evolution(definition) => definition.file_name(),
             Job::Search {
                 world, evolution, ..
-            } => format!("random-{world}-seed{}.json", evolution.seed),
+            } => search_file(world, evolution.seed),
         }
     }
 
@@ -257,8 +257,13 @@ impl EvolutionDef {
 impl SearchDef {
     /// Its job file's name in `jobs/`, for the search in `world`.
     pub fn file_name(&self, world: &str) -> String {
-        format!("random-{world}-seed{}.json", self.seed)
+        search_file(world, self.seed)
     }
+}
+
+/// The job file of the random search in `world` with `seed`.
+fn search_file(world: &str, seed: u64) -> String {
+    format!("random-{world}-seed{seed}.json")
 }
 
 #[cfg(test)]
