@@ -7,6 +7,7 @@
 
 pub mod geom;
 pub mod lattice;
+pub mod learned;
 pub mod noisy;
 pub mod params;
 pub mod robot;
