@@ -42,6 +42,10 @@ pub enum Command {
     /// Evolve over seeds × worlds × every combination of the `[model]` and `[ga]` values a grid
     /// file lists; writes sweep.csv, sweep.json and a figure per parameter.
     Sweep(SweepArgs),
+    /// Learn on-line in reality (the physics stand-in): evolve in a model the robot learns from
+    /// its own readings (or, with --model-free, try every individual on the real robot) until
+    /// it completes 64 legs in a row; --fault breaks a sensor or a motor on the way.
+    Online(OnlineArgs),
     /// Run one job of a reproduction's or a sweep's plan (a Slurm array task), writing only
     /// its result.
     Job(JobArgs),
@@ -411,4 +415,56 @@ fn noise_level(text: &str) -> Result<f64, String> {
         Ok(_) => Err("must be a number in 0..=4".into()),
         Err(e) => Err(e.to_string()),
     }
+}
+
+#[derive(Debug, Args)]
+pub struct OnlineArgs {
+    /// World the robot acts in: a built-in name or a TOML file. It learns its obstacles and
+    /// target itself; it is told the arena's size and the poses it is placed at.
+    #[arg(long, default_value = "concave")]
+    pub world: String,
+    /// Seed of the GA and of reality's random differences.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Try every individual on the real robot instead of evolving in a learned model.
+    #[arg(long)]
+    pub model_free: bool,
+    /// A failure from a leg or motion on, which the robot is not told of:
+    /// `blind:F,FL@leg=16` (sensors read 0), `stuck1:R@step=2000` (read 1),
+    /// `motor:left=0.7@leg=20` (a weak wheel, from the next leg placed). Sensors: L, FL, F, FR,
+    /// R, B.
+    #[arg(long, value_name = "SPEC")]
+    pub fault: Option<String>,
+    /// The controller the robot starts with: `random` (drawn from the seed), `handcoded`, or a
+    /// controller file.
+    #[arg(long, default_value = "random")]
+    pub controller: String,
+    /// Most real legs to drive before giving up (default: 2000 model-based, 200000
+    /// model-free).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub max_legs: Option<u64>,
+    /// Model-based: generations evolved in the model after each failed leg.
+    #[arg(long, value_name = "N", default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    pub generations_per_update: u32,
+    /// Reality's noise level: 0 the same physics with no noise, 1 the realistic envelope, 2
+    /// double.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(0..=2))]
+    pub noise: u8,
+    /// A TOML file whose `[model]`, `[ga]` and `[reality]` tables override the defaults.
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// Write online.json, the learned map beside the true world (learned-map.svg/png), the
+    /// real legs over time (legs.svg/png), the real trajectory (trajectory.csv) and every
+    /// controller downloaded (controllers/NNN.json) into DIR.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Replace those files when DIR holds them already.
+    #[arg(long, requires = "out")]
+    pub force: bool,
+    /// Print the summary as one JSON object.
+    #[arg(long)]
+    pub json: bool,
+    /// Worker threads (default: one per core). Results do not depend on it.
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
 }

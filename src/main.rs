@@ -20,6 +20,7 @@ mod cmd_export;
 mod cmd_import;
 mod cmd_map;
 mod cmd_minimize;
+mod cmd_online;
 mod cmd_reproduce;
 mod cmd_run;
 mod cmd_sweep;
@@ -82,6 +83,7 @@ fn run() -> anyhow::Result<ExitCode> {
         Command::Import(a) => cmd_import::import(&a),
         Command::Reproduce(a) => cmd_reproduce::reproduce(&a),
         Command::Sweep(a) => cmd_sweep::sweep(&a),
+        Command::Online(a) => cmd_online::online(&a),
         Command::Job(a) => cmd_cluster::job(&a),
         Command::Slurm(a) => cmd_cluster::slurm(&a),
     }?;

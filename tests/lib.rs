@@ -9,6 +9,7 @@ mod common;
 mod evolve;
 mod export_cli;
 mod hardware;
+mod online;
 mod help;
 mod outputs;
 mod reality;

@@ -35,6 +35,8 @@ pub struct Reality {
     model: ModelParams,
     params: RealityParams,
     seed: u64,
+    /// A failed motor's gain on each wheel, left and right (1 when they work).
+    motors: [f64; 2],
 }
 
 /// The robot in reality during one leg: its physics world and what is random about the leg.
@@ -50,6 +52,8 @@ pub struct RealRobot {
     wheels: [f64; 2],
     /// The command the motors follow, and the one they follow after the delay.
     command: [f64; 2],
+    /// What the wheel encoders counted in the last step, m, left and right.
+    encoders: [f64; 2],
 }
 
 impl Reality {
@@ -70,6 +74,16 @@ impl Reality {
             model,
             params: params.at_noise(level),
             seed,
+            motors: [1.0; 2],
+        }
+    }
+
+    /// The same reality with its wheels' speeds multiplied by `gains` (left, right): a motor
+    /// that fails.
+    pub fn with_motors(self, gains: [f64; 2]) -> Self {
+        Self {
+            motors: gains,
+            ..self
         }
     }
 
@@ -236,7 +250,12 @@ impl Simulator for Reality {
             thresholds,
             wheels: [0.0; 2],
             command: [0.0; 2],
+            encoders: [0.0; 2],
         }
+    }
+
+    fn encoders(&self, robot: &RealRobot) -> Option<(f64, f64)> {
+        Some((robot.encoders[0], robot.encoders[1]))
     }
 
     fn pose(&self, robot: &RealRobot) -> Pose {
@@ -253,12 +272,16 @@ impl Simulator for Reality {
         let speed = self.nominal_speed();
         let next = [l, r].map(|travel| travel * speed);
         let next = [0, 1].map(|w| {
-            next[w] * robot.gains[w] * (1.0 + normal(&mut robot.rng) * self.params.command_sd)
+            next[w]
+                * robot.gains[w]
+                * self.motors[w]
+                * (1.0 + normal(&mut robot.rng) * self.params.command_sd)
         });
         let dt = 1.0 / self.params.physics_hz;
         let follow = (dt / self.params.motor_time_constant).min(1.0);
         let diameter = self.model.robot_diameter;
         let mut hit = false;
+        robot.encoders = [0.0; 2];
         for tick in 0..self.params.steps_per_motion() {
             if tick == self.params.motor_delay_steps {
                 robot.command = next;
@@ -267,6 +290,11 @@ impl Simulator for Reality {
                 robot.wheels[w] += (robot.command[w] - robot.wheels[w]) * follow;
             }
             let [vl, vr] = robot.wheels;
+            // the encoders count what the wheels really turn: the leg's gain differences and a
+            // failed motor are the motors', which they see
+            for w in 0..2 {
+                robot.encoders[w] += robot.wheels[w] * dt;
+            }
             let body = &mut robot.physics.bodies[robot.body];
             let heading = body.rotation().angle();
             let ahead = Vector::new(heading.cos(), heading.sin());

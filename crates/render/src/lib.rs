@@ -49,6 +49,7 @@ pub mod document;
 pub mod evolution;
 pub mod font;
 pub mod map;
+pub mod online;
 pub mod raster;
 pub mod recording;
 pub mod report;

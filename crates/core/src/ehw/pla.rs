@@ -206,6 +206,16 @@ impl Pla {
         &mut self.rows
     }
 
+    /// Opens both fuses of every input of `mask` (bit i = input xi) in every AND row: the
+    /// circuit no longer reads those inputs, so its truth table is the same whatever they are
+    /// (how the robot rewires itself round a failed sensor).
+    pub fn disconnect_inputs(&mut self, mask: u32) {
+        for row in &mut self.rows {
+            row.direct &= !mask;
+            row.inverse &= !mask;
+        }
+    }
+
     /// Architecture bit `k` in the SPEC §3 order.
     pub fn bit(&self, k: usize) -> bool {
         let (row, col) = (k / self.row_width(), k % self.row_width());
@@ -805,5 +815,17 @@ mod tests {
         file.format = ControllerFile::FORMAT.into();
         file.version = 2;
         assert!(matches!(file.to_pla(), Err(ControllerError::Version(2))));
+    }
+
+    /// A circuit with inputs disconnected computes the same motion whatever those inputs are.
+    #[test]
+    fn disconnected_inputs_are_not_read() {
+        let mut pla = crate::ehw::handcoded::pla();
+        pla.disconnect_inputs(0b0110);
+        let table = pla.motion_table();
+        for x in 0..256usize {
+            assert_eq!(table[x], table[x & !0b0110], "state {x}");
+        }
+        assert_ne!(table, crate::ehw::handcoded::pla().motion_table());
     }
 }

@@ -7,5 +7,6 @@
 
 pub mod evolve;
 pub mod ga;
+pub mod online;
 pub mod params;
 pub mod run;

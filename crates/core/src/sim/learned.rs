@@ -1,17 +1,29 @@
 //! The robot's learned model of its world (paper §7.2's outlook, issue 18): an occupancy grid
 //! built from its own readings only — the six IR bits and the bumpers, placed by where the
-//! robot believes it is (odometry) — and the world it makes, in which the exact simulator
-//! can evolve controllers. The arena's size is given (the robot is placed at known new
-//! positions inside it); the obstacles are not.
+//! robot believes it is (odometry) — the target's place from its camera, and the world they
+//! make, in which the exact simulator can evolve controllers. The arena's size is given (the
+//! robot is placed at known new positions inside it); the obstacles and the target are not.
 //!
-//! Each cell holds evidence, counted in whole steps: a ray of a proximity bit that reads 0
-//! saw every cell along it free (−1 each); a bit that reads 1 saw something along one of its
-//! rays, which is not known, so every cell along them gets +1; a bump puts +4 on the cell just
-//! ahead of the rim. A cell is occupied when its evidence is above 0.
+//! Each cell holds evidence per sensor, counted in whole steps: a ray of a proximity bit that
+//! reads 0 saw every cell along it free (−1 each); a bit that reads 1 saw something along one
+//! of its rays, which is not known, so every cell along them not yet known free gets +1; a
+//! bump puts +4 on the
+//! cell just ahead of the rim; a cell the robot's body covered was free (−8 each step). A cell
+//! is occupied when the evidence of the sensors the robot trusts, its bumps and its body is
+//! above 0.
+//!
+//! The robot notices a failed sensor by its model going wrong ([`SensorCheck`]): where it
+//! bumped into something before and a sensor pointing there keeps reading 0, the sensor is
+//! blind; where the other sensors saw nothing and it keeps reading 1, it is stuck. Its
+//! readings are then left out of the map.
+//!
+//! The target: each step's camera sector votes for every cell in that sector seen from the
+//! believed pose; the estimate is the centre of the cells with the most votes until the robot
+//! first reaches the target, then the mean of the believed poses at its reaches.
 
 use crate::sim::geom::Vec2;
 use crate::sim::params::ModelParams;
-use crate::sim::robot::{FOLD, Motion, Pose, RAY_BEARINGS_DEG, Scene};
+use crate::sim::robot::{FOLD, Frame, Motion, Pose, RAY_BEARINGS_DEG, Scene, target_sector};
 use crate::sim::simulator::Simulator;
 use crate::sim::task::Task;
 use crate::sim::world::World;
@@ -19,7 +31,26 @@ use crate::sim::world::World;
 /// Evidence a bump adds to the cell ahead of the robot.
 const BUMP: i16 = 4;
 
-/// The learned occupancy grid of an arena.
+/// The evidence layers of a cell: one per proximity input, then the bumps', then the robot's
+/// own body's.
+const LAYERS: usize = 8;
+
+/// The bumps' layer.
+const BUMPS: usize = 6;
+
+/// The body's layer: where the robot has been is free.
+const BODY: usize = 7;
+
+/// Evidence the robot's body takes from each cell it covers, each step.
+const BODY_FREE: i16 = -8;
+
+/// Evidence of the other sensors that makes a prediction of a 0 sure.
+const SURE: i32 = 3;
+
+/// The part of the sensor range within which a bump must lie to predict a 1.
+const SURE_RANGE: f64 = 0.7;
+
+/// The learned occupancy grid of an arena, and the target's votes.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LearnedMap {
     width: f64,
@@ -27,11 +58,19 @@ pub struct LearnedMap {
     cell: f64,
     columns: usize,
     rows: usize,
-    evidence: Vec<i16>,
+    /// Per cell, the evidence of each layer.
+    evidence: Vec<[i16; LAYERS]>,
+    /// The proximity inputs whose readings count (bit i = input xi).
+    trusted: u8,
+    /// Per cell, the camera's votes for the target being there.
+    votes: Vec<u32>,
+    /// The believed positions at the reaches, summed, and how many.
+    reaches: (Vec2, u32),
 }
 
 impl LearnedMap {
-    /// An empty map of a `width` × `height` arena in square cells of side `cell`.
+    /// An empty map of a `width` × `height` arena in square cells of side `cell`, every
+    /// sensor trusted.
     pub fn new(width: f64, height: f64, cell: f64) -> Self {
         let columns = (width / cell).ceil().max(1.0) as usize;
         let rows = (height / cell).ceil().max(1.0) as usize;
@@ -41,7 +80,10 @@ impl LearnedMap {
             cell,
             columns,
             rows,
-            evidence: vec![0; columns * rows],
+            evidence: vec![[0; LAYERS]; columns * rows],
+            trusted: 0x3f,
+            votes: vec![0; columns * rows],
+            reaches: (Vec2::new(0.0, 0.0), 0),
         }
     }
 
@@ -54,60 +96,161 @@ impl LearnedMap {
         (c < self.columns && r < self.rows).then(|| r * self.columns + c)
     }
 
-    fn add(&mut self, p: Vec2, amount: i16) {
-        if let Some(k) = self.cell_of(p) {
-            self.evidence[k] = self.evidence[k].saturating_add(amount);
+    /// The cells along the rays of proximity input `bit` from `pose`, out to `reach` beyond
+    /// the rim, each once per ray, in order along it.
+    fn cells_along(&self, pose: &Pose, bit: usize, rim: f64, reach: f64) -> Vec<usize> {
+        let samples = (reach / (self.cell / 2.0)).ceil().max(1.0) as usize;
+        let mut cells = Vec::new();
+        for (k, bearing) in RAY_BEARINGS_DEG.iter().enumerate() {
+            if FOLD[bit] & (1 << k) == 0 {
+                continue;
+            }
+            let angle = pose.heading - bearing.to_radians();
+            let dir = Vec2::new(angle.cos(), angle.sin());
+            let mut last = None;
+            for s in 1..=samples {
+                let d = rim + reach * s as f64 / samples as f64;
+                let here = self.cell_of(pose.position() + dir * d);
+                if let Some(c) = here.filter(|_| here != last) {
+                    cells.push(c);
+                }
+                last = here;
+            }
+        }
+        cells
+    }
+
+    /// What the robot sensed, `inputs` (its 8 input bits), at the pose it believes it has,
+    /// `pose`: the 6 proximity bits as evidence, the target sector as votes.
+    pub fn observe(&mut self, pose: &Pose, inputs: u8, model: &ModelParams) {
+        for bit in 0..6 {
+            let seen = inputs & (1 << bit) != 0;
+            for c in self.cells_along(pose, bit, model.robot_radius(), model.sensor_range) {
+                // what is known free is not what a 1 saw: it saw something beyond
+                if seen && self.evidence_without(c, 0) < 0 {
+                    continue;
+                }
+                let e = &mut self.evidence[c][bit];
+                *e = e.saturating_add(if seen { 1 } else { -1 });
+            }
+        }
+        self.covered(pose, model.robot_radius());
+        let frame = Frame::new(*pose);
+        let sector = inputs >> 6;
+        for k in 0..self.votes.len() {
+            if target_sector(&frame, self.centre(k)) == sector {
+                self.votes[k] += 1;
+            }
         }
     }
 
-    /// What the robot sensed, `inputs` (its 8 input bits; the 6 proximity bits are read), at
-    /// the pose it believes it has, `pose`.
-    pub fn observe(&mut self, pose: &Pose, inputs: u8, model: &ModelParams) {
-        let rim = model.robot_radius();
-        let samples = (model.sensor_range / (self.cell / 2.0)).ceil().max(1.0) as usize;
-        for (bit, rays) in FOLD.iter().enumerate() {
-            let seen = inputs & (1 << bit) != 0;
-            for (k, bearing) in RAY_BEARINGS_DEG.iter().enumerate() {
-                if rays & (1 << k) == 0 {
-                    continue;
-                }
-                let angle = pose.heading - bearing.to_radians();
-                let dir = Vec2::new(angle.cos(), angle.sin());
-                let mut last = None;
-                for s in 1..=samples {
-                    let d = rim + model.sensor_range * s as f64 / samples as f64;
-                    let p = pose.position() + dir * d;
-                    let here = self.cell_of(p);
-                    if here.is_some() && here != last {
-                        self.add(p, if seen { 1 } else { -1 });
-                    }
-                    last = here;
+    /// The cells whose centres the robot's disc covers at `pose` are free: a 1 of a sensor
+    /// spreads over every cell along its rays, and the near ones are where the robot drives.
+    fn covered(&mut self, pose: &Pose, radius: f64) {
+        let (x, y) = (pose.x, pose.y);
+        let span = |v: f64, limit: usize| {
+            let first = ((v - radius) / self.cell).floor().max(0.0) as usize;
+            let last = (((v + radius) / self.cell).floor().max(0.0) as usize).min(limit - 1);
+            first..=last
+        };
+        for r in span(y, self.rows) {
+            for c in span(x, self.columns) {
+                let k = r * self.columns + c;
+                if self.centre(k).dist(pose.position()) <= radius {
+                    let e = &mut self.evidence[k][BODY];
+                    *e = e.saturating_add(BODY_FREE);
                 }
             }
         }
     }
 
-    /// The robot, believing itself at `pose`, bumped into something trying `motion`.
+    /// The robot, believing itself at `pose`, bumped into something trying `motion`: when it
+    /// was going straight, forward or backward, the cell just beyond its rim that way is
+    /// occupied (an arc or a turn touches somewhere round its side, which is not known).
     pub fn bumped(&mut self, pose: &Pose, motion: Motion, model: &ModelParams) {
-        let (l, r) = motion.wheel_travel();
-        let forward = l + r;
-        let dir = Vec2::new(pose.heading.cos(), pose.heading.sin());
-        let ahead = if forward >= 0.0 { dir } else { dir * -1.0 };
-        let p = pose.position() + ahead * (model.robot_radius() + self.cell / 2.0);
-        self.add(p, BUMP);
+        let ahead = match motion {
+            Motion::Forward => 1.0,
+            Motion::Backward => -1.0,
+            _ => return,
+        };
+        let dir = Vec2::new(pose.heading.cos(), pose.heading.sin()) * ahead;
+        let p = pose.position() + dir * (model.robot_radius() + self.cell / 2.0);
+        if let Some(c) = self.cell_of(p) {
+            let e = &mut self.evidence[c][BUMPS];
+            *e = e.saturating_add(BUMP);
+        }
+    }
+
+    /// The robot reached the target believing itself at `pose`.
+    pub fn reached(&mut self, pose: &Pose) {
+        let (sum, n) = self.reaches;
+        self.reaches = (sum + pose.position(), n + 1);
+    }
+
+    /// Stops counting the readings of the proximity inputs of `mask`, past and future.
+    pub fn distrust(&mut self, mask: u8) {
+        self.trusted &= !mask;
+    }
+
+    /// The proximity inputs whose readings count.
+    pub fn trusted(&self) -> u8 {
+        self.trusted
+    }
+
+    /// The evidence of cell `c` from the trusted sensors other than those of `leave_out`, the
+    /// bumps and the body.
+    fn evidence_without(&self, c: usize, leave_out: u8) -> i32 {
+        let counted = self.trusted & !leave_out;
+        let e = &self.evidence[c];
+        let sensors: i32 = (0..6)
+            .filter(|b| counted & (1 << b) != 0)
+            .map(|b| i32::from(e[b]))
+            .sum();
+        sensors + i32::from(e[BUMPS]) + i32::from(e[BODY])
+    }
+
+    fn is_occupied(&self, c: usize) -> bool {
+        self.evidence_without(c, 0) > 0
+    }
+
+    /// What the rest of the map says proximity input `bit` should read at `pose`, where it is
+    /// sure: 1 when the robot bumped into something well inside the sensor's range along its
+    /// rays (within [`SURE_RANGE`] of it, so that neither the sensor's threshold nor a little
+    /// drift of the pose makes it wrong; a sensor's own 1s say only that something is somewhere
+    /// along its rays, too vague to judge another by), 0 when the other sensors saw every cell
+    /// along them free ([`SURE`] times or more); unknown otherwise.
+    pub fn predicted(&self, pose: &Pose, bit: usize, model: &ModelParams) -> Option<bool> {
+        let rim = model.robot_radius() + 2.0 * self.cell;
+        let reach = SURE_RANGE * model.sensor_range - 2.0 * self.cell;
+        let near = self.cells_along(pose, bit, rim, reach);
+        if near.iter().any(|&c| self.evidence_without(c, 1 << bit) >= SURE) {
+            return Some(true);
+        }
+        let rim = model.robot_radius();
+        let all = self.cells_along(pose, bit, rim, model.sensor_range + self.cell);
+        let free = !all.is_empty()
+            && all
+                .iter()
+                .all(|&c| self.evidence_without(c, 1 << bit) <= -SURE);
+        free.then_some(false)
     }
 
     /// Whether the cell holding `p` is occupied.
     pub fn occupied(&self, p: Vec2) -> bool {
-        self.cell_of(p).is_some_and(|k| self.evidence[k] > 0)
+        self.cell_of(p).is_some_and(|c| self.is_occupied(c))
     }
 
     /// The centres of the occupied cells.
     pub fn occupied_cells(&self) -> Vec<Vec2> {
         (0..self.evidence.len())
-            .filter(|&k| self.evidence[k] > 0)
-            .map(|k| self.centre(k))
+            .filter(|&c| self.is_occupied(c))
+            .map(|c| self.centre(c))
             .collect()
+    }
+
+    /// The side of a cell, m.
+    pub fn cell(&self) -> f64 {
+        self.cell
     }
 
     fn centre(&self, k: usize) -> Vec2 {
@@ -115,46 +258,88 @@ impl LearnedMap {
         Vec2::new((c as f64 + 0.5) * self.cell, (r as f64 + 0.5) * self.cell)
     }
 
-    /// The world the map makes of `world` (its arena, start, target and new positions; its
-    /// obstacles replaced by the occupied cells, each row's runs of them as one rectangle).
+    /// Where the robot believes the target is: the mean of its believed positions at its
+    /// reaches, or before the first the centre of the cells the camera voted for most (the
+    /// arena's centre before any vote).
+    pub fn target(&self) -> Vec2 {
+        let (sum, n) = self.reaches;
+        if n > 0 {
+            return sum * (1.0 / f64::from(n));
+        }
+        let most = self.votes.iter().copied().max().unwrap_or(0);
+        if most == 0 {
+            return Vec2::new(self.width / 2.0, self.height / 2.0);
+        }
+        let best: Vec<Vec2> = (0..self.votes.len())
+            .filter(|&k| self.votes[k] == most)
+            .map(|k| self.centre(k))
+            .collect();
+        let sum = best.iter().fold(Vec2::new(0.0, 0.0), |a, &p| a + p);
+        sum * (1.0 / best.len() as f64)
+    }
+
+    /// The runs of occupied cells in row `r`, as column spans `[first, end)`.
+    fn runs(&self, r: usize) -> Vec<(usize, usize)> {
+        let mut runs = Vec::new();
+        let mut c = 0;
+        while c < self.columns {
+            if !self.is_occupied(r * self.columns + c) {
+                c += 1;
+                continue;
+            }
+            let first = c;
+            while c < self.columns && self.is_occupied(r * self.columns + c) {
+                c += 1;
+            }
+            runs.push((first, c));
+        }
+        runs
+    }
+
+    /// The rectangle of columns `span` over rows `rows` (`[first, end)`), in metres.
+    fn rectangle(&self, span: (usize, usize), rows: (usize, usize)) -> Vec<Vec2> {
+        let x = |c: usize| (c as f64 * self.cell).min(self.width);
+        let y = |r: usize| (r as f64 * self.cell).min(self.height);
+        vec![
+            Vec2::new(x(span.0), y(rows.0)),
+            Vec2::new(x(span.1), y(rows.0)),
+            Vec2::new(x(span.1), y(rows.1)),
+            Vec2::new(x(span.0), y(rows.1)),
+        ]
+    }
+
+    /// The world the map makes of `world` (its arena, start and new positions): its obstacles
+    /// the occupied cells as rectangles — each row's runs of them, a run carried on down the
+    /// rows below while they have the same run — and its target [`LearnedMap::target`].
     pub fn world(&self, world: &World) -> World {
         let mut obstacles = Vec::new();
-        for r in 0..self.rows {
-            let mut c = 0;
-            while c < self.columns {
-                if self.evidence[r * self.columns + c] <= 0 {
-                    c += 1;
-                    continue;
+        // the runs still growing down the rows, with the row each began at
+        let mut open: Vec<((usize, usize), usize)> = Vec::new();
+        for r in 0..=self.rows {
+            let runs = if r < self.rows { self.runs(r) } else { Vec::new() };
+            let mut next = Vec::new();
+            for (span, first_row) in open {
+                if runs.contains(&span) {
+                    next.push((span, first_row));
+                } else {
+                    obstacles.push(self.rectangle(span, (first_row, r)));
                 }
-                let first = c;
-                while c < self.columns && self.evidence[r * self.columns + c] > 0 {
-                    c += 1;
-                }
-                let (x0, x1) = (
-                    first as f64 * self.cell,
-                    (c as f64 * self.cell).min(self.width),
-                );
-                let (y0, y1) = (
-                    r as f64 * self.cell,
-                    ((r + 1) as f64 * self.cell).min(self.height),
-                );
-                obstacles.push(vec![
-                    Vec2::new(x0, y0),
-                    Vec2::new(x1, y0),
-                    Vec2::new(x1, y1),
-                    Vec2::new(x0, y1),
-                ]);
             }
+            for span in runs {
+                if !next.iter().any(|(s, _)| *s == span) {
+                    next.push((span, r));
+                }
+            }
+            open = next;
         }
         World {
             name: format!("{} (learned)", world.name),
             obstacles,
+            target: self.target(),
             ..world.clone()
         }
     }
-}
 
-impl LearnedMap {
     /// `task` in the learned model: the exact simulator on [`LearnedMap::world`], from the
     /// same new positions, where the GA can evolve controllers without touching the real
     /// world.
@@ -162,6 +347,93 @@ impl LearnedMap {
         let world = self.world(task.world());
         let scene = Scene::new(world.edges(), world.target, task.model());
         task.in_simulator(world, scene)
+    }
+}
+
+/// How many of a sensor's latest checks [`SensorCheck`] weighs.
+const WINDOW: u32 = 64;
+
+/// At most this many of a sensor's latest [`WINDOW`] checks may agree with the map before it
+/// is found failed.
+const AGREEING: u32 = 0;
+
+/// A proximity sensor's readings checked against what the rest of the map predicts: of its
+/// latest [`WINDOW`] readings where the map predicts 1, and of those where it predicts 0,
+/// which agreed.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct History {
+    /// Bit i: whether the i-th latest reading agreed with a prediction of 1.
+    ones: u64,
+    ones_seen: u32,
+    /// Bit i: whether the i-th latest reading agreed with a prediction of 0.
+    zeros: u64,
+    zeros_seen: u32,
+    /// Where the latest check was counted: a check is counted only a cell's width from the
+    /// last, so that a robot turning on the spot does not count one view many times.
+    last: Option<Vec2>,
+}
+
+impl History {
+    fn record(&mut self, predicted: bool, agreed: bool) {
+        let (bits, seen) = if predicted {
+            (&mut self.ones, &mut self.ones_seen)
+        } else {
+            (&mut self.zeros, &mut self.zeros_seen)
+        };
+        *bits = *bits << 1 | u64::from(agreed);
+        *seen = (*seen + 1).min(WINDOW);
+    }
+
+    /// Blind: a full window of predicted 1s, nearly all read as 0.
+    fn blind(&self) -> bool {
+        self.ones_seen == WINDOW && self.ones.count_ones() <= AGREEING
+    }
+
+    /// Stuck at 1: a full window of predicted 0s, nearly all read as 1.
+    fn stuck(&self) -> bool {
+        self.zeros_seen == WINDOW && self.zeros.count_ones() <= AGREEING
+    }
+}
+
+/// The robot's watch over its own proximity sensors: each reading against the map's
+/// prediction ([`LearnedMap::predicted`]), and the sensors found failed.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SensorCheck {
+    histories: [History; 6],
+}
+
+impl SensorCheck {
+    /// Checks the proximity bits of `inputs`, read at the believed `pose`, against `map`;
+    /// returns the sensors newly found failed (bit i = input xi), which `map` no longer
+    /// trusts.
+    pub fn check(
+        &mut self,
+        map: &mut LearnedMap,
+        pose: &Pose,
+        inputs: u8,
+        model: &ModelParams,
+    ) -> u8 {
+        let mut failed = 0;
+        for bit in 0..6 {
+            if map.trusted() & (1 << bit) == 0 {
+                continue;
+            }
+            let Some(predicted) = map.predicted(pose, bit, model) else {
+                continue;
+            };
+            let read = inputs & (1 << bit) != 0;
+            let h = &mut self.histories[bit];
+            if h.last.is_some_and(|p| p.dist(pose.position()) < map.cell()) {
+                continue;
+            }
+            h.last = Some(pose.position());
+            h.record(predicted, read == predicted);
+            if h.blind() || h.stuck() {
+                failed |= 1 << bit;
+            }
+        }
+        map.distrust(failed);
+        failed
     }
 }
 
@@ -214,5 +486,52 @@ mod tests {
         assert_eq!(model_task.world().obstacles, learned.obstacles);
         let legs = model_task.assess(&controller).legs;
         assert!(legs <= 64);
+    }
+
+    /// The rectangles of the learned world cover exactly the occupied cells.
+    #[test]
+    fn the_learned_world_is_the_occupied_cells() {
+        let task = Task::builtin("concave");
+        let model = *task.model();
+        let world = task.world().clone();
+        let mut map = LearnedMap::new(world.width, world.height, 0.1);
+        let scene = task.simulator();
+        for start in task.restarts().iter().take(8) {
+            let frame = crate::sim::robot::Frame::new(*start);
+            map.observe(start, scene.sense(&frame), &model);
+        }
+        let learned = map.world(&world);
+        let inside = |p: Vec2| {
+            learned.obstacles.iter().any(|r| {
+                p.x > r[0].x && p.x < r[2].x && p.y > r[0].y && p.y < r[2].y
+            })
+        };
+        let mut occupied = 0;
+        for k in 0..map.evidence.len() {
+            let p = map.centre(k);
+            assert_eq!(inside(p), map.is_occupied(k), "cell at {p:?}");
+            occupied += usize::from(map.is_occupied(k));
+        }
+        assert!(occupied > 0);
+        assert!(learned.obstacles.len() < occupied, "runs merged");
+    }
+
+    /// Before the first reach the camera's votes place the target; after, the believed poses
+    /// at the reaches do.
+    #[test]
+    fn the_target_is_where_the_camera_and_the_reaches_put_it() {
+        let task = Task::builtin("concave");
+        let model = *task.model();
+        let world = task.world().clone();
+        let mut map = LearnedMap::new(world.width, world.height, 0.1);
+        for start in task.restarts().iter().take(12) {
+            let frame = crate::sim::robot::Frame::new(*start);
+            map.observe(start, task.simulator().sense(&frame), &model);
+        }
+        let seen = map.target();
+        assert!(seen.dist(world.target) < 1.0, "{seen:?} vs {:?}", world.target);
+        map.reached(&Pose::new(1.0, 2.0, 0.0));
+        map.reached(&Pose::new(2.0, 2.0, 1.0));
+        assert_eq!(map.target(), Vec2::new(1.5, 2.0));
     }
 }

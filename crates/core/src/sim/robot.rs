@@ -580,7 +580,13 @@ impl Scene {
     pub fn pose_after(&self, pose: &Pose, motion: Motion, fraction: f64) -> Pose {
         let (l, r) = motion.wheel_travel();
         let d = self.step_length * fraction;
-        let part = Move::new(l * d, r * d, self.radius);
+        self.pose_after_wheels(pose, l * d, r * d)
+    }
+
+    /// The pose after the left and right wheels travel `left` and `right` metres from
+    /// `pose`, along the exact arc they make (odometry).
+    pub fn pose_after_wheels(&self, pose: &Pose, left: f64, right: f64) -> Pose {
+        let part = Move::new(left, right, self.radius);
         self.apply(&Frame::new(*pose), &part).0.pose
     }
 

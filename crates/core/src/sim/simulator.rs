@@ -30,6 +30,13 @@ pub trait Simulator {
         robot: &mut Self::Robot,
         decide: impl FnOnce(u8) -> Motion,
     ) -> (u8, Motion, bool);
+
+    /// How far each wheel travelled in the last step (left, right, m) as the robot's wheel
+    /// encoders measure it, in a model that has them; `None`: the robot knows only the motion
+    /// it commanded (the exact simulator, where that is exactly what happens).
+    fn encoders(&self, _robot: &Self::Robot) -> Option<(f64, f64)> {
+        None
+    }
 }
 
 /// The random stream of a leg that starts at `pose`, in a model whose randomness is `key`: a

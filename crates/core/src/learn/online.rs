@@ -1,0 +1,702 @@
+//! On-line evolution (the paper's outlook, §7.2 and its Conclusion: evolution "in an internal
+//! model of the environment learned during the robot's interaction with the environment"): the
+//! robot acts in the real world, a [`Simulator`] it never reads but through its sensors, on the
+//! off-line task — leg after leg from the 64 new positions in turn — until it completes 64
+//! legs in a row.
+//!
+//! - **Model-based** ([`Mode::ModelBased`]): as it moves, the robot builds a [`LearnedMap`]
+//!   from its readings at the pose its odometry gives (the exact arc its wheel encoders
+//!   measured, or else of the motion it commanded, from the known pose it was placed at; it
+//!   drifts from the real pose), and checks its
+//!   sensors against the map ([`SensorCheck`]). After each leg it fails, the GA evolves in the
+//!   exact simulator on the learned map, and the best controller is downloaded. A sensor found
+//!   failed is left out of the map and disconnected from every controller's AND array.
+//! - **Model-free** ([`Mode::ModelFree`]): every individual of the GA is tried on the real
+//!   robot, its 64 legs each from its new position; the baseline.
+//!
+//! Both score with leg credit (the off-line default). Each real leg is its own draw of the
+//! real world, keyed by the seed and the leg (model-based) or the individual (model-free), so
+//! a run is the same bits on any thread count.
+
+use rayon::prelude::*;
+
+use crate::ehw::pla::Pla;
+use crate::learn::ga::{self, Purpose};
+use crate::learn::params::GaParams;
+#[cfg(doc)]
+use crate::learn::params::Selection;
+use crate::sim::fault::{Fault, FaultKind, Faulty, Onset};
+use crate::sim::learned::{LearnedMap, SensorCheck};
+use crate::sim::robot::{Pose, Scene};
+use crate::sim::simulator::Simulator;
+use crate::sim::task::{Controller, Task};
+use crate::sim::world::RESTARTS;
+
+/// How the robot learns on-line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    /// Evolution in the learned model, between real legs.
+    ModelBased,
+    /// Every individual tried in the real world.
+    ModelFree,
+}
+
+impl Mode {
+    /// The mode's name in reports.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Mode::ModelBased => "model-based",
+            Mode::ModelFree => "model-free",
+        }
+    }
+}
+
+/// The parameters of an on-line run, plain data.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OnlineParams {
+    /// The GA (its `generations` and `selection` are not used: the run goes on until it
+    /// succeeds, with leg credit).
+    pub ga: GaParams,
+    /// Model-based: generations evolved in the model after each failed leg.
+    pub generations_per_update: u32,
+    /// The most real legs the run may drive.
+    pub max_legs: u64,
+    /// Side of the learned map's cells, m.
+    pub cell: f64,
+}
+
+impl Default for OnlineParams {
+    fn default() -> Self {
+        Self {
+            ga: GaParams::default(),
+            generations_per_update: 10,
+            max_legs: 2_000,
+            cell: 0.05,
+        }
+    }
+}
+
+/// A trial on the real robot: one leg (model-based), or an individual's 64 legs, each from its
+/// new position (model-free).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Trial {
+    /// Legs driven.
+    pub legs: u32,
+    /// Legs that reached the target.
+    pub reached: u32,
+    /// Legs that ended on a hit.
+    pub hits: u32,
+    /// Real motions.
+    pub motions: u64,
+    /// Whether the fault was on at its end.
+    pub faulty: bool,
+}
+
+/// A controller downloaded to the robot.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Download {
+    /// Real legs driven before it.
+    pub after_legs: u64,
+    /// Real motions before it.
+    pub after_motions: u64,
+    /// The controller.
+    pub pla: Pla,
+    /// Its legs in the model it was chosen in (of 64; model-free: in reality).
+    pub model_legs: u32,
+}
+
+/// A real motion of a model-based run: where the robot was and where it believed it was.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RealStep {
+    /// The leg.
+    pub leg: u64,
+    /// Its true pose after the motion.
+    pub pose: Pose,
+    /// The pose its odometry gave.
+    pub believed: Pose,
+    /// Whether it hit.
+    pub hit: bool,
+}
+
+/// What an on-line run did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OnlineRun {
+    /// How it learned.
+    pub mode: Mode,
+    /// The fault, if any.
+    pub fault: Option<Fault>,
+    /// Motions executed in the real world (the paper's "interactions").
+    pub real_motions: u64,
+    /// Real legs that ended on a hit.
+    pub real_hits: u64,
+    /// Controllers scored in the model (model-based).
+    pub model_evaluations: u64,
+    /// Robot steps simulated in the model (model-based).
+    pub model_robot_steps: u64,
+    /// Every trial, in order.
+    pub trials: Vec<Trial>,
+    /// Real legs up to the end of the first 64 in a row.
+    pub legs_to_first_success: Option<u64>,
+    /// Real motions up to the end of the first 64 legs in a row.
+    pub real_motions_to_first_success: Option<u64>,
+    /// The real leg and motion the fault started at.
+    pub fault_onset: Option<(u64, u64)>,
+    /// Real motions from the fault's onset to the end of 64 legs in a row, all after it.
+    pub real_motions_to_recover: Option<u64>,
+    /// The sensors the robot found failed (bit i = input xi), and the real motion it did.
+    pub diagnosed: Option<(u8, u64)>,
+    /// The controllers downloaded, in order; the first is the one it started with.
+    pub downloads: Vec<Download>,
+    /// Model-based: the learned map at the end.
+    pub map: Option<LearnedMap>,
+    /// Model-based: every real motion.
+    pub trajectory: Vec<RealStep>,
+}
+
+impl OnlineRun {
+    /// The controller the robot ended with.
+    pub fn controller(&self) -> &Pla {
+        &self.downloads[self.downloads.len() - 1].pla
+    }
+
+    /// Whether it completed 64 legs in a row (after the fault, with one).
+    pub fn succeeded(&self) -> bool {
+        match self.fault {
+            None => self.legs_to_first_success.is_some(),
+            Some(_) => self.real_motions_to_recover.is_some(),
+        }
+    }
+}
+
+/// What an on-line run reports as it goes (every method does nothing by default).
+pub trait OnlineObserver {
+    /// A real leg (model-based) or an individual's 64 (model-free) ended; `legs` so far.
+    fn legs(&mut self, _legs: u64, _motions: u64) {}
+    /// Evolution in the model starts.
+    fn model_starts(&mut self) {}
+    /// Evolution in the model ends.
+    fn model_ends(&mut self) {}
+}
+
+impl OnlineObserver for () {}
+
+/// The real world as the on-line robot meets it: the model of one real leg (or of one
+/// individual's trial), drawn for `key` with the wheels' gains `gains` (left, right).
+pub trait RealWorld: Sync {
+    /// The model of the real world.
+    type Sim: Simulator + Sync;
+    /// The real world of the leg keyed `key`.
+    fn leg(&self, key: u64, gains: [f64; 2]) -> Self::Sim;
+}
+
+impl<S: Simulator + Sync, F: Fn(u64, [f64; 2]) -> S + Sync> RealWorld for F {
+    type Sim = S;
+    fn leg(&self, key: u64, gains: [f64; 2]) -> S {
+        self(key, gains)
+    }
+}
+
+/// The key of a real leg or trial: the seed and the two numbers that name it, mixed.
+fn key_of(seed: u64, a: u64, b: u64) -> u64 {
+    let mut k = seed ^ 0x6a09_e667_f3bc_c908;
+    for x in [a, b] {
+        k = (k ^ x).wrapping_mul(0x9e37_79b9_7f4a_7c15).rotate_left(31);
+    }
+    k
+}
+
+/// The GA of an on-line run: its population and how many generations it has bred, so that
+/// every offspring has a stream of its own.
+struct OnlineGa {
+    ga: GaParams,
+    seed: u64,
+    generation: u32,
+    population: Vec<Pla>,
+    /// The inputs disconnected from every individual.
+    disconnected: u8,
+}
+
+impl OnlineGa {
+    /// Generation 0, drawn from `seed`, with `start` as its first individual if given.
+    fn new(ga: GaParams, seed: u64, start: Option<Pla>) -> Self {
+        let mut population: Vec<Pla> = (0..ga.population)
+            .map(|i| {
+                let mut rng = ga::stream(seed, 0, i, Purpose::Init);
+                // the CLI validates the GA parameters before the run, which bounds `rows`
+                // and `init_or`
+                ga::random_individual(&mut rng, &ga, Pla::ROBOT_INPUTS, Pla::ROBOT_OUTPUTS)
+                    .expect("validated GA parameters draw robot-sized individuals")
+            })
+            .collect();
+        if let Some(start) = start {
+            population[0] = start;
+        }
+        Self {
+            ga,
+            seed,
+            generation: 0,
+            population,
+            disconnected: 0,
+        }
+    }
+
+    /// Disconnects `mask`'s inputs from every individual, now and after.
+    fn disconnect(&mut self, mask: u8) {
+        self.disconnected |= mask;
+        for pla in &mut self.population {
+            pla.disconnect_inputs(u32::from(mask));
+        }
+    }
+
+    /// The population bred from `scores` (the elite first, unchanged).
+    fn breed(&mut self, scores: &[f64]) -> Vec<Pla> {
+        self.generation += 1;
+        let elite = best_of(scores);
+        let mut next = vec![self.population[elite].clone()];
+        for i in 1..self.ga.population {
+            let mut rng = ga::stream(self.seed, self.generation, i, Purpose::Breed);
+            let mut child = ga::offspring(&self.population, scores, &mut rng, &self.ga);
+            child.disconnect_inputs(u32::from(self.disconnected));
+            next.push(child);
+        }
+        next
+    }
+}
+
+/// The index of the best score (the first of equals).
+fn best_of(scores: &[f64]) -> usize {
+    let mut best = 0;
+    for (i, &s) in scores.iter().enumerate() {
+        if s > scores[best] {
+            best = i;
+        }
+    }
+    best
+}
+
+/// A controller's score in `task` as [`Selection::LegCredit`] scores it (the episode's fitness
+/// plus the legs completed each on its own), its legs, robot steps and hits.
+fn score<S: Simulator + Sync>(task: &Task<S>, pla: &Pla) -> (f64, u32, u64, u32) {
+    // every individual is robot-sized: drawn so, or checked when read
+    let controller = Controller::from_pla(pla).expect("on-line individuals are robot-sized");
+    let a = task.assess(&controller);
+    (a.episode.fitness + f64::from(a.legs), a.legs, a.steps, a.hits)
+}
+
+/// Where leg `leg` of an on-line run starts: the new positions in turn, the world's start
+/// first.
+fn leg_start<S: Simulator>(task: &Task<S>, leg: u64) -> Pose {
+    match (leg % RESTARTS as u64) as usize {
+        0 => task.world().start,
+        k => task.restarts()[k - 1],
+    }
+}
+
+/// Counts legs reached in a row, and the real motions before the first of them.
+#[derive(Debug, Default)]
+struct Streak {
+    run: u64,
+    first_after: u64,
+}
+
+impl Streak {
+    /// A leg, which started after `before` motions, `reached` or not: when it ends 64 in a
+    /// row, the motions before their first.
+    fn leg(&mut self, before: u64, reached: bool) -> Option<u64> {
+        if !reached {
+            self.run = 0;
+            return None;
+        }
+        if self.run == 0 {
+            self.first_after = before;
+        }
+        self.run += 1;
+        (self.run >= RESTARTS as u64).then_some(self.first_after)
+    }
+}
+
+/// The motion of leg `leg`, which starts after `motions` real motions, from which `fault`'s
+/// sensors fail (0: from its start; `u64::MAX`: not in this leg).
+fn from_motion(fault: Option<&Fault>, leg: u64, motions: u64) -> u64 {
+    match fault.map(|f| f.onset) {
+        None => u64::MAX,
+        Some(Onset::Leg(n)) if leg >= n => 0,
+        Some(Onset::Leg(_)) => u64::MAX,
+        Some(Onset::Step(n)) => n.saturating_sub(motions),
+    }
+}
+
+/// Model-based on-line evolution of `task`'s robot in `real`, from `start` (or a random
+/// controller drawn from `seed`), with `fault`.
+pub fn model_based<S: Simulator + Sync, R: RealWorld>(
+    task: &Task<S>,
+    real: &R,
+    params: &OnlineParams,
+    seed: u64,
+    start: Option<Pla>,
+    fault: Option<Fault>,
+    observer: &mut dyn OnlineObserver,
+) -> OnlineRun {
+    let model = *task.model();
+    let world = task.world();
+    let mut map = LearnedMap::new(world.width, world.height, params.cell);
+    let mut check = SensorCheck::default();
+    // odometry: the exact arc of the wheels' travel (the scene's walls are not used)
+    let odometry = Scene::new(Vec::new(), world.target, &model);
+    let mut ga = OnlineGa::new(params.ga, seed, start);
+    let mut controller = ga.population[0].clone();
+    let mut table = Controller::from_pla(&controller).expect("on-line individuals are robot-sized");
+    let mut run = OnlineRun::empty(Mode::ModelBased, fault);
+    run.downloads.push(Download {
+        after_legs: 0,
+        after_motions: 0,
+        pla: controller.clone(),
+        model_legs: 0,
+    });
+    let mut streak = Streak::default();
+    let reach2 = model.reach_radius * model.reach_radius;
+    for leg in 0..params.max_legs {
+        let before = run.real_motions;
+        let gains = match fault {
+            Some(f) if matches!(f.kind, FaultKind::Motor(_)) && f.active(leg, before) => {
+                f.wheel_gains()
+            }
+            _ => [1.0; 2],
+        };
+        let from = from_motion(fault.as_ref(), leg, before);
+        let simulator = Faulty::new(real.leg(key_of(seed, 0, leg), gains), fault, from);
+        let start = leg_start(task, leg);
+        let mut robot = simulator.place(start);
+        let mut believed = start;
+        let (mut motions, mut reached, mut hit) = (0u32, false, false);
+        while motions < model.max_steps && !reached && !hit {
+            let (inputs, motion, bumped) = simulator.step(&mut robot, |x| table.motion(x));
+            motions += 1;
+            run.real_motions += 1;
+            let motion_number = run.real_motions - 1;
+            if run.fault_onset.is_none() && fault.is_some_and(|f| f.active(leg, motion_number)) {
+                run.fault_onset = Some((leg, motion_number));
+            }
+            let failed = check.check(&mut map, &believed, inputs, &model);
+            if failed != 0 {
+                let (earlier, at) = run.diagnosed.unwrap_or((0, run.real_motions));
+                run.diagnosed = Some((earlier | failed, at));
+                ga.disconnect(failed);
+            }
+            map.observe(&believed, inputs, &model);
+            hit = bumped;
+            believed = match simulator.encoders(&robot) {
+                Some((left, right)) => odometry.pose_after_wheels(&believed, left, right),
+                None if hit => believed,
+                None => odometry.pose_after(&believed, motion, 1.0),
+            };
+            if hit {
+                map.bumped(&believed, motion, &model);
+            }
+            let pose = simulator.pose(&robot);
+            let to = pose.position() - world.target;
+            reached = !hit && to.dot(to) <= reach2;
+            if reached {
+                map.reached(&believed);
+            }
+            run.trajectory.push(RealStep {
+                leg,
+                pose,
+                believed,
+                hit,
+            });
+        }
+        run.real_hits += u64::from(hit);
+        run.trials.push(Trial {
+            legs: 1,
+            reached: u32::from(reached),
+            hits: u32::from(hit),
+            motions: u64::from(motions),
+            faulty: fault.is_some_and(|f| f.active(leg, run.real_motions - 1)),
+        });
+        observer.legs(leg + 1, run.real_motions);
+        if run.record_streak(&mut streak, leg, before, reached) {
+            break;
+        }
+        if !reached {
+            observer.model_starts();
+            let (best, legs) = evolve_in_model(&mut ga, &map.task(task), params, &mut run);
+            observer.model_ends();
+            if best != controller {
+                controller = best;
+                table =
+                    Controller::from_pla(&controller).expect("on-line individuals are robot-sized");
+                run.downloads.push(Download {
+                    after_legs: leg + 1,
+                    after_motions: run.real_motions,
+                    pla: controller.clone(),
+                    model_legs: legs,
+                });
+            }
+        }
+    }
+    run.map = Some(map);
+    run
+}
+
+/// `params.generations_per_update` generations of `ga` in `model`: the population scored
+/// there, bred and scored again; the best at the end and its legs.
+fn evolve_in_model(
+    ga: &mut OnlineGa,
+    model: &Task,
+    params: &OnlineParams,
+    run: &mut OnlineRun,
+) -> (Pla, u32) {
+    let mut scored = score_all(model, &ga.population, run);
+    for _ in 0..params.generations_per_update {
+        let scores: Vec<f64> = scored.iter().map(|s| s.0).collect();
+        let next = ga.breed(&scores);
+        // the elite is not scored again: the model has not changed
+        let mut bred = score_all(model, &next[1..], run);
+        let elite = scored[best_of(&scores)];
+        bred.insert(0, elite);
+        ga.population = next;
+        scored = bred;
+    }
+    let scores: Vec<f64> = scored.iter().map(|s| s.0).collect();
+    let best = best_of(&scores);
+    (ga.population[best].clone(), scored[best].1)
+}
+
+/// Each of `population` scored in `model`, in parallel, order kept; counted in `run`.
+fn score_all(model: &Task, population: &[Pla], run: &mut OnlineRun) -> Vec<(f64, u32)> {
+    let scored: Vec<(f64, u32, u64)> = population
+        .par_iter()
+        .map(|p| {
+            let (s, legs, steps, _) = score(model, p);
+            (s, legs, steps)
+        })
+        .collect();
+    run.model_evaluations += scored.len() as u64;
+    run.model_robot_steps += scored.iter().map(|s| s.2).sum::<u64>();
+    scored.into_iter().map(|(s, legs, _)| (s, legs)).collect()
+}
+
+/// Model-free on-line evolution of `task`'s robot in `real`: every individual tried on the
+/// real robot, its 64 legs each from its new position, until one completes all 64 (after the
+/// fault, with one), or the generation that drives the `max_legs`-th leg ends. A fault takes
+/// effect from the first generation that starts at or after its onset.
+pub fn model_free<S: Simulator + Sync, R: RealWorld>(
+    task: &Task<S>,
+    real: &R,
+    params: &OnlineParams,
+    seed: u64,
+    start: Option<Pla>,
+    fault: Option<Fault>,
+    observer: &mut dyn OnlineObserver,
+) -> OnlineRun {
+    let mut ga = OnlineGa::new(params.ga, seed, start);
+    let mut run = OnlineRun::empty(Mode::ModelFree, fault);
+    let mut legs = 0u64;
+    while legs < params.max_legs {
+        let on = fault.is_some_and(|f| f.active(legs, run.real_motions));
+        if on && run.fault_onset.is_none() {
+            run.fault_onset = Some((legs, run.real_motions));
+        }
+        let (gains, from) = match fault.filter(|_| on) {
+            Some(f) => (f.wheel_gains(), 0),
+            None => ([1.0; 2], u64::MAX),
+        };
+        let generation = u64::from(ga.generation);
+        let trials: Vec<(f64, u32, u64, u32)> = ga
+            .population
+            .par_iter()
+            .enumerate()
+            .map(|(i, pla)| {
+                let simulator = Faulty::new(real.leg(key_of(seed, generation + 1, i as u64), gains), fault, from);
+                score(&task.in_simulator(task.world().clone(), simulator), pla)
+            })
+            .collect();
+        for (i, &(_, reached, motions, hits)) in trials.iter().enumerate() {
+            run.real_motions += motions;
+            run.real_hits += u64::from(hits);
+            legs += RESTARTS as u64;
+            run.trials.push(Trial {
+                legs: RESTARTS as u32,
+                reached,
+                hits,
+                motions,
+                faulty: on,
+            });
+            observer.legs(legs, run.real_motions);
+            let best = run.downloads.last().map_or(0, |d| d.model_legs);
+            if reached > best || run.downloads.is_empty() {
+                run.downloads.push(Download {
+                    after_legs: legs,
+                    after_motions: run.real_motions,
+                    pla: ga.population[i].clone(),
+                    model_legs: reached,
+                });
+            }
+            if reached as usize == RESTARTS && run.succeed(legs, on) {
+                if run.controller() != &ga.population[i] {
+                    run.downloads.push(Download {
+                        after_legs: legs,
+                        after_motions: run.real_motions,
+                        pla: ga.population[i].clone(),
+                        model_legs: reached,
+                    });
+                }
+                return run;
+            }
+        }
+        let scores: Vec<f64> = trials.iter().map(|t| t.0).collect();
+        ga.population = ga.breed(&scores);
+    }
+    run
+}
+
+impl OnlineRun {
+    fn empty(mode: Mode, fault: Option<Fault>) -> Self {
+        Self {
+            mode,
+            fault,
+            real_motions: 0,
+            real_hits: 0,
+            model_evaluations: 0,
+            model_robot_steps: 0,
+            trials: Vec::new(),
+            legs_to_first_success: None,
+            real_motions_to_first_success: None,
+            fault_onset: None,
+            real_motions_to_recover: None,
+            diagnosed: None,
+            downloads: Vec::new(),
+            map: None,
+            trajectory: Vec::new(),
+        }
+    }
+
+    /// Leg `leg`, started after `before` motions, `reached` or not, counted in `streak`;
+    /// whether the run is over.
+    fn record_streak(&mut self, streak: &mut Streak, leg: u64, before: u64, reached: bool) -> bool {
+        match streak.leg(before, reached) {
+            Some(first_motions) => {
+                let after_fault = self
+                    .fault_onset
+                    .is_some_and(|(_, onset)| first_motions >= onset);
+                self.succeed(leg + 1, after_fault)
+            }
+            None => false,
+        }
+    }
+
+    /// 64 legs in a row end after `legs` real legs, and all of them after the fault's onset
+    /// or not: records the first success, and the recovery; whether the run is over (with no
+    /// fault, at the first success; with one, at the recovery).
+    fn succeed(&mut self, legs: u64, after_fault: bool) -> bool {
+        if self.legs_to_first_success.is_none() {
+            self.legs_to_first_success = Some(legs);
+            self.real_motions_to_first_success = Some(self.real_motions);
+        }
+        match (self.fault, self.fault_onset) {
+            (None, _) => true,
+            (Some(_), Some((_, onset))) if after_fault => {
+                self.real_motions_to_recover = Some(self.real_motions - onset);
+                true
+            }
+            _ => false,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::params::ModelParams;
+    use crate::sim::world::World;
+
+    fn task(name: &str) -> Task {
+        let model = ModelParams::default();
+        Task::new(World::builtin(name, &model).unwrap().unwrap(), model).unwrap()
+    }
+
+    fn params(max_legs: u64) -> OnlineParams {
+        OnlineParams {
+            generations_per_update: 2,
+            max_legs,
+            ..OnlineParams::default()
+        }
+    }
+
+    /// The exact simulator as the real world: every leg the same scene.
+    fn exact(task: &Task) -> impl Fn(u64, [f64; 2]) -> Scene + Sync + '_ {
+        |_, _| task.scene().clone()
+    }
+
+    fn in_pool<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(f)
+    }
+
+    #[test]
+    fn a_run_is_the_same_on_one_thread_and_on_three() {
+        let task = task("concave");
+        let fault = Fault::parse("blind:F,FL@leg=4").ok();
+        let run = |threads| {
+            in_pool(threads, || {
+                model_based(&task, &exact(&task), &params(10), 3, None, fault, &mut ())
+            })
+        };
+        let one = run(1);
+        assert_eq!(one.trials.len(), 10);
+        assert!(one.model_evaluations > 0);
+        assert_eq!(one.fault_onset.map(|o| o.0), Some(4));
+        assert!(one.trials[4..].iter().all(|t| t.faulty));
+        assert_eq!(run(3), one);
+        let free = |threads| {
+            in_pool(threads, || {
+                model_free(&task, &exact(&task), &params(3 * 64), 3, None, None, &mut ())
+            })
+        };
+        // a generation is tried whole: 20 individuals
+        let one = free(1);
+        assert_eq!(one.trials.len(), 20);
+        assert_eq!(free(2), one);
+    }
+
+    /// The hand-coded controller completes every leg of `convex` in the exact simulator: on-line
+    /// from it, model-free or model-based, the first 64 legs are the success.
+    #[test]
+    fn a_controller_that_works_succeeds_at_once() {
+        let task = task("convex");
+        let start = Some(crate::ehw::handcoded::pla());
+        let free = model_free(&task, &exact(&task), &params(640), 1, start.clone(), None, &mut ());
+        assert!(free.succeeded());
+        assert_eq!(free.legs_to_first_success, Some(64));
+        let based = model_based(&task, &exact(&task), &params(640), 1, start, None, &mut ());
+        assert!(based.succeeded());
+        assert_eq!(based.legs_to_first_success, Some(64));
+        assert_eq!(based.trials.len(), 64);
+        assert_eq!(based.model_evaluations, 0);
+        assert_eq!(based.real_motions_to_first_success, Some(based.real_motions));
+        assert_eq!(based.controller(), &crate::ehw::handcoded::pla());
+    }
+
+    /// A blind front in `convex` from leg 0, in the exact simulator: the robot finds it out,
+    /// and every controller bred after no longer reads those inputs.
+    #[test]
+    fn a_blind_sensor_found_is_disconnected() {
+        let task = task("concave");
+        let fault = Fault::parse("blind:F,FL@leg=0").ok();
+        let mut small = params(60);
+        small.ga.population = 6;
+        small.generations_per_update = 1;
+        let run = model_based(&task, &exact(&task), &small, 2, None, fault, &mut ());
+        let (found, at) = run.diagnosed.expect("the blind sensors found");
+        eprintln!("found {found:06b} at {at} of {}", run.real_motions);
+        assert_eq!(found & !0b0110, 0, "only F and FL found: {found:06b}");
+        let last = Controller::from_pla(run.controller()).unwrap();
+        for x in 0..=255u8 {
+            assert_eq!(last.motion(x), last.motion(x & !found), "state {x}");
+        }
+    }
+}

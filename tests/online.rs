@@ -1,0 +1,119 @@
+//! `gatebot online`: its JSON has SPEC §5's fields, `--out` writes what its help says, the
+//! same seed gives the same run on 1 and 2 threads, and a bad fault is one line, exit 2.
+
+use crate::common::{assert_ok, assert_one_line_error, gatebot, read_json, stdout};
+
+/// A short model-based run in `convex`: 6 legs, 2 generations per update.
+const SHORT: [&str; 9] = [
+    "online",
+    "--world",
+    "convex",
+    "--max-legs",
+    "6",
+    "--generations-per-update",
+    "2",
+    "--fault",
+    "blind:F,FL@leg=3",
+];
+
+#[test]
+fn a_short_run_reports_the_spec_fields_the_same_on_any_thread_count() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = |threads: &str| {
+        let mut args = SHORT.to_vec();
+        args.extend(["--json", "--threads", threads]);
+        let out = gatebot(tmp.path(), &args);
+        assert_ok(&out);
+        let mut v: serde_json::Value = serde_json::from_str(&stdout(&out)).unwrap();
+        let fields = v.as_object_mut().unwrap();
+        for timing in ["seconds", "model_seconds_per_real_motion"] {
+            assert!(fields.remove(timing).unwrap().as_f64().unwrap() >= 0.0);
+        }
+        v
+    };
+    let one = run("1");
+    for field in [
+        "real_motions",
+        "real_hits",
+        "model_evaluations",
+        "model_robot_steps",
+        "legs_to_first_success",
+        "real_motions_to_recover",
+    ] {
+        assert!(one.get(field).is_some(), "{field} missing");
+    }
+    assert_eq!(one["real_legs"], 6);
+    assert_eq!(one["fault"], "blind:FL,F@leg=3");
+    assert_eq!(one["fault_onset"]["leg"], 3);
+    assert!(one["real_motions"].as_u64().unwrap() >= 6);
+    assert!(one["model_evaluations"].as_u64().unwrap() > 0);
+    assert_eq!(one["controller"]["format"], "gatebot-controller");
+    assert_eq!(run("2"), one);
+}
+
+#[test]
+fn out_writes_the_run_its_figures_and_every_download() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("on");
+    let mut args = SHORT.to_vec();
+    args.extend(["--out", dir.to_str().unwrap()]);
+    assert_ok(&gatebot(tmp.path(), &args));
+    for f in [
+        "online.json",
+        "controller.json",
+        "downloads.json",
+        "trajectory.csv",
+        "learned-map.svg",
+        "learned-map.png",
+        "legs.svg",
+        "legs.png",
+    ] {
+        assert!(dir.join(f).is_file(), "{f} missing");
+    }
+    let summary = read_json(&dir.join("online.json"));
+    let downloads = read_json(&dir.join("downloads.json"));
+    assert_eq!(
+        downloads.as_array().unwrap().len() as u64,
+        summary["downloads"].as_u64().unwrap()
+    );
+    let csv = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
+    assert_eq!(
+        csv.lines().count() as u64 - 1,
+        summary["real_motions"].as_u64().unwrap()
+    );
+    // the final controller is a controller file `run` reads
+    let controller = dir.join("controller.json");
+    let args = ["run", "--controller", controller.to_str().unwrap(), "--json"];
+    assert_ok(&gatebot(tmp.path(), &args));
+    // a second run into the same directory is refused without --force
+    let again = gatebot(tmp.path(), &args_with_out(&dir));
+    assert_eq!(again.status.code(), Some(2));
+}
+
+fn args_with_out(dir: &std::path::Path) -> Vec<&str> {
+    let mut args = SHORT.to_vec();
+    args.extend(["--out", dir.to_str().unwrap()]);
+    args
+}
+
+#[test]
+fn a_bad_fault_is_one_line_naming_what_is_wrong() {
+    let tmp = tempfile::tempdir().unwrap();
+    for (fault, words) in [
+        ("melt:F@leg=3", ["--fault", "unknown kind `melt`"]),
+        ("blind:F,EYE@leg=3", ["--fault", "no sensor `EYE`"]),
+        ("blind:F@leg=99", ["--fault", "after the run's end"]),
+        ("stuck1:R@step=999999", ["--fault", "after the run's end"]),
+        ("motor:left=2@leg=1", ["--fault", "fault.wheels"]),
+        ("blind:F", ["--fault", "fault.onset"]),
+    ] {
+        let args = [
+            "online",
+            "--max-legs",
+            "6",
+            "--fault",
+            fault,
+        ];
+        assert_one_line_error(&gatebot(tmp.path(), &args), 2, &words);
+    }
+}
