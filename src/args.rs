@@ -446,6 +446,10 @@ pub struct OnlineArgs {
     /// Model-based: generations evolved in the model after each failed leg.
     #[arg(long, value_name = "N", default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=10_000))]
     pub generations_per_update: u32,
+    /// Model-based: training noise in the learned model (0: the exact simulator on the map;
+    /// 1 as `evolve --train-noise 1`).
+    #[arg(long, value_name = "LEVEL", default_value_t = 0.0, value_parser = noise_level)]
+    pub model_noise: f64,
     /// Reality's noise level: 0 the same physics with no noise, 1 the realistic envelope, 2
     /// double.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(0..=2))]
@@ -465,6 +469,6 @@ pub struct OnlineArgs {
     #[arg(long)]
     pub json: bool,
     /// Worker threads (default: one per core). Results do not depend on it.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_parser = thread_count)]
     pub threads: Option<usize>,
 }

@@ -39,6 +39,7 @@ pub fn online(args: &OnlineArgs) -> anyhow::Result<()> {
     let params = OnlineParams {
         ga: config.ga,
         generations_per_update: args.generations_per_update,
+        model_noise: args.model_noise,
         max_legs: args
             .max_legs
             .unwrap_or(if args.model_free { 200_000 } else { 2_000 }),
@@ -55,7 +56,10 @@ pub fn online(args: &OnlineArgs) -> anyhow::Result<()> {
     if let Some(pla) = &start
         && gatebot_core::sim::task::Controller::from_pla(pla).is_err()
     {
-        return bad(&args.controller, "not a robot-sized controller (8 inputs, 3 outputs)");
+        return bad(
+            &args.controller,
+            "not a robot-sized controller (8 inputs, 3 outputs)",
+        );
     }
     let held = match &args.out {
         Some(dir) => Some(OutDir::claim(dir, &FILES, args.force)?),
@@ -63,7 +67,8 @@ pub fn online(args: &OnlineArgs) -> anyhow::Result<()> {
     };
     let noise = f64::from(args.noise);
     let real = |key: u64, gains: [f64; 2]| {
-        Reality::new(task.world(), *task.model(), reality, noise, args.seed ^ key).with_motors(gains)
+        Reality::new(task.world(), *task.model(), reality, noise, args.seed ^ key)
+            .with_motors(gains)
     };
     let pool = crate::worker_pool(args.threads)?;
     let mut progress = Progress::new(params.max_legs, args.model_free);
@@ -74,7 +79,15 @@ pub fn online(args: &OnlineArgs) -> anyhow::Result<()> {
         } else {
             online::model_based
         };
-        mode(&task, &real, &params, args.seed, start, fault, &mut progress)
+        mode(
+            &task,
+            &real,
+            &params,
+            args.seed,
+            start,
+            fault,
+            &mut progress,
+        )
     });
     progress.bar.finish_and_clear();
     let setup = OnlineSetup {
@@ -119,7 +132,10 @@ fn read_fault(spec: &str, params: &OnlineParams, task: &Task) -> anyhow::Result<
     match fault.onset {
         Onset::Leg(n) if n >= params.max_legs => bad(
             "--fault",
-            format!("fault.onset: leg {n} is after the run's end (--max-legs {})", params.max_legs),
+            format!(
+                "fault.onset: leg {n} is after the run's end (--max-legs {})",
+                params.max_legs
+            ),
         ),
         Onset::Step(n) if n >= last_motion => bad(
             "--fault",
@@ -150,7 +166,11 @@ impl Progress {
             .expect("a valid template")
             .progress_chars("=> "),
         );
-        bar.set_prefix(if model_free { "model-free" } else { "model-based" });
+        bar.set_prefix(if model_free {
+            "model-free"
+        } else {
+            "model-based"
+        });
         Self {
             bar,
             in_model: Duration::ZERO,
@@ -208,8 +228,13 @@ fn write_out(
             })
         })
         .collect();
-    write_atomic(&dir.join("downloads.json"), &json(&downloads.into())?, false)?;
-    let mut csv = String::from("motion,leg,x,y,heading,believed_x,believed_y,believed_heading,hit\n");
+    write_atomic(
+        &dir.join("downloads.json"),
+        &json(&downloads.into())?,
+        false,
+    )?;
+    let mut csv =
+        String::from("motion,leg,x,y,heading,believed_x,believed_y,believed_heading,hit\n");
     for (k, s) in run.trajectory.iter().enumerate() {
         writeln!(
             csv,
@@ -230,9 +255,17 @@ fn write_out(
         run,
         last_legs: 64,
     };
-    write_atomic(&dir.join("learned-map.svg"), render::svg(&map).as_bytes(), false)?;
+    write_atomic(
+        &dir.join("learned-map.svg"),
+        render::svg(&map).as_bytes(),
+        false,
+    )?;
     write_atomic(&dir.join("learned-map.png"), &render::png(&map)?, false)?;
     let trials = TrialsFigure { run };
-    write_atomic(&dir.join("legs.svg"), render::svg(&trials).as_bytes(), false)?;
+    write_atomic(
+        &dir.join("legs.svg"),
+        render::svg(&trials).as_bytes(),
+        false,
+    )?;
     write_atomic(&dir.join("legs.png"), &render::png(&trials)?, false)
 }

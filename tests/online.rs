@@ -83,7 +83,12 @@ fn out_writes_the_run_its_figures_and_every_download() {
     );
     // the final controller is a controller file `run` reads
     let controller = dir.join("controller.json");
-    let args = ["run", "--controller", controller.to_str().unwrap(), "--json"];
+    let args = [
+        "run",
+        "--controller",
+        controller.to_str().unwrap(),
+        "--json",
+    ];
     assert_ok(&gatebot(tmp.path(), &args));
     // a second run into the same directory is refused without --force
     let again = gatebot(tmp.path(), &args_with_out(&dir));
@@ -107,13 +112,7 @@ fn a_bad_fault_is_one_line_naming_what_is_wrong() {
         ("motor:left=2@leg=1", ["--fault", "fault.wheels"]),
         ("blind:F", ["--fault", "fault.onset"]),
     ] {
-        let args = [
-            "online",
-            "--max-legs",
-            "6",
-            "--fault",
-            fault,
-        ];
+        let args = ["online", "--max-legs", "6", "--fault", fault];
         assert_one_line_error(&gatebot(tmp.path(), &args), 2, &words);
     }
 }

@@ -167,8 +167,13 @@ impl LearnedMapFigure<'_> {
     }
 
     fn arena(c: &mut dyn Canvas, f: &Frame, w: &World, filled: bool) {
-        let corners = [(0.0, 0.0), (w.width, 0.0), (w.width, w.height), (0.0, w.height)]
-            .map(|(x, y)| f.to_px(Vec2::new(x, y)));
+        let corners = [
+            (0.0, 0.0),
+            (w.width, 0.0),
+            (w.width, w.height),
+            (0.0, w.height),
+        ]
+        .map(|(x, y)| f.to_px(Vec2::new(x, y)));
         c.polygon(&corners, &Style::fill(Color::hex(0xfcfcfd)).class("arena"));
         for poly in &w.obstacles {
             let pts: Vec<Point> = poly.iter().map(|p| f.to_px(*p)).collect();
@@ -286,14 +291,28 @@ impl Figure for TrialsFigure<'_> {
     fn draw(&self, c: &mut dyn Canvas) {
         let run = self.run;
         let n = run.trials.len().max(1) as f64;
-        let most = run.trials.iter().map(|t| t.motions).max().unwrap_or(1).max(1) as f64;
+        let most = run
+            .trials
+            .iter()
+            .map(|t| t.motions)
+            .max()
+            .unwrap_or(1)
+            .max(1) as f64;
         let x = |i: f64| CHART_LEFT + CHART_W * i / n;
         let y = |m: f64| TOP + CHART_H * (1.0 - m / most);
         let axis = Style::stroke(MUTED, 1.0);
-        c.line((CHART_LEFT, TOP + CHART_H), (CHART_LEFT + CHART_W, TOP + CHART_H), &axis);
+        c.line(
+            (CHART_LEFT, TOP + CHART_H),
+            (CHART_LEFT + CHART_W, TOP + CHART_H),
+            &axis,
+        );
         c.line((CHART_LEFT, TOP), (CHART_LEFT, TOP + CHART_H), &axis);
         let small = TextStyle::new(SMALL_SIZE, MUTED);
-        c.text((CHART_LEFT - 6.0, TOP + 4.0), &format!("{most:.0}"), &small.end());
+        c.text(
+            (CHART_LEFT - 6.0, TOP + 4.0),
+            &format!("{most:.0}"),
+            &small.end(),
+        );
         c.text((CHART_LEFT - 6.0, TOP + CHART_H + 4.0), "0", &small.end());
         let unit = if run.mode == Mode::ModelBased {
             "leg"
@@ -313,14 +332,26 @@ impl Figure for TrialsFigure<'_> {
         for d in run.downloads.iter().skip(1) {
             let legs: u64 = run.trials.iter().map(|t| u64::from(t.legs)).sum();
             let at = x(d.after_legs as f64 / legs.max(1) as f64 * n);
-            c.line((at, TOP + CHART_H), (at, TOP + CHART_H + 6.0), &Style::stroke(INK, 1.0).class("download"));
+            c.line(
+                (at, TOP + CHART_H),
+                (at, TOP + CHART_H + 6.0),
+                &Style::stroke(INK, 1.0).class("download"),
+            );
         }
         if let Some((leg, _)) = run.fault_onset {
             let legs_per = run.trials.first().map_or(1, |t| u64::from(t.legs));
             let at = x((leg / legs_per) as f64);
-            c.line((at, TOP), (at, TOP + CHART_H), &Style::stroke(FAULT, 2.0).class("fault"));
+            c.line(
+                (at, TOP),
+                (at, TOP + CHART_H),
+                &Style::stroke(FAULT, 2.0).class("fault"),
+            );
             let label = run.fault.map(|f| f.spec()).unwrap_or_default();
-            c.text((at + 4.0, TOP + 12.0), &format!("fault {label}"), &TextStyle::new(SMALL_SIZE, FAULT));
+            c.text(
+                (at + 4.0, TOP + 12.0),
+                &format!("fault {label}"),
+                &TextStyle::new(SMALL_SIZE, FAULT),
+            );
         }
         for (i, t) in run.trials.iter().enumerate() {
             let color = if t.reached == t.legs {
@@ -330,7 +361,11 @@ impl Figure for TrialsFigure<'_> {
             } else {
                 STUCK
             };
-            c.circle((x(i as f64 + 0.5), y(t.motions as f64)), 2.2, &Style::fill(color).class("trial"));
+            c.circle(
+                (x(i as f64 + 0.5), y(t.motions as f64)),
+                2.2,
+                &Style::fill(color).class("trial"),
+            );
         }
         let legend = [(REACHED, "all reached"), (HIT, "a hit"), (STUCK, "stuck")];
         let mut lx = CHART_LEFT;
@@ -339,6 +374,10 @@ impl Figure for TrialsFigure<'_> {
             c.text((lx + 12.0, TOP + CHART_H + 56.0), name, &small);
             lx += 110.0;
         }
-        c.text((lx, TOP + CHART_H + 56.0), "ticks below the axis: downloads", &small);
+        c.text(
+            (lx, TOP + CHART_H + 56.0),
+            "ticks below the axis: downloads",
+            &small,
+        );
     }
 }

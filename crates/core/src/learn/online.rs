@@ -27,6 +27,7 @@ use crate::learn::params::GaParams;
 use crate::learn::params::Selection;
 use crate::sim::fault::{Fault, FaultKind, Faulty, Onset};
 use crate::sim::learned::{LearnedMap, SensorCheck};
+use crate::sim::noisy::{NoiseParams, Noisy};
 use crate::sim::robot::{Pose, Scene};
 use crate::sim::simulator::Simulator;
 use crate::sim::task::{Controller, Task};
@@ -63,6 +64,9 @@ pub struct OnlineParams {
     pub max_legs: u64,
     /// Side of the learned map's cells, m.
     pub cell: f64,
+    /// Model-based: the training noise of the model, a level as `--train-noise` takes (0: the
+    /// exact simulator on the learned map).
+    pub model_noise: f64,
 }
 
 impl Default for OnlineParams {
@@ -72,6 +76,7 @@ impl Default for OnlineParams {
             generations_per_update: 10,
             max_legs: 2_000,
             cell: 0.05,
+            model_noise: 0.0,
         }
     }
 }
@@ -280,7 +285,12 @@ fn score<S: Simulator + Sync>(task: &Task<S>, pla: &Pla) -> (f64, u32, u64, u32)
     // every individual is robot-sized: drawn so, or checked when read
     let controller = Controller::from_pla(pla).expect("on-line individuals are robot-sized");
     let a = task.assess(&controller);
-    (a.episode.fitness + f64::from(a.legs), a.legs, a.steps, a.hits)
+    (
+        a.episode.fitness + f64::from(a.legs),
+        a.legs,
+        a.steps,
+        a.hits,
+    )
 }
 
 /// Where leg `leg` of an on-line run starts: the new positions in turn, the world's start
@@ -440,23 +450,38 @@ pub fn model_based<S: Simulator + Sync, R: RealWorld>(
 }
 
 /// `params.generations_per_update` generations of `ga` in `model`: the population scored
-/// there, bred and scored again; the best at the end and its legs.
+/// there, bred and scored again; the best at the end and its legs. With `params.model_noise`
+/// each generation is scored in the model with training noise ([`Noisy`]) drawn for it, the
+/// elite too.
 fn evolve_in_model(
     ga: &mut OnlineGa,
     model: &Task,
     params: &OnlineParams,
     run: &mut OnlineRun,
 ) -> (Pla, u32) {
-    let mut scored = score_all(model, &ga.population, run);
+    let noise = (params.model_noise > 0.0).then(|| NoiseParams::at_level(params.model_noise));
+    let seed = ga.seed;
+    let score_in = |population: &[Pla], generation: u32, run: &mut OnlineRun| match noise {
+        Some(noise) => {
+            let key = key_of(seed, u64::from(generation), u64::MAX);
+            score_all(&Noisy::task(model, noise, key), population, run)
+        }
+        None => score_all(model, population, run),
+    };
+    let mut scored = score_in(&ga.population, ga.generation, run);
     for _ in 0..params.generations_per_update {
         let scores: Vec<f64> = scored.iter().map(|s| s.0).collect();
-        let next = ga.breed(&scores);
-        // the elite is not scored again: the model has not changed
-        let mut bred = score_all(model, &next[1..], run);
         let elite = scored[best_of(&scores)];
-        bred.insert(0, elite);
+        let next = ga.breed(&scores);
+        scored = if noise.is_some() {
+            score_in(&next, ga.generation, run)
+        } else {
+            // the elite is not scored again: the model has not changed
+            let mut bred = score_in(&next[1..], ga.generation, run);
+            bred.insert(0, elite);
+            bred
+        };
         ga.population = next;
-        scored = bred;
     }
     let scores: Vec<f64> = scored.iter().map(|s| s.0).collect();
     let best = best_of(&scores);
@@ -464,7 +489,11 @@ fn evolve_in_model(
 }
 
 /// Each of `population` scored in `model`, in parallel, order kept; counted in `run`.
-fn score_all(model: &Task, population: &[Pla], run: &mut OnlineRun) -> Vec<(f64, u32)> {
+fn score_all<S: Simulator + Sync>(
+    model: &Task<S>,
+    population: &[Pla],
+    run: &mut OnlineRun,
+) -> Vec<(f64, u32)> {
     let scored: Vec<(f64, u32, u64)> = population
         .par_iter()
         .map(|p| {
@@ -508,7 +537,11 @@ pub fn model_free<S: Simulator + Sync, R: RealWorld>(
             .par_iter()
             .enumerate()
             .map(|(i, pla)| {
-                let simulator = Faulty::new(real.leg(key_of(seed, generation + 1, i as u64), gains), fault, from);
+                let simulator = Faulty::new(
+                    real.leg(key_of(seed, generation + 1, i as u64), gains),
+                    fault,
+                    from,
+                );
                 score(&task.in_simulator(task.world().clone(), simulator), pla)
             })
             .collect();
@@ -654,7 +687,15 @@ mod tests {
         assert_eq!(run(3), one);
         let free = |threads| {
             in_pool(threads, || {
-                model_free(&task, &exact(&task), &params(3 * 64), 3, None, None, &mut ())
+                model_free(
+                    &task,
+                    &exact(&task),
+                    &params(3 * 64),
+                    3,
+                    None,
+                    None,
+                    &mut (),
+                )
             })
         };
         // a generation is tried whole: 20 individuals
@@ -669,7 +710,15 @@ mod tests {
     fn a_controller_that_works_succeeds_at_once() {
         let task = task("convex");
         let start = Some(crate::ehw::handcoded::pla());
-        let free = model_free(&task, &exact(&task), &params(640), 1, start.clone(), None, &mut ());
+        let free = model_free(
+            &task,
+            &exact(&task),
+            &params(640),
+            1,
+            start.clone(),
+            None,
+            &mut (),
+        );
         assert!(free.succeeded());
         assert_eq!(free.legs_to_first_success, Some(64));
         let based = model_based(&task, &exact(&task), &params(640), 1, start, None, &mut ());
@@ -677,7 +726,10 @@ mod tests {
         assert_eq!(based.legs_to_first_success, Some(64));
         assert_eq!(based.trials.len(), 64);
         assert_eq!(based.model_evaluations, 0);
-        assert_eq!(based.real_motions_to_first_success, Some(based.real_motions));
+        assert_eq!(
+            based.real_motions_to_first_success,
+            Some(based.real_motions)
+        );
         assert_eq!(based.controller(), &crate::ehw::handcoded::pla());
     }
 

@@ -53,11 +53,14 @@ impl Fault {
     /// `fault.sensors`, `fault.wheels` or `fault.onset`.
     pub fn parse(spec: &str) -> Result<Self, FieldError> {
         let (what, onset) = spec.split_once('@').ok_or_else(|| {
-            FieldError::new("fault.onset", format!("`{spec}` has no `@leg=N` or `@step=N`"))
+            FieldError::new(
+                "fault.onset",
+                format!("`{spec}` has no `@leg=N` or `@step=N`"),
+            )
         })?;
-        let (kind, parts) = what.split_once(':').ok_or_else(|| {
-            FieldError::new("fault.kind", format!("`{what}` is not KIND:WHAT"))
-        })?;
+        let (kind, parts) = what
+            .split_once(':')
+            .ok_or_else(|| FieldError::new("fault.kind", format!("`{what}` is not KIND:WHAT")))?;
         let kind = match kind {
             "blind" => FaultKind::Blind(sensor_mask(parts)?),
             "stuck1" => FaultKind::Stuck1(sensor_mask(parts)?),
@@ -126,15 +129,18 @@ impl Fault {
 fn sensor_mask(list: &str) -> Result<u8, FieldError> {
     let mut mask = 0u8;
     for name in list.split(',') {
-        let i = SENSOR_NAMES.iter().position(|s| *s == name).ok_or_else(|| {
-            FieldError::new(
-                "fault.sensors",
-                format!(
-                    "no sensor `{name}` (the sensors are {})",
-                    SENSOR_NAMES.join(", ")
-                ),
-            )
-        })?;
+        let i = SENSOR_NAMES
+            .iter()
+            .position(|s| *s == name)
+            .ok_or_else(|| {
+                FieldError::new(
+                    "fault.sensors",
+                    format!(
+                        "no sensor `{name}` (the sensors are {})",
+                        SENSOR_NAMES.join(", ")
+                    ),
+                )
+            })?;
         mask |= 1 << i;
     }
     Ok(mask)

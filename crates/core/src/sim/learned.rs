@@ -12,10 +12,10 @@
 //! is occupied when the evidence of the sensors the robot trusts, its bumps and its body is
 //! above 0.
 //!
-//! The robot notices a failed sensor by its model going wrong ([`SensorCheck`]): where it
-//! bumped into something before and a sensor pointing there keeps reading 0, the sensor is
-//! blind; where the other sensors saw nothing and it keeps reading 1, it is stuck. Its
-//! readings are then left out of the map.
+//! The robot notices a failed sensor by its model going wrong ([`SensorCheck`]): where the
+//! rest of the map holds something well inside a sensor's range and it never reads 1, it is
+//! blind; where the rest holds everything free and it never reads 0, it is stuck. Its readings
+//! are then left out of the map.
 //!
 //! The target: each step's camera sector votes for every cell in that sector seen from the
 //! believed pose; the estimate is the centre of the cells with the most votes until the robot
@@ -44,10 +44,10 @@ const BODY: usize = 7;
 /// Evidence the robot's body takes from each cell it covers, each step.
 const BODY_FREE: i16 = -8;
 
-/// Evidence of the other sensors that makes a prediction of a 0 sure.
+/// Evidence of the rest of the map that makes a prediction sure.
 const SURE: i32 = 3;
 
-/// The part of the sensor range within which a bump must lie to predict a 1.
+/// The part of the sensor range within which an occupied cell must lie to predict a 1.
 const SURE_RANGE: f64 = 0.7;
 
 /// The learned occupancy grid of an arena, and the target's votes.
@@ -214,16 +214,19 @@ impl LearnedMap {
     }
 
     /// What the rest of the map says proximity input `bit` should read at `pose`, where it is
-    /// sure: 1 when the robot bumped into something well inside the sensor's range along its
-    /// rays (within [`SURE_RANGE`] of it, so that neither the sensor's threshold nor a little
-    /// drift of the pose makes it wrong; a sensor's own 1s say only that something is somewhere
-    /// along its rays, too vague to judge another by), 0 when the other sensors saw every cell
-    /// along them free ([`SURE`] times or more); unknown otherwise.
+    /// sure: 1 when the other sensors, the bumps and the body together hold a cell well inside
+    /// its range along its rays occupied (evidence 3 or more, 2 cells to 0.7 of the range
+    /// beyond the rim: not the cells by the rim, where every sensor's rays meet, nor the far
+    /// ones, where a sensor's threshold and a little drift of the pose decide), 0 when they
+    /// hold every cell along them out to the range free as surely; unknown otherwise.
     pub fn predicted(&self, pose: &Pose, bit: usize, model: &ModelParams) -> Option<bool> {
         let rim = model.robot_radius() + 2.0 * self.cell;
         let reach = SURE_RANGE * model.sensor_range - 2.0 * self.cell;
         let near = self.cells_along(pose, bit, rim, reach);
-        if near.iter().any(|&c| self.evidence_without(c, 1 << bit) >= SURE) {
+        if near
+            .iter()
+            .any(|&c| self.evidence_without(c, 1 << bit) >= SURE)
+        {
             return Some(true);
         }
         let rim = model.robot_radius();
@@ -316,7 +319,11 @@ impl LearnedMap {
         // the runs still growing down the rows, with the row each began at
         let mut open: Vec<((usize, usize), usize)> = Vec::new();
         for r in 0..=self.rows {
-            let runs = if r < self.rows { self.runs(r) } else { Vec::new() };
+            let runs = if r < self.rows {
+                self.runs(r)
+            } else {
+                Vec::new()
+            };
             let mut next = Vec::new();
             for (span, first_row) in open {
                 if runs.contains(&span) {
@@ -353,10 +360,6 @@ impl LearnedMap {
 /// How many of a sensor's latest checks [`SensorCheck`] weighs.
 const WINDOW: u32 = 64;
 
-/// At most this many of a sensor's latest [`WINDOW`] checks may agree with the map before it
-/// is found failed.
-const AGREEING: u32 = 0;
-
 /// A proximity sensor's readings checked against what the rest of the map predicts: of its
 /// latest [`WINDOW`] readings where the map predicts 1, and of those where it predicts 0,
 /// which agreed.
@@ -384,14 +387,14 @@ impl History {
         *seen = (*seen + 1).min(WINDOW);
     }
 
-    /// Blind: a full window of predicted 1s, nearly all read as 0.
+    /// Blind: a full window of predicted 1s, every one read as 0.
     fn blind(&self) -> bool {
-        self.ones_seen == WINDOW && self.ones.count_ones() <= AGREEING
+        self.ones_seen == WINDOW && self.ones == 0
     }
 
-    /// Stuck at 1: a full window of predicted 0s, nearly all read as 1.
+    /// Stuck at 1: a full window of predicted 0s, every one read as 1.
     fn stuck(&self) -> bool {
-        self.zeros_seen == WINDOW && self.zeros.count_ones() <= AGREEING
+        self.zeros_seen == WINDOW && self.zeros == 0
     }
 }
 
@@ -502,9 +505,10 @@ mod tests {
         }
         let learned = map.world(&world);
         let inside = |p: Vec2| {
-            learned.obstacles.iter().any(|r| {
-                p.x > r[0].x && p.x < r[2].x && p.y > r[0].y && p.y < r[2].y
-            })
+            learned
+                .obstacles
+                .iter()
+                .any(|r| p.x > r[0].x && p.x < r[2].x && p.y > r[0].y && p.y < r[2].y)
         };
         let mut occupied = 0;
         for k in 0..map.evidence.len() {
@@ -529,7 +533,11 @@ mod tests {
             map.observe(start, task.simulator().sense(&frame), &model);
         }
         let seen = map.target();
-        assert!(seen.dist(world.target) < 1.0, "{seen:?} vs {:?}", world.target);
+        assert!(
+            seen.dist(world.target) < 1.0,
+            "{seen:?} vs {:?}",
+            world.target
+        );
         map.reached(&Pose::new(1.0, 2.0, 0.0));
         map.reached(&Pose::new(2.0, 2.0, 1.0));
         assert_eq!(map.target(), Vec2::new(1.5, 2.0));
