@@ -444,7 +444,7 @@ pub struct OnlineArgs {
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
     pub max_legs: Option<u64>,
     /// Model-based: generations evolved in the model after each failed leg.
-    #[arg(long, value_name = "N", default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    #[arg(long, value_name = "N", default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=10_000))]
     pub generations_per_update: u32,
     /// Model-based: training noise in the learned model (0: the exact simulator on the map;
     /// 1 as `evolve --train-noise 1`).
@@ -457,9 +457,10 @@ pub struct OnlineArgs {
     /// A TOML file whose `[model]`, `[ga]` and `[reality]` tables override the defaults.
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
-    /// Write online.json, the learned map beside the true world (learned-map.svg/png), the
-    /// real legs over time (legs.svg/png), the real trajectory (trajectory.csv) and every
-    /// controller downloaded (controllers/NNN.json) into DIR.
+    /// Write online.json, the final controller (controller.json), every controller downloaded
+    /// (downloads.json), the real trajectory (trajectory.csv), the learned world as a world
+    /// file (learned-world.toml), the learned map beside the true world (learned-map.svg/png)
+    /// and the real legs over time (legs.svg/png) into DIR.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Replace those files when DIR holds them already.

@@ -21,8 +21,9 @@ use crate::files::{OutDir, write_atomic};
 use crate::input::{bad, load_config, load_controller, load_reality, load_task};
 
 /// Every file `online --out` writes.
-const FILES: [&str; 8] = [
+const FILES: [&str; 9] = [
     "online.json",
+    "learned-world.toml",
     "controller.json",
     "downloads.json",
     "trajectory.csv",
@@ -196,7 +197,8 @@ impl OnlineObserver for Progress {
     }
 }
 
-/// `online.json`, the final controller, every download, the real trajectory and the figures.
+/// `online.json`, the final controller, every download, the real trajectory, the learned world
+/// (model-based) and the figures.
 fn write_out(
     dir: &Path,
     task: &Task,
@@ -250,6 +252,20 @@ fn write_out(
         )?;
     }
     write_atomic(&dir.join("trajectory.csv"), csv.as_bytes(), false)?;
+    if let Some(learned) = &run.map {
+        let world = learned.world(task.world());
+        let header = format!(
+            "The world the robot learned on-line in {} (seed {}, {}): its occupied cells.",
+            setup.world,
+            setup.seed,
+            run.mode.as_str()
+        );
+        write_atomic(
+            &dir.join("learned-world.toml"),
+            world.to_toml(&header).as_bytes(),
+            false,
+        )?;
+    }
     let map = LearnedMapFigure {
         task,
         run,

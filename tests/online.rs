@@ -63,6 +63,7 @@ fn out_writes_the_run_its_figures_and_every_download() {
         "controller.json",
         "downloads.json",
         "trajectory.csv",
+        "learned-world.toml",
         "learned-map.svg",
         "learned-map.png",
         "legs.svg",
@@ -81,7 +82,17 @@ fn out_writes_the_run_its_figures_and_every_download() {
         csv.lines().count() as u64 - 1,
         summary["real_motions"].as_u64().unwrap()
     );
-    // the final controller is a controller file `run` reads
+    // the learned world is a world file `run` reads, and the final controller a controller
+    // file
+    let learned = dir.join("learned-world.toml");
+    let args = [
+        "run",
+        "--controller",
+        "handcoded",
+        "--world",
+        learned.to_str().unwrap(),
+    ];
+    assert_ok(&gatebot(tmp.path(), &args));
     let controller = dir.join("controller.json");
     let args = [
         "run",

@@ -73,7 +73,7 @@ impl Default for OnlineParams {
     fn default() -> Self {
         Self {
             ga: GaParams::default(),
-            generations_per_update: 10,
+            generations_per_update: 30,
             max_legs: 2_000,
             cell: 0.05,
             model_noise: 0.0,

@@ -21,7 +21,7 @@
 //! believed pose; the estimate is the centre of the cells with the most votes until the robot
 //! first reaches the target, then the mean of the believed poses at its reaches.
 
-use crate::sim::geom::Vec2;
+use crate::sim::geom::{Segment, Vec2};
 use crate::sim::params::ModelParams;
 use crate::sim::robot::{FOLD, Frame, Motion, Pose, RAY_BEARINGS_DEG, Scene, target_sector};
 use crate::sim::simulator::Simulator;
@@ -301,8 +301,10 @@ impl LearnedMap {
 
     /// The rectangle of columns `span` over rows `rows` (`[first, end)`), in metres.
     fn rectangle(&self, span: (usize, usize), rows: (usize, usize)) -> Vec<Vec2> {
-        let x = |c: usize| (c as f64 * self.cell).min(self.width);
-        let y = |r: usize| (r as f64 * self.cell).min(self.height);
+        // rounded to the nanometre, so that the world file reads 0.85, not 0.8500000000000001
+        let nm = |v: f64| (v * 1e9).round() / 1e9;
+        let x = |c: usize| nm(c as f64 * self.cell).min(self.width);
+        let y = |r: usize| nm(r as f64 * self.cell).min(self.height);
         vec![
             Vec2::new(x(span.0), y(rows.0)),
             Vec2::new(x(span.1), y(rows.0)),
@@ -340,19 +342,82 @@ impl LearnedMap {
             open = next;
         }
         World {
-            name: format!("{} (learned)", world.name),
+            name: format!("{}-learned", world.name),
             obstacles,
             target: self.target(),
             ..world.clone()
         }
     }
 
-    /// `task` in the learned model: the exact simulator on [`LearnedMap::world`], from the
-    /// same new positions, where the GA can evolve controllers without touching the real
-    /// world.
+    /// Whether cell (column `c`, row `r`) is occupied; outside the grid it is not.
+    fn occupied_at(&self, c: isize, r: isize) -> bool {
+        let inside = c >= 0 && r >= 0 && (c as usize) < self.columns && (r as usize) < self.rows;
+        inside && self.is_occupied(r as usize * self.columns + c as usize)
+    }
+
+    /// The outline of the occupied cells: every side between an occupied cell and a free one,
+    /// runs of them along a line as one segment. The same obstacles as
+    /// [`LearnedMap::world`]'s rectangles for the robot's disc and rays, without the sides
+    /// between two occupied cells, which nothing outside can touch.
+    pub fn outline(&self) -> Vec<Segment> {
+        let nm = |v: f64| (v * 1e9).round() / 1e9;
+        let at = |c: usize, r: usize| {
+            Vec2::new(
+                nm(c as f64 * self.cell).min(self.width),
+                nm(r as f64 * self.cell).min(self.height),
+            )
+        };
+        let mut edges = Vec::new();
+        // horizontal sides: between row r − 1 and row r, along the columns
+        for r in 0..=self.rows {
+            let mut first = None;
+            for c in 0..=self.columns {
+                let (ci, ri) = (c as isize, r as isize);
+                let side =
+                    c < self.columns && self.occupied_at(ci, ri) != self.occupied_at(ci, ri - 1);
+                match (side, first) {
+                    (true, None) => first = Some(c),
+                    (false, Some(f)) => {
+                        edges.push(Segment::new(at(f, r), at(c, r)));
+                        first = None;
+                    }
+                    _ => {}
+                }
+            }
+        }
+        // vertical sides: between column c − 1 and column c, along the rows
+        for c in 0..=self.columns {
+            let mut first = None;
+            for r in 0..=self.rows {
+                let (ci, ri) = (c as isize, r as isize);
+                let side =
+                    r < self.rows && self.occupied_at(ci, ri) != self.occupied_at(ci - 1, ri);
+                match (side, first) {
+                    (true, None) => first = Some(r),
+                    (false, Some(f)) => {
+                        edges.push(Segment::new(at(c, f), at(c, r)));
+                        first = None;
+                    }
+                    _ => {}
+                }
+            }
+        }
+        edges
+    }
+
+    /// `task` in the learned model: the exact simulator on the arena's walls and the occupied
+    /// cells' [`LearnedMap::outline`], with the target where the robot believes it is, from the
+    /// same new positions (the task's world is [`LearnedMap::world`]), where the GA can evolve
+    /// controllers without touching the real world.
     pub fn task<S: Simulator>(&self, task: &Task<S>) -> Task {
         let world = self.world(task.world());
-        let scene = Scene::new(world.edges(), world.target, task.model());
+        let walls = World {
+            obstacles: Vec::new(),
+            ..world.clone()
+        };
+        let mut edges = walls.edges();
+        edges.extend(self.outline());
+        let scene = Scene::new(edges, world.target, task.model());
         task.in_simulator(world, scene)
     }
 }
@@ -541,5 +606,27 @@ mod tests {
         map.reached(&Pose::new(1.0, 2.0, 0.0));
         map.reached(&Pose::new(2.0, 2.0, 1.0));
         assert_eq!(map.target(), Vec2::new(1.5, 2.0));
+    }
+
+    /// The model on the outline drives every leg as the exact simulator on the learned world's
+    /// rectangles does.
+    #[test]
+    fn the_outline_is_the_same_obstacles_as_the_rectangles() {
+        let task = Task::builtin("concave");
+        let model = *task.model();
+        let world = task.world().clone();
+        let mut map = LearnedMap::new(world.width, world.height, 0.05);
+        let scene = task.simulator();
+        for start in task.restarts().iter().take(20) {
+            let frame = crate::sim::robot::Frame::new(*start);
+            map.observe(start, scene.sense(&frame), &model);
+        }
+        let outline = map.task(&task);
+        let learned = map.world(&world);
+        let scene = Scene::new(learned.edges(), learned.target, &model);
+        let rectangles = task.in_simulator(learned, scene);
+        assert!(map.outline().len() < 4 * rectangles.world().obstacles.len());
+        let controller = Controller::from_pla(&handcoded::pla()).unwrap();
+        assert_eq!(outline.assess(&controller), rectangles.assess(&controller));
     }
 }
