@@ -18,7 +18,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::args::OnlineArgs;
 use crate::files::{OutDir, write_atomic};
-use crate::input::{bad, load_config, load_controller, load_reality, load_task};
+use crate::input::{bad, load_config, load_reality, load_robot_controller, load_task};
 
 /// Every file `online --out` writes.
 const FILES: [&str; 9] = [
@@ -52,16 +52,8 @@ pub fn online(args: &OnlineArgs) -> anyhow::Result<()> {
     };
     let start = match args.controller.as_str() {
         "random" => None,
-        spec => Some(load_controller(spec)?.1),
+        spec => Some(load_robot_controller(spec)?.1),
     };
-    if let Some(pla) = &start
-        && gatebot_core::sim::task::Controller::from_pla(pla).is_err()
-    {
-        return bad(
-            &args.controller,
-            "not a robot-sized controller (8 inputs, 3 outputs)",
-        );
-    }
     let held = match &args.out {
         Some(dir) => Some(OutDir::claim(dir, &FILES, args.force)?),
         None => None,

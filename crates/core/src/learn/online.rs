@@ -743,8 +743,7 @@ mod tests {
         small.ga.population = 6;
         small.generations_per_update = 1;
         let run = model_based(&task, &exact(&task), &small, 2, None, fault, &mut ());
-        let (found, at) = run.diagnosed.expect("the blind sensors found");
-        eprintln!("found {found:06b} at {at} of {}", run.real_motions);
+        let (found, _) = run.diagnosed.expect("the blind sensors found");
         assert_eq!(found & !0b0110, 0, "only F and FL found: {found:06b}");
         let last = Controller::from_pla(run.controller()).unwrap();
         for x in 0..=255u8 {
