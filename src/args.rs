@@ -417,6 +417,15 @@ fn noise_level(text: &str) -> Result<f64, String> {
     }
 }
 
+/// A share in (0, 1].
+fn share(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(share) if share > 0.0 && share <= 1.0 => Ok(share),
+        Ok(_) => Err("must be a number in (0, 1]".into()),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
 #[derive(Debug, Args)]
 pub struct OnlineArgs {
     /// World the robot acts in: a built-in name or a TOML file. It learns its obstacles and
@@ -443,12 +452,17 @@ pub struct OnlineArgs {
     /// model-free).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
     pub max_legs: Option<u64>,
-    /// Model-based: generations evolved in the model after each failed leg.
+    /// Model-based: most generations evolved in the model after each failed leg (fewer once
+    /// the model's best completes all 64 legs there).
     #[arg(long, value_name = "N", default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=10_000))]
     pub generations_per_update: u32,
+    /// Model-based: the share of MaxSteps within which a leg counts as completed in the model
+    /// (the real robot is slower than the model; 1: the full MaxSteps).
+    #[arg(long, value_name = "SHARE", default_value_t = 0.8, value_parser = share)]
+    pub model_steps: f64,
     /// Model-based: training noise in the learned model (0: the exact simulator on the map;
     /// 1 as `evolve --train-noise 1`).
-    #[arg(long, value_name = "LEVEL", default_value_t = 0.0, value_parser = noise_level)]
+    #[arg(long, value_name = "LEVEL", default_value_t = 1.0, value_parser = noise_level)]
     pub model_noise: f64,
     /// Reality's noise level: 0 the same physics with no noise, 1 the realistic envelope, 2
     /// double.

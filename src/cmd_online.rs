@@ -41,6 +41,7 @@ pub fn online(args: &OnlineArgs) -> anyhow::Result<()> {
         ga: config.ga,
         generations_per_update: args.generations_per_update,
         model_noise: args.model_noise,
+        model_steps: args.model_steps,
         max_legs: args
             .max_legs
             .unwrap_or(if args.model_free { 200_000 } else { 2_000 }),

@@ -67,6 +67,9 @@ pub struct OnlineParams {
     /// Model-based: the training noise of the model, a level as `--train-noise` takes (0: the
     /// exact simulator on the learned map).
     pub model_noise: f64,
+    /// Model-based: the share of MaxSteps a leg may take in the model and still count as
+    /// completed (the real robot, slower and noisier than the model, keeps the margin).
+    pub model_steps: f64,
 }
 
 impl Default for OnlineParams {
@@ -76,7 +79,8 @@ impl Default for OnlineParams {
             generations_per_update: 30,
             max_legs: 2_000,
             cell: 0.05,
-            model_noise: 0.0,
+            model_noise: 1.0,
+            model_steps: 0.8,
         }
     }
 }
@@ -219,6 +223,9 @@ struct OnlineGa {
     population: Vec<Pla>,
     /// The inputs disconnected from every individual.
     disconnected: u8,
+    /// Each controller that failed a leg in reality, and the new positions (bit k: leg k of
+    /// the cycle) it failed from.
+    real_failures: Vec<(Pla, u64)>,
 }
 
 impl OnlineGa {
@@ -242,7 +249,35 @@ impl OnlineGa {
             generation: 0,
             population,
             disconnected: 0,
+            real_failures: Vec::new(),
         }
+    }
+
+    /// Records that `pla` failed, in reality, the leg from new position `position` (0–63).
+    fn failed_in_reality(&mut self, pla: &Pla, position: usize) {
+        let bit = 1u64 << position;
+        match self.real_failures.iter_mut().find(|(p, _)| p == pla) {
+            Some((_, positions)) => *positions |= bit,
+            None => self.real_failures.push((pla.clone(), bit)),
+        }
+    }
+
+    /// `scored` (score and legs in the model of each of `population`) with what reality
+    /// showed: a leg an individual failed in reality counts as failed, whatever the model
+    /// says, so that the controller the model misjudged is not chosen again for it.
+    fn corrected(&self, population: &[Pla], scored: Vec<(f64, u32)>) -> Vec<(f64, u32)> {
+        scored
+            .into_iter()
+            .zip(population)
+            .map(|((score, legs), pla)| {
+                let failed = self
+                    .real_failures
+                    .iter()
+                    .find(|(p, _)| p == pla)
+                    .map_or(0, |(_, positions)| positions.count_ones());
+                (score - f64::from(failed), legs.saturating_sub(failed))
+            })
+            .collect()
     }
 
     /// Disconnects `mask`'s inputs from every individual, now and after.
@@ -365,6 +400,7 @@ pub fn model_based<S: Simulator + Sync, R: RealWorld>(
     });
     let mut streak = Streak::default();
     let reach2 = model.reach_radius * model.reach_radius;
+    let model_steps = (f64::from(model.max_steps) * params.model_steps).round() as u32;
     for leg in 0..params.max_legs {
         let before = run.real_motions;
         let gains = match fault {
@@ -429,8 +465,10 @@ pub fn model_based<S: Simulator + Sync, R: RealWorld>(
             break;
         }
         if !reached {
+            ga.failed_in_reality(&controller, (leg % RESTARTS as u64) as usize);
             observer.model_starts();
-            let (best, legs) = evolve_in_model(&mut ga, &map.task(task), params, &mut run);
+            let in_model = map.task(task).with_max_steps(model_steps);
+            let (best, legs) = evolve_in_model(&mut ga, &in_model, params, &mut run);
             observer.model_ends();
             if best != controller {
                 controller = best;
@@ -449,10 +487,11 @@ pub fn model_based<S: Simulator + Sync, R: RealWorld>(
     run
 }
 
-/// `params.generations_per_update` generations of `ga` in `model`: the population scored
-/// there, bred and scored again; the best at the end and its legs. With `params.model_noise`
-/// each generation is scored in the model with training noise ([`Noisy`]) drawn for it, the
-/// elite too.
+/// Up to `params.generations_per_update` generations of `ga` in `model`: the population
+/// scored there (each leg it failed in reality counted as failed), bred and scored again,
+/// until the best completes all 64 legs; the best at the end and its legs. With
+/// `params.model_noise` each generation is scored in the model with training noise
+/// ([`Noisy`]) drawn for it, the elite too.
 fn evolve_in_model(
     ga: &mut OnlineGa,
     model: &Task,
@@ -461,23 +500,29 @@ fn evolve_in_model(
 ) -> (Pla, u32) {
     let noise = (params.model_noise > 0.0).then(|| NoiseParams::at_level(params.model_noise));
     let seed = ga.seed;
-    let score_in = |population: &[Pla], generation: u32, run: &mut OnlineRun| match noise {
-        Some(noise) => {
-            let key = key_of(seed, u64::from(generation), u64::MAX);
-            score_all(&Noisy::task(model, noise, key), population, run)
-        }
-        None => score_all(model, population, run),
+    let score_in = |ga: &OnlineGa, population: &[Pla], run: &mut OnlineRun| {
+        let scored = match noise {
+            Some(noise) => {
+                let key = key_of(seed, u64::from(ga.generation), u64::MAX);
+                score_all(&Noisy::task(model, noise, key), population, run)
+            }
+            None => score_all(model, population, run),
+        };
+        ga.corrected(population, scored)
     };
-    let mut scored = score_in(&ga.population, ga.generation, run);
+    let mut scored = score_in(ga, &ga.population, run);
     for _ in 0..params.generations_per_update {
         let scores: Vec<f64> = scored.iter().map(|s| s.0).collect();
         let elite = scored[best_of(&scores)];
+        if elite.1 as usize == RESTARTS {
+            break;
+        }
         let next = ga.breed(&scores);
         scored = if noise.is_some() {
-            score_in(&next, ga.generation, run)
+            score_in(ga, &next, run)
         } else {
             // the elite is not scored again: the model has not changed
-            let mut bred = score_in(&next[1..], ga.generation, run);
+            let mut bred = score_in(ga, &next[1..], run);
             bred.insert(0, elite);
             bred
         };
@@ -649,10 +694,13 @@ mod tests {
         Task::new(World::builtin(name, &model).unwrap().unwrap(), model).unwrap()
     }
 
+    /// Small runs in the exact model on the map (no training noise there: faster, and what
+    /// these tests check is not the noise's).
     fn params(max_legs: u64) -> OnlineParams {
         OnlineParams {
             generations_per_update: 2,
             max_legs,
+            model_noise: 0.0,
             ..OnlineParams::default()
         }
     }
@@ -739,7 +787,7 @@ mod tests {
     fn a_blind_sensor_found_is_disconnected() {
         let task = task("concave");
         let fault = Fault::parse("blind:F,FL@leg=0").ok();
-        let mut small = params(60);
+        let mut small = params(200);
         small.ga.population = 6;
         small.generations_per_update = 1;
         let run = model_based(&task, &exact(&task), &small, 2, None, fault, &mut ());

@@ -367,39 +367,21 @@ impl LearnedMap {
                 nm(r as f64 * self.cell).min(self.height),
             )
         };
+        let occupied = |c: usize, r: usize, dc: isize, dr: isize| {
+            let (c, r) = (c as isize, r as isize);
+            self.occupied_at(c, r) != self.occupied_at(c - dc, r - dr)
+        };
         let mut edges = Vec::new();
         // horizontal sides: between row r − 1 and row r, along the columns
         for r in 0..=self.rows {
-            let mut first = None;
-            for c in 0..=self.columns {
-                let (ci, ri) = (c as isize, r as isize);
-                let side =
-                    c < self.columns && self.occupied_at(ci, ri) != self.occupied_at(ci, ri - 1);
-                match (side, first) {
-                    (true, None) => first = Some(c),
-                    (false, Some(f)) => {
-                        edges.push(Segment::new(at(f, r), at(c, r)));
-                        first = None;
-                    }
-                    _ => {}
-                }
+            for (first, end) in runs(self.columns, |c| occupied(c, r, 0, 1)) {
+                edges.push(Segment::new(at(first, r), at(end, r)));
             }
         }
         // vertical sides: between column c − 1 and column c, along the rows
         for c in 0..=self.columns {
-            let mut first = None;
-            for r in 0..=self.rows {
-                let (ci, ri) = (c as isize, r as isize);
-                let side =
-                    r < self.rows && self.occupied_at(ci, ri) != self.occupied_at(ci - 1, ri);
-                match (side, first) {
-                    (true, None) => first = Some(r),
-                    (false, Some(f)) => {
-                        edges.push(Segment::new(at(c, f), at(c, r)));
-                        first = None;
-                    }
-                    _ => {}
-                }
+            for (first, end) in runs(self.rows, |r| occupied(c, r, 1, 0)) {
+                edges.push(Segment::new(at(c, first), at(c, end)));
             }
         }
         edges
@@ -420,6 +402,24 @@ impl LearnedMap {
         let scene = Scene::new(edges, world.target, task.model());
         task.in_simulator(world, scene)
     }
+}
+
+/// The maximal runs of `0..n` on which `side` holds, each as `(first, end)`: `first` the
+/// first index of the run, `end` one past its last.
+fn runs(n: usize, side: impl Fn(usize) -> bool) -> Vec<(usize, usize)> {
+    let mut runs = Vec::new();
+    let mut first = None;
+    for k in 0..=n {
+        match (k < n && side(k), first) {
+            (true, None) => first = Some(k),
+            (false, Some(f)) => {
+                runs.push((f, k));
+                first = None;
+            }
+            _ => {}
+        }
+    }
+    runs
 }
 
 /// How many of a sensor's latest checks [`SensorCheck`] weighs.
