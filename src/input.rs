@@ -83,7 +83,10 @@ pub fn load_world_from_flag(spec: &str, flag: &str) -> anyhow::Result<WorldSourc
     if !path.exists() && !spec.contains(['/', '.']) {
         return bad(
             format!("{flag} {spec}"),
-            format!("no such file or built-in world ({})", builtin_names()),
+            format!(
+                "no such file or built-in world ({})",
+                world::builtin_names()
+            ),
         );
     }
     Ok(WorldSource {
@@ -93,18 +96,6 @@ pub fn load_world_from_flag(spec: &str, flag: &str) -> anyhow::Result<WorldSourc
             .file_stem()
             .map_or_else(|| "world".to_string(), |s| s.to_string_lossy().into_owned()),
     })
-}
-
-/// Every built-in world's name, group by group: `the paper's worlds: convex, …; test worlds: …`.
-fn builtin_names() -> String {
-    let groups: Vec<String> = world::GROUPS
-        .iter()
-        .map(|g| {
-            let names: Vec<&str> = g.worlds.iter().map(|(n, _)| *n).collect();
-            format!("{}: {}", g.title, names.join(", "))
-        })
-        .collect();
-    groups.join("; ")
 }
 
 /// The task in `source`'s world, as bad input naming the world when it is refused.

@@ -117,6 +117,13 @@ pub fn png_scaled(figure: &dyn Figure, scale: f64) -> Result<Vec<u8>, RenderErro
     raster::render_png(w, h, scale, |c| figure.draw(c))
 }
 
+/// The figure's pixels, `scale` pixels per unit: its width, height and RGB bytes row by row
+/// from the top (what a Gymnasium environment's `rgb_array` render returns).
+pub fn rgb(figure: &dyn Figure, scale: f64) -> Result<(u32, u32, Vec<u8>), RenderError> {
+    let (w, h) = figure.size();
+    raster::render_rgb(w, h, scale, |c| figure.draw(c))
+}
+
 /// The primitives the figure draws, for tests.
 pub fn record(figure: &dyn Figure) -> Recording {
     let (w, h) = figure.size();

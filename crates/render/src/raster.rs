@@ -36,6 +36,19 @@ pub fn render_png(
     scale: f64,
     draw: impl FnOnce(&mut dyn Canvas),
 ) -> Result<Vec<u8>, RenderError> {
+    let (w, h, rgb) = render_rgb(width, height, scale, draw)?;
+    encode(&rgb, w, h)
+}
+
+/// Draws with `draw` on a `width` × `height` (pixels at scale 1) canvas and returns the
+/// pixels of `scale` × that size: its width and height, and the RGB bytes row by row from
+/// the top.
+pub fn render_rgb(
+    width: f64,
+    height: f64,
+    scale: f64,
+    draw: impl FnOnce(&mut dyn Canvas),
+) -> Result<(u32, u32, Vec<u8>), RenderError> {
     if !(scale.is_finite() && scale > 0.0 && scale <= 16.0) {
         return Err(RenderError::Size(format!(
             "scale {scale} is not in (0, 16]"
@@ -65,7 +78,7 @@ pub fn render_png(
         .chunks_exact(4)
         .flat_map(|p| [p[0], p[1], p[2]])
         .collect();
-    encode(&rgb, w, h)
+    Ok((w, h, rgb))
 }
 
 /// An RGB image as a PNG file.

@@ -41,6 +41,14 @@ impl Controller {
         })
     }
 
+    /// The controller of any motion table (a learner's, not wired by a PLA): the motion for
+    /// each input state, the low 3 bits of each entry read as its code.
+    pub fn from_table(table: [u8; 256]) -> Self {
+        Self {
+            table: table.map(|m| m & 7),
+        }
+    }
+
     /// The motion for input state `x` (Σ xi·2^i).
     pub fn motion(&self, x: u8) -> Motion {
         Motion::from_code(self.table[x as usize])
@@ -220,6 +228,12 @@ impl<S: Simulator> Task<S> {
         }
     }
 
+    /// The same task with legs cut at `max_steps` motions instead of the model's MaxSteps.
+    pub fn with_max_steps(mut self, max_steps: u32) -> Self {
+        self.model.max_steps = max_steps;
+        self
+    }
+
     /// The simulator episodes run in.
     pub fn simulator(&self) -> &S {
         &self.simulator
@@ -305,7 +319,7 @@ impl<S: Simulator> Task<S> {
 
     /// Whether the robot's centre is within the reach radius of the target, compared
     /// squared, without a square root.
-    fn reached(&self, pose: &Pose) -> bool {
+    pub fn reached(&self, pose: &Pose) -> bool {
         let to = pose.position() - self.world.target;
         to.dot(to) <= self.model.reach_radius * self.model.reach_radius
     }
@@ -376,7 +390,7 @@ impl<S: Simulator> Task<S> {
     }
 
     /// Where leg `k` starts: the start for leg 0, new position k for leg k.
-    fn leg_start(&self, k: usize) -> Pose {
+    pub fn leg_start(&self, k: usize) -> Pose {
         if k == 0 {
             self.world.start
         } else {

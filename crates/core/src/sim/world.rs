@@ -146,6 +146,18 @@ pub fn builtin(name: &str) -> Option<&'static str> {
         .map(|(_, t)| *t)
 }
 
+/// Every built-in world's name, group by group: `the paper's worlds: convex, …; test worlds: …`.
+pub fn builtin_names() -> String {
+    let groups: Vec<String> = GROUPS
+        .iter()
+        .map(|g| {
+            let names: Vec<&str> = g.worlds.iter().map(|(n, _)| *n).collect();
+            format!("{}: {}", g.title, names.join(", "))
+        })
+        .collect();
+    groups.join("; ")
+}
+
 /// A validated world.
 #[derive(Debug, Clone, PartialEq)]
 pub struct World {
