@@ -2,7 +2,8 @@
 //! one robot step, the cost of a step as worlds grow (lattice worlds of 10 to 10,000 obstacles
 //! at one density, and 100 obstacles in ever larger arenas), and a paper-scale evolution
 //! (population 20, 300 generations, no early stop) on one thread and on all; beside the step,
-//! the same step and a whole episode in reality.
+//! the same step and a whole episode in reality; and the batch that Python's
+//! `Task.evaluate_batch` runs, so that the package's overhead can be read against it.
 
 use std::hint::black_box;
 use std::io::Write as _;
@@ -10,6 +11,7 @@ use std::time::Instant;
 
 use gatebot_core::ehw::handcoded;
 use gatebot_core::ehw::pla::Pla;
+use gatebot_core::experiments::assess;
 use gatebot_core::learn::evolve::Evolution;
 use gatebot_core::learn::ga;
 use gatebot_core::learn::params::GaParams;
@@ -93,6 +95,11 @@ pub fn bench(args: &BenchArgs) -> anyhow::Result<()> {
         all.seconds,
         all.ns_per_step()
     ));
+    say(&format!(
+        "batch: {BATCH} assessments in concave from architecture bits, {threads} threads ..."
+    ));
+    let batch_seconds = batch_seconds(&model, threads)?;
+    say(&format!("  {:.3} s", batch_seconds));
     let summary = json!({
         "gatebot_version": gatebot_core::VERSION,
         "truth_table_ns": truth_table_ns,
@@ -109,6 +116,8 @@ pub fn bench(args: &BenchArgs) -> anyhow::Result<()> {
         "all_threads_seconds": all.seconds,
         "all_threads_ns_per_step": all.ns_per_step(),
         "all_threads_speedup": one.ns_per_step() / all.ns_per_step(),
+        "batch_assessments": BATCH,
+        "batch_seconds": batch_seconds,
         "peak_rss_mb": peak_rss_mb(),
         "scaling": scaling.iter().map(|r| json!({
             "sweep": r.sweep,
@@ -344,6 +353,43 @@ fn paper_run(task: &Task, ga: GaParams, threads: usize) -> anyhow::Result<RunTim
     let seconds = start.elapsed().as_secs_f64();
     let steps = state.history.last().map_or(0, |h| h.robot_steps);
     Ok(RunTime { seconds, steps })
+}
+
+/// Assessments in the batch row: as many as `bench_batch.py` asks of `Task.evaluate_batch`.
+const BATCH: usize = 256;
+
+/// Time of the batch that `crates/python/examples/bench_batch.py` gives `Task.evaluate_batch`:
+/// `BATCH` rows of 950 architecture bits (the hand-coded rows, then empty ones), each made a
+/// controller and assessed in `concave` (its episode and its 64 legs) on `threads` threads;
+/// the median of 5, in seconds.
+fn batch_seconds(model: &ModelParams, threads: usize) -> anyhow::Result<f64> {
+    let world = World::builtin("concave", model).expect("concave is built in")?;
+    let task = Task::new(world, *model)?;
+    let handcoded = handcoded::pla();
+    let mut row = vec![false; Pla::PAPER_ROWS * handcoded.row_width()];
+    for (k, bit) in row.iter_mut().enumerate().take(handcoded.bit_len()) {
+        *bit = handcoded.bit(k);
+    }
+    let rows = vec![row; BATCH];
+    let pool = crate::worker_pool(Some(threads))?;
+    let mut times = Vec::new();
+    for _ in 0..5 {
+        let start = Instant::now();
+        let controllers = rows
+            .iter()
+            .map(|row| {
+                let mut pla = Pla::empty(Pla::PAPER_ROWS, Pla::ROBOT_INPUTS, Pla::ROBOT_OUTPUTS)?;
+                for (k, &bit) in row.iter().enumerate() {
+                    pla.set_bit(k, bit);
+                }
+                Controller::from_pla(&pla)
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        black_box(pool.install(|| assess::batch(&task, &controllers)));
+        times.push(start.elapsed().as_secs_f64());
+    }
+    times.sort_by(f64::total_cmp);
+    Ok(times[times.len() / 2])
 }
 
 /// Peak resident memory of this process (Linux), in MB.

@@ -2,7 +2,7 @@
 
 use crate::common::{code, gatebot, stdout};
 
-/// `--json` has the truth table, the step, and the scaling table: the obstacle sweep (10 to
+/// `--json` has the truth table, the step, the batch, and the scaling table: the obstacle sweep (10 to
 /// 10,000 at one density, the arena growing with them) and the arena sweep (100 obstacles).
 /// `--out` writes the same JSON and the scaling figure, and a second run into the same
 /// directory is refused at once unless `--force`.
@@ -30,6 +30,8 @@ fn bench_json_reports_the_cost_as_worlds_grow() {
         written
     );
     assert!(v["truth_table_ns"].as_f64().unwrap() > 0.0);
+    assert_eq!(v["batch_assessments"], 256, "bench_batch.py's batch");
+    assert!(v["batch_seconds"].as_f64().unwrap() > 0.0);
     let rows = v["scaling"].as_array().unwrap();
     let sweep = |name: &str| -> Vec<(u64, f64)> {
         rows.iter()

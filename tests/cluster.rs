@@ -16,6 +16,11 @@ use crate::common::{assert_ok, assert_one_line_error, command, gatebot, read_jso
 /// The tiny plan of the reproduction tests: seed 1, 2 generations.
 const TINY: [&str; 4] = ["--seeds", "1", "--generations", "2"];
 
+/// The plan the jobs of the slow tier run: the quick plan cut to 2 generations (seeds 1 and
+/// 2, and a sim-to-real section small enough to take seconds where the tiny plan's takes a
+/// minute).
+const QUICK_TWO: [&str; 3] = ["--quick", "--generations", "2"];
+
 /// `reproduce.json` without the fields that differ between runs of the same plan.
 fn results(mut r: Value) -> Value {
     for key in ["seconds", "resumed", "threads", "machine"] {
@@ -156,13 +161,13 @@ fn slurm_writes_two_arrays_and_a_collect_job_after_them() {
     }
 }
 
-/// Every job of the tiny plan run by index (one of them twice), then collected: the report of
-/// a local run.
+/// Every job of the quick plan cut to 2 generations run by index (one of them twice), then
+/// collected: the report of a local run.
 #[test]
-#[ignore = "slow tier (two tiny reproductions, about 2 min on 2 cores): cargo test -- --ignored"]
+#[ignore = "slow tier (a quick plan job by job and at once, about 30 s on 2 cores): cargo test -- --ignored"]
 fn jobs_run_one_by_one_then_collected_make_the_local_report() {
     let tmp = tempfile::tempdir().unwrap();
-    let jobs = plan_only(tmp.path(), "p", &TINY);
+    let jobs = plan_only(tmp.path(), "p", &QUICK_TWO);
     for i in 0..jobs.len() {
         assert_ok(&gatebot(
             tmp.path(),
@@ -179,7 +184,7 @@ fn jobs_run_one_by_one_then_collected_make_the_local_report() {
     assert_ok(&gatebot(tmp.path(), &collect));
     assert_ok(&gatebot(
         tmp.path(),
-        &[&["reproduce", "--out", "local"], &TINY[..]].concat(),
+        &[&["reproduce", "--out", "local"], &QUICK_TWO[..]].concat(),
     ));
     let read = |d: &str| results(read_json(&tmp.path().join(d).join("reproduction.json")));
     assert_eq!(read("p"), read("local"));
@@ -254,7 +259,7 @@ fn submit(dir: &Path, out: &str) -> PathBuf {
 /// The quick reproduction through a real Slurm is the local one; a plan whose jobs were
 /// cancelled half-way and submitted again ends the same too.
 #[test]
-#[ignore = "slow tier (a quick reproduction on Slurm and locally, about 4 min on 2 cores): cargo test -- --ignored"]
+#[ignore = "slow tier (a quick plan on Slurm twice and once locally, about a minute on 2 cores): cargo test -- --ignored"]
 fn a_reproduction_on_slurm_is_the_local_one_even_after_scancel() {
     if !slurm_running() {
         return;
@@ -265,20 +270,20 @@ fn a_reproduction_on_slurm_is_the_local_one_even_after_scancel() {
         queued()
     );
     let tmp = tempfile::tempdir().unwrap();
-    plan_only(tmp.path(), "slurm", &["--quick"]);
+    plan_only(tmp.path(), "slurm", &QUICK_TWO);
     let report = submit(tmp.path(), "slurm");
     assert_ok(&gatebot(
         tmp.path(),
-        &["reproduce", "--quick", "--out", "local"],
+        &[&["reproduce", "--out", "local"], &QUICK_TWO[..]].concat(),
     ));
     wait_for_queue(Duration::from_secs(900));
     let read = |p: &Path| results(read_json(p));
-    let local = tmp.path().join("local/reproduction.json");
+    let local = read(&tmp.path().join("local/reproduction.json"));
     assert!(report.exists(), "the collect job wrote no report");
-    assert_eq!(read(&report), read(&local));
+    assert_eq!(read(&report), local);
 
     // cancelled once some jobs finished: the rest run when submitted again
-    plan_only(tmp.path(), "cancelled", &TINY);
+    plan_only(tmp.path(), "cancelled", &QUICK_TWO);
     let report = submit(tmp.path(), "cancelled");
     let jobs = tmp.path().join("cancelled/jobs");
     let start = Instant::now();
@@ -296,15 +301,8 @@ fn a_reproduction_on_slurm_is_the_local_one_even_after_scancel() {
     wait_for_queue(Duration::from_secs(60));
     assert!(!report.exists(), "cancelled before the collect job ran");
     let report = submit(tmp.path(), "cancelled");
-    assert_ok(&gatebot(
-        tmp.path(),
-        &[&["reproduce", "--out", "tiny-local"], &TINY[..]].concat(),
-    ));
     wait_for_queue(Duration::from_secs(600));
-    assert_eq!(
-        read(&report),
-        read(&tmp.path().join("tiny-local/reproduction.json"))
-    );
+    assert_eq!(read(&report), local);
 }
 
 /// A grid of two points in one world with one seed, two generations each.

@@ -1,7 +1,8 @@
 //! `gatebot reproduce`: the quick smoke test of the whole reproduction, its files and the
-//! claims it must hold even when small (the slow tier: `cargo test -- --ignored`); and, on a
-//! tiny plan (one seed, two generations), thread-count independence, resuming, and refusing
-//! to overwrite (the fast tier).
+//! claims it must hold even when small (the slow tier: `cargo test -- --ignored`); and, on
+//! the quick plan cut to two generations, thread-count independence and resuming, and on the
+//! tiny plan (one seed, two generations, the whole sim-to-real section), refusing to
+//! overwrite (the fast tier).
 
 use std::path::Path;
 
@@ -13,10 +14,16 @@ fn quick(dir: &Path, out: &str, extra: &[&str]) -> Value {
     reproduce(dir, &[&["--quick", "--out", out], extra].concat())
 }
 
-/// The tiny plan: every experiment and random search, for seed 1 and 2 generations.
+/// The tiny plan: every experiment and random search, for seed 1 and 2 generations, with
+/// the whole sim-to-real section (every world, level and reality seed: most of its time).
 fn tiny(dir: &Path, out: &str, extra: &[&str]) -> Value {
     let plan = ["--seeds", "1", "--generations", "2", "--out", out];
     reproduce(dir, &[&plan[..], extra].concat())
+}
+
+/// The quick plan cut to 2 generations: its seeds 1 and 2, its small sim-to-real section.
+fn quick_two(dir: &Path, out: &str, extra: &[&str]) -> Value {
+    quick(dir, out, &[&["--generations", "2"], extra].concat())
 }
 
 /// `gatebot reproduce ARGS` (ending in `--out DIR`), and its reproduction.json.
@@ -283,8 +290,8 @@ fn quick_reproduction_writes_every_table_and_figure() {
 #[test]
 fn reproduction_is_deterministic_and_resumable() {
     let tmp = tempfile::tempdir().unwrap();
-    let one = tiny(tmp.path(), "one", &["--threads", "1"]);
-    let two = tiny(tmp.path(), "two", &["--threads", "2"]);
+    let one = quick_two(tmp.path(), "one", &["--threads", "1"]);
+    let two = quick_two(tmp.path(), "two", &["--threads", "2"]);
     assert_eq!(results(one.clone()), results(two));
 
     let dir = tmp.path().join("one");
@@ -348,7 +355,7 @@ fn reproduction_refuses_to_overwrite_and_names_broken_files() {
     assert!(message.contains("convex-seed1.json"), "{message}");
     assert_eq!(message.lines().count(), 1, "{message}");
     // --force replaces the reproduction, broken runs and all
-    tiny(tmp.path(), "rq", &["--force"]);
+    quick_two(tmp.path(), "rq", &["--force"]);
 }
 
 /// The committed reproduction (`docs/reproduction.md`) was made by the current model: when

@@ -4,14 +4,13 @@
 
 use std::sync::Arc;
 
-use gatebot_core::experiments::assess::WorldAssessment;
+use gatebot_core::experiments::assess::{self, WorldAssessment};
 use gatebot_core::learn::params::RunConfig;
 use gatebot_core::sim::task;
 use gatebot_render::text;
 use numpy::{PyArray1, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rayon::prelude::*;
 
 use crate::controller::{BITS, Controller};
 use crate::world::World;
@@ -169,14 +168,8 @@ impl Task {
             .collect::<PyResult<Vec<_>>>()?;
         let pool = pool(threads)?;
         let task = Arc::clone(&self.task);
-        let rows: Vec<WorldAssessment> = py.detach(move || {
-            pool.install(|| {
-                tables
-                    .par_iter()
-                    .map(|t| WorldAssessment::of(&task, t))
-                    .collect()
-            })
-        });
+        let rows: Vec<WorldAssessment> =
+            py.detach(move || pool.install(|| assess::batch(&task, &tables)));
         let column =
             |f: &dyn Fn(&WorldAssessment) -> f64| -> Vec<f64> { rows.iter().map(f).collect() };
         let out = PyDict::new(py);

@@ -2,6 +2,8 @@
 //! paper's episode, the 64 legs each driven on its own (the generalisation measure), and the
 //! input states sensed in them.
 
+use rayon::prelude::*;
+
 use crate::ehw::states::StateSet;
 use crate::sim::simulator::Simulator;
 use crate::sim::task::{Controller, Evaluation, LegVisit, Task};
@@ -41,6 +43,15 @@ impl WorldAssessment {
     }
 }
 
+/// Many controllers in `task`, in parallel (rayon, on the caller's pool), in their order: the
+/// batch of Python's `Task.evaluate_batch` and of `gatebot bench`'s batch row.
+pub fn batch(task: &Task, controllers: &[Controller]) -> Vec<WorldAssessment> {
+    controllers
+        .par_iter()
+        .map(|c| WorldAssessment::of(task, c))
+        .collect()
+}
+
 /// The means over `rows` of the legs completed and of the episode's reaches (each of 64).
 pub fn means(rows: &[WorldAssessment]) -> (f64, f64) {
     let n = rows.len().max(1) as f64;
@@ -51,4 +62,31 @@ pub fn means(rows: &[WorldAssessment]) -> (f64, f64) {
         .sum::<f64>()
         / n;
     (legs, reaches)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ehw::handcoded;
+
+    #[test]
+    fn a_batch_is_each_controller_assessed_in_order_on_any_pool() {
+        let task = Task::builtin("concave");
+        let mut controllers = vec![Controller::from_pla(&handcoded::pla()).unwrap()];
+        controllers.extend((0..5u8).map(|k| {
+            Controller::from_table(std::array::from_fn(|x| (x as u8).wrapping_mul(k + 3) >> 5))
+        }));
+        let one_by_one: Vec<WorldAssessment> = controllers
+            .iter()
+            .map(|c| WorldAssessment::of(&task, c))
+            .collect();
+        for threads in [1, 3] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            assert_eq!(pool.install(|| batch(&task, &controllers)), one_by_one);
+        }
+        assert_ne!(one_by_one[0], one_by_one[1], "the controllers differ");
+    }
 }
