@@ -26,7 +26,8 @@ pub enum Command {
     /// Draw a controller's sensor→motion map (paper Fig. 7): map.svg/png and map-full.svg/png.
     Map(MapArgs),
     /// Measure the speed of the truth table, a robot step, the cost of a step as worlds grow
-    /// (10 to 10,000 obstacles; 100 obstacles in 16 to 500 m) and a paper-scale evolution.
+    /// (10 to 10,000 obstacles; 100 obstacles in 16 to 500 m), a paper-scale evolution, and
+    /// the batch of 256 assessments Python's `Task.evaluate_batch` is measured against.
     Bench(BenchArgs),
     /// Write a controller as hardware: Verilog, the reconfigurable EHW fabric, its bitstream,
     /// or a Berkeley PLA.

@@ -10,6 +10,7 @@ out.
 
 import gymnasium as gym
 import numpy as np
+import torch
 from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback
 
@@ -46,6 +47,9 @@ class Check(BaseCallback):
 
 
 def learn(world="concave", seed=1, budget=1_000_000, check_every=10_000):
+    # a policy of two 64-unit layers: more threads than one only contend (and on a shared
+    # machine slowed learning several-fold)
+    torch.set_num_threads(1)
     env = gym.make("gatebot/Navigate-v0", world=world)
     task = env.unwrapped.task
     clock = Clock()

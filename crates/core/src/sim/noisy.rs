@@ -140,11 +140,11 @@ impl Simulator for Noisy {
         let rng = &mut robot.rng;
         let shift = Vec2::new(normal(rng) * n.sense_shift, normal(rng) * n.sense_shift);
         let seen = Self::off(&robot.frame, shift, turn(rng, n.sense_turn_deg));
-        let inputs = self.scene.sense(&seen);
+        let inputs = self.scene.sense_fast(&seen);
         let motion = decide(inputs);
         let still = Vec2::new(0.0, 0.0);
         let from = Self::off(&robot.frame, still, turn(rng, n.motion_turn_deg));
-        match self.scene.advance(&from, motion) {
+        match self.scene.advance_fast(&from, motion) {
             Step::Moved(next) => {
                 robot.frame = Self::off(&next, still, turn(rng, n.motion_turn_deg));
                 (inputs, motion, false)

@@ -527,6 +527,45 @@ impl Scene {
         })
     }
 
+    /// [`Scene::sense`] with [`Scene::step`]'s arithmetic, so with the same answers: the rays
+    /// laid out only when some edge is near, and tested together against each, compiled for
+    /// the widest vector unit. For simulators that sense from one frame and move from another
+    /// (the noisy model, whose sensing is shifted).
+    pub fn sense_fast(&self, frame: &Frame) -> u8 {
+        wide::widest(SenseKernel { scene: self, frame })
+    }
+
+    /// [`Scene::sense_fast`] as compiled for the baseline processor.
+    #[inline(always)]
+    pub(crate) fn sense_portable(&self, frame: &Frame) -> u8 {
+        let p = frame.position();
+        let mut fan = None;
+        let mut rays = 0u16;
+        for &k in self.grid.candidates(p) {
+            if self.dist2(k, p) <= self.near2 {
+                let k = k as usize;
+                let fan = fan.get_or_insert_with(|| RayFan::new(self, frame));
+                rays |= fan.hits(&self.edges[k], &self.prepared[k]);
+            }
+        }
+        fold_rays(rays) | target_sector(frame, self.target) << 6
+    }
+
+    /// [`Scene::advance`] with [`Scene::step`]'s shortcut, so with the same answers: only the
+    /// edges within a robot radius + one step length (+ 1 nm) of the centre get the exact
+    /// swept-disc test.
+    pub fn advance_fast(&self, frame: &Frame, motion: Motion) -> Step {
+        let p = frame.position();
+        let (next, path) = self.apply(frame, &self.moves[motion as usize]);
+        let hit = self.grid.candidates(p).iter().any(|&k| {
+            let d2 = self.dist2(k, p);
+            d2 <= self.near2
+                && d2 <= self.reach2
+                && path.dist_to_segment(&self.edges[k as usize]) <= self.radius
+        });
+        if hit { Step::Hit } else { Step::Moved(next) }
+    }
+
     /// [`Scene::step`] as compiled for the baseline processor.
     #[inline(always)]
     pub(crate) fn step_portable(
@@ -627,6 +666,21 @@ impl<D: FnOnce(u8) -> Motion> Kernel for StepKernel<'_, D> {
     #[inline(always)]
     fn run(self) -> Self::Output {
         self.scene.step_portable(self.frame, self.decide)
+    }
+}
+
+/// [`Scene::sense_fast`]'s work, for [`wide::widest`].
+struct SenseKernel<'a> {
+    scene: &'a Scene,
+    frame: &'a Frame,
+}
+
+impl Kernel for SenseKernel<'_> {
+    type Output = u8;
+
+    #[inline(always)]
+    fn run(self) -> Self::Output {
+        self.scene.sense_portable(self.frame)
     }
 }
 
@@ -987,17 +1041,20 @@ mod tests {
         assert!(hits > 500, "the sample must include hits: {hits}");
     }
 
-    /// Whether the fast step agrees with the reference (sense, then advance) at `frame`,
-    /// for every motion.
-    /// Both builds of the step are checked: the one this processor runs (AVX2 where it has
-    /// it) and the baseline one.
+    /// Whether the fast step, and the fast sense and advance, agree with the reference (sense,
+    /// then advance) at `frame`, for every motion.
+    /// Both builds of the step and of the sense are checked: the one this processor runs (AVX2
+    /// where it has it) and the baseline one.
     fn step_agrees(s: &Scene, frame: &Frame) -> bool {
         let inputs = s.sense(frame);
-        Motion::ALL.iter().all(|&motion| {
-            let reference = (inputs, motion, s.advance(frame, motion));
-            s.step(frame, |_| motion) == reference
-                && s.step_portable(frame, |_| motion) == reference
-        })
+        inputs == s.sense_fast(frame)
+            && inputs == s.sense_portable(frame)
+            && Motion::ALL.iter().all(|&motion| {
+                let reference = (inputs, motion, s.advance(frame, motion));
+                s.step(frame, |_| motion) == reference
+                    && s.step_portable(frame, |_| motion) == reference
+                    && s.advance_fast(frame, motion) == reference.2
+            })
     }
 
     /// Poses that put the geometry's boundaries exactly where the tests decide: a ray's far
