@@ -282,21 +282,8 @@ impl LearnedMap {
     }
 
     /// The runs of occupied cells in row `r`, as column spans `[first, end)`.
-    fn runs(&self, r: usize) -> Vec<(usize, usize)> {
-        let mut runs = Vec::new();
-        let mut c = 0;
-        while c < self.columns {
-            if !self.is_occupied(r * self.columns + c) {
-                c += 1;
-                continue;
-            }
-            let first = c;
-            while c < self.columns && self.is_occupied(r * self.columns + c) {
-                c += 1;
-            }
-            runs.push((first, c));
-        }
-        runs
+    fn occupied_runs(&self, r: usize) -> Vec<(usize, usize)> {
+        runs(self.columns, |c| self.is_occupied(r * self.columns + c))
     }
 
     /// The rectangle of columns `span` over rows `rows` (`[first, end)`), in metres.
@@ -322,7 +309,7 @@ impl LearnedMap {
         let mut open: Vec<((usize, usize), usize)> = Vec::new();
         for r in 0..=self.rows {
             let runs = if r < self.rows {
-                self.runs(r)
+                self.occupied_runs(r)
             } else {
                 Vec::new()
             };
@@ -367,20 +354,21 @@ impl LearnedMap {
                 nm(r as f64 * self.cell).min(self.height),
             )
         };
-        let occupied = |c: usize, r: usize, dc: isize, dr: isize| {
+        // a side of cell (c, r) on the outline: occupied on one side of it and not the other
+        let side = |c: usize, r: usize, dc: isize, dr: isize| {
             let (c, r) = (c as isize, r as isize);
             self.occupied_at(c, r) != self.occupied_at(c - dc, r - dr)
         };
         let mut edges = Vec::new();
         // horizontal sides: between row r − 1 and row r, along the columns
         for r in 0..=self.rows {
-            for (first, end) in runs(self.columns, |c| occupied(c, r, 0, 1)) {
+            for (first, end) in runs(self.columns, |c| side(c, r, 0, 1)) {
                 edges.push(Segment::new(at(first, r), at(end, r)));
             }
         }
         // vertical sides: between column c − 1 and column c, along the rows
         for c in 0..=self.columns {
-            for (first, end) in runs(self.rows, |r| occupied(c, r, 1, 0)) {
+            for (first, end) in runs(self.rows, |r| side(c, r, 1, 0)) {
                 edges.push(Segment::new(at(c, first), at(c, end)));
             }
         }
