@@ -331,10 +331,7 @@ fn score<S: Simulator + Sync>(task: &Task<S>, pla: &Pla) -> (f64, u32, u64, u32)
 /// Where leg `leg` of an on-line run starts: the new positions in turn, the world's start
 /// first.
 fn leg_start<S: Simulator>(task: &Task<S>, leg: u64) -> Pose {
-    match (leg % RESTARTS as u64) as usize {
-        0 => task.world().start,
-        k => task.restarts()[k - 1],
-    }
+    task.leg_start((leg % RESTARTS as u64) as usize)
 }
 
 /// Counts legs reached in a row, and the real motions before the first of them.
@@ -399,7 +396,6 @@ pub fn model_based<S: Simulator + Sync, R: RealWorld>(
         model_legs: 0,
     });
     let mut streak = Streak::default();
-    let reach2 = model.reach_radius * model.reach_radius;
     let model_steps = (f64::from(model.max_steps) * params.model_steps).round() as u32;
     for leg in 0..params.max_legs {
         let before = run.real_motions;
@@ -440,8 +436,7 @@ pub fn model_based<S: Simulator + Sync, R: RealWorld>(
                 map.bumped(&believed, motion, &model);
             }
             let pose = simulator.pose(&robot);
-            let to = pose.position() - world.target;
-            reached = !hit && to.dot(to) <= reach2;
+            reached = !hit && task.reached(&pose);
             if reached {
                 map.reached(&believed);
             }
