@@ -410,44 +410,53 @@ fn runs(n: usize, side: impl Fn(usize) -> bool) -> Vec<(usize, usize)> {
     runs
 }
 
-/// How many of a sensor's latest checks [`SensorCheck`] weighs.
+/// How many checks in a row a sensor must fail, and read nothing else meanwhile, before
+/// [`SensorCheck`] finds it failed.
 const WINDOW: u32 = 64;
 
-/// A proximity sensor's readings checked against what the rest of the map predicts: of its
-/// latest [`WINDOW`] readings where the map predicts 1, and of those where it predicts 0,
-/// which agreed.
+/// A proximity sensor's readings checked against what the rest of the map predicts: how many
+/// predictions of 1 were counted since it last read 1 anywhere, and of 0 since it last read 0.
+/// A blind sensor never reads 1, a stuck one never 0; a working sensor that merely disagrees
+/// with the map reads the other bit somewhere, now and then, and starts its count again.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 struct History {
-    /// Bit i: whether the i-th latest reading agreed with a prediction of 1.
-    ones: u64,
-    ones_seen: u32,
-    /// Bit i: whether the i-th latest reading agreed with a prediction of 0.
-    zeros: u64,
-    zeros_seen: u32,
+    /// Predictions of 1 counted since the sensor last read 1.
+    ones_unseen: u32,
+    /// Predictions of 0 counted since the sensor last read 0.
+    zeros_unseen: u32,
     /// Where the latest check was counted: a check is counted only a cell's width from the
     /// last, so that a robot turning on the spot does not count one view many times.
     last: Option<Vec2>,
 }
 
 impl History {
-    fn record(&mut self, predicted: bool, agreed: bool) {
-        let (bits, seen) = if predicted {
-            (&mut self.ones, &mut self.ones_seen)
+    /// A reading, checked or not: either bit read ends the count of its own kind.
+    fn read(&mut self, read: bool) {
+        if read {
+            self.ones_unseen = 0;
         } else {
-            (&mut self.zeros, &mut self.zeros_seen)
+            self.zeros_unseen = 0;
+        }
+    }
+
+    /// A counted check that the map predicted `predicted` and the sensor read the other bit.
+    fn disagreed(&mut self, predicted: bool) {
+        let count = if predicted {
+            &mut self.ones_unseen
+        } else {
+            &mut self.zeros_unseen
         };
-        *bits = *bits << 1 | u64::from(agreed);
-        *seen = (*seen + 1).min(WINDOW);
+        *count = (*count + 1).min(WINDOW);
     }
 
-    /// Blind: a full window of predicted 1s, every one read as 0.
+    /// Blind: [`WINDOW`] predictions of 1 counted, and not one 1 read since the first.
     fn blind(&self) -> bool {
-        self.ones_seen == WINDOW && self.ones == 0
+        self.ones_unseen == WINDOW
     }
 
-    /// Stuck at 1: a full window of predicted 0s, every one read as 1.
+    /// Stuck at 1: [`WINDOW`] predictions of 0 counted, and not one 0 read since the first.
     fn stuck(&self) -> bool {
-        self.zeros_seen == WINDOW && self.zeros == 0
+        self.zeros_unseen == WINDOW
     }
 }
 
@@ -474,16 +483,17 @@ impl SensorCheck {
             if map.trusted() & (1 << bit) == 0 {
                 continue;
             }
+            let read = inputs & (1 << bit) != 0;
+            let h = &mut self.histories[bit];
+            h.read(read);
             let Some(predicted) = map.predicted(pose, bit, model) else {
                 continue;
             };
-            let read = inputs & (1 << bit) != 0;
-            let h = &mut self.histories[bit];
-            if h.last.is_some_and(|p| p.dist(pose.position()) < map.cell()) {
+            if read == predicted || h.last.is_some_and(|p| p.dist(pose.position()) < map.cell()) {
                 continue;
             }
             h.last = Some(pose.position());
-            h.record(predicted, read == predicted);
+            h.disagreed(predicted);
             if h.blind() || h.stuck() {
                 failed |= 1 << bit;
             }
@@ -498,6 +508,28 @@ mod tests {
     use super::*;
     use crate::ehw::handcoded;
     use crate::sim::task::Controller;
+
+    /// A sensor is found blind only after [`WINDOW`] predictions of 1 with not one 1 read
+    /// since the first of them, anywhere: one 1 read, checked or not, starts the count again.
+    #[test]
+    fn a_sensor_is_failed_only_when_it_never_reads_the_other_bit() {
+        let mut h = History::default();
+        for _ in 0..WINDOW - 1 {
+            h.read(false);
+            h.disagreed(true);
+        }
+        assert!(!h.blind());
+        h.read(true);
+        for _ in 0..WINDOW - 1 {
+            h.read(false);
+            h.disagreed(true);
+            assert!(!h.blind() && !h.stuck());
+        }
+        h.disagreed(true);
+        assert!(h.blind());
+        // the zeros it read kept the other count at 0: it is not stuck
+        assert!(!h.stuck());
+    }
 
     /// The hand-coded controller's legs in `concave`, sensing with the exact simulator and
     /// knowing its pose exactly: what it marks occupied lies near a true obstacle or wall.
