@@ -329,6 +329,10 @@ pub struct ReproduceArgs {
     /// A smoke test: 2 seeds and 60 generations.
     #[arg(long, conflicts_with = "resume")]
     pub quick: bool,
+    /// Seeds of the on-line section, from the first (default: every seed; --quick: 1); 0
+    /// leaves it out. A seed's on-line runs take about 30 CPU-minutes.
+    #[arg(long, value_name = "N", conflicts_with = "resume")]
+    pub online_seeds: Option<u64>,
     #[command(flatten)]
     pub plan: PlanFlags,
 }

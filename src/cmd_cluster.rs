@@ -151,12 +151,9 @@ fn arrays_of(plan: &PlanIn) -> (Vec<Array>, &'static str) {
     match plan {
         PlanIn::Reproduction(plan) => {
             let all = jobs::all(plan);
-            let evolutions = all.iter().filter(|j| j.after().is_none()).count();
+            let runs = all.iter().filter(|j| j.after().is_none()).count();
             (
-                vec![
-                    ("evolutions", 0, evolutions - 1),
-                    ("searches", evolutions, all.len() - 1),
-                ],
+                vec![("runs", 0, runs - 1), ("searches", runs, all.len() - 1)],
                 "reproduce",
             )
         }

@@ -11,7 +11,7 @@ use gatebot_core::ehw::pla::Pla;
 use gatebot_core::learn::online::{self, OnlineObserver, OnlineParams, OnlineRun};
 use gatebot_core::sim::fault::{Fault, Onset};
 use gatebot_core::sim::task::Task;
-use gatebot_reality::Reality;
+use gatebot_reality::{Reality, RealityParams};
 use gatebot_render::online::{LearnedMapFigure, OnlineSetup, TrialsFigure};
 use gatebot_render::{self as render, online as report};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -59,11 +59,7 @@ pub fn online(args: &OnlineArgs) -> anyhow::Result<()> {
         Some(dir) => Some(OutDir::claim(dir, &FILES, args.force)?),
         None => None,
     };
-    let noise = f64::from(args.noise);
-    let real = |key: u64, gains: [f64; 2]| {
-        Reality::new(task.world(), *task.model(), reality, noise, args.seed ^ key)
-            .with_motors(gains)
-    };
+    let real = real_world(&task, reality, args.noise, args.seed);
     let pool = crate::worker_pool(args.threads)?;
     let mut progress = Progress::new(params.max_legs, args.model_free);
     let began = Instant::now();
@@ -112,6 +108,26 @@ pub fn online(args: &OnlineArgs) -> anyhow::Result<()> {
             seconds,
             1e3 * progress.in_model.as_secs_f64() / run.real_motions.max(1) as f64
         )
+    }
+}
+
+/// Reality as the on-line robot meets it in `task`'s world: each leg (or trial) its own draw,
+/// keyed from `seed`, at noise `noise`, with the wheels' gains it is given.
+pub(crate) fn real_world(
+    task: &Task,
+    reality: RealityParams,
+    noise: u8,
+    seed: u64,
+) -> impl Fn(u64, [f64; 2]) -> Reality + Sync + '_ {
+    move |key, gains| {
+        Reality::new(
+            task.world(),
+            *task.model(),
+            reality,
+            f64::from(noise),
+            seed ^ key,
+        )
+        .with_motors(gains)
     }
 }
 
@@ -259,18 +275,15 @@ fn write_out(
             false,
         )?;
     }
-    let map = LearnedMapFigure {
-        task,
-        run,
-        last_legs: 64,
-    };
+    let record = run.record(64);
+    let map = LearnedMapFigure { task, run: &record };
     write_atomic(
         &dir.join("learned-map.svg"),
         render::svg(&map).as_bytes(),
         false,
     )?;
     write_atomic(&dir.join("learned-map.png"), &render::png(&map)?, false)?;
-    let trials = TrialsFigure { run };
+    let trials = TrialsFigure { run: &record };
     write_atomic(
         &dir.join("legs.svg"),
         render::svg(&trials).as_bytes(),

@@ -15,10 +15,12 @@ use anyhow::Context;
 use gatebot_core::experiments::jobs::{
     self, EvolutionDef, EvolutionJob, Job, SearchDef, SearchJob, TRAINING,
 };
+use gatebot_core::experiments::online::{self, OnlineDef, OnlineJob};
 use gatebot_core::experiments::plan::{Findings, MAX_SEEDS, Plan, curve_worlds};
 use gatebot_core::experiments::replays::{Curve, Replays};
 use gatebot_core::experiments::reproduce::{Experiment, RandomSearch, SeedRun};
 use gatebot_core::experiments::sim_to_real::SimToReal;
+use gatebot_core::learn::online::Record;
 use gatebot_core::sim::params::ModelParams;
 use gatebot_core::sim::task::Task;
 use gatebot_core::sim::world::World;
@@ -46,14 +48,22 @@ pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
             if !(1..=MAX_SEEDS).contains(&args.seeds) {
                 return bad("--seeds", format!("must be 1 to {MAX_SEEDS}"));
             }
-            let plan = Plan::new(args.seeds, args.generations, args.quick);
+            let mut plan = Plan::new(args.seeds, args.generations, args.quick);
+            if let Some(n) = args.online_seeds {
+                plan.online_seeds = n;
+            }
             let out = args
                 .plan
                 .out
                 .clone()
                 .unwrap_or(PathBuf::from("runs/reproduce"));
             if let Err(e) = plan.check() {
-                return bad("--generations", e);
+                let flag = if e.field == "online_seeds" {
+                    "--online-seeds"
+                } else {
+                    "--generations"
+                };
+                return bad(flag, e);
             }
             let held = prepare_out_dir(&out, &plan, args.plan.force)?;
             (plan, held)
@@ -69,11 +79,12 @@ pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
     let pool = crate::worker_pool(args.plan.threads)?;
     let started = Instant::now();
     let tasks = reproduction_tasks()?;
-    let (runs, random) = pool.install(|| run_plan(&plan, &tasks, out))?;
+    let (runs, online, random) = pool.install(|| run_plan(&plan, &tasks, out))?;
     let findings = Findings {
         plan,
         runs,
         random,
+        online,
         tasks,
         seconds: started.elapsed().as_secs_f64(),
         resumed: args.plan.resume.is_some(),
@@ -112,7 +123,7 @@ fn write_job_list(plan: &Plan, out: &Path) -> anyhow::Result<()> {
         .map(|(index, job)| {
             serde_json::json!({
                 "index": index,
-                "kind": match job { Job::Evolution(_) => "evolution", Job::Search { .. } => "random-search" },
+                "kind": match job { Job::Evolution(_) => "evolution", Job::Online(_) => "online", Job::Search { .. } => "random-search" },
                 "file": format!("jobs/{}", job.file_name()),
                 "after": job.after(),
             })
@@ -120,13 +131,17 @@ fn write_job_list(plan: &Plan, out: &Path) -> anyhow::Result<()> {
         .collect();
     write_list(out, list)?;
     let searches = all.iter().filter(|j| j.after().is_some()).count();
+    let online = all.iter().filter(|j| matches!(j, Job::Online(_))).count();
+    let evolutions = all.len() - searches - online;
     outln!(
-        "{} jobs: {} evolutions (0–{}), then {searches} random searches, each after its \
-         evolution. Run one with `gatebot job {dir} INDEX`, all on Slurm with `gatebot slurm \
-         {dir} --submit`, then `gatebot reproduce --resume {dir} --collect-only`.",
+        "{} jobs: {evolutions} evolutions (0–{}), {online} on-line runs in reality ({}–{}), \
+         then {searches} random searches, each after its evolution. Run one with `gatebot job \
+         {dir} INDEX`, all on Slurm with `gatebot slurm {dir} --submit`, then `gatebot \
+         reproduce --resume {dir} --collect-only`.",
         all.len(),
-        all.len() - searches,
-        all.len() - searches - 1,
+        evolutions - 1,
+        evolutions,
+        evolutions + online - 1,
         dir = out.display()
     )?;
     Ok(())
@@ -148,6 +163,7 @@ fn missing_jobs(plan: &Plan, out: &Path) -> anyhow::Result<Vec<String>> {
     for job in &all {
         let done = match job {
             Job::Evolution(definition) => finished_evolution(definition, out)?.is_some(),
+            Job::Online(definition) => finished_online(definition, out)?.is_some(),
             Job::Search {
                 world, evolution, ..
             } => match finished_evolution(evolution, out)? {
@@ -184,6 +200,14 @@ pub(crate) fn run_job(plan: &Plan, out: &Path, index: usize) -> anyhow::Result<(
                 Ran::Before
             } else {
                 evolve(definition.as_ref().clone(), &tasks, out, &progress)?;
+                Ran::Now
+            }
+        }
+        Job::Online(definition) => {
+            if finished_online(definition, out)?.is_some() {
+                Ran::Before
+            } else {
+                run_online(definition, &tasks, out, &progress)?;
                 Ran::Now
             }
         }
@@ -347,15 +371,18 @@ pub(crate) fn refuse_unfinished(
 
 type Runs = (
     Vec<(Experiment, Vec<SeedRun>)>,
+    Vec<(OnlineDef, Record)>,
     Vec<(String, Vec<RandomSearch>)>,
 );
 
-/// Runs every evolution of the plan, then random search in each training world with the
-/// budget the GA spent on the same seed; finished runs found in `jobs/` are kept.
+/// Runs every evolution of the plan, its on-line runs, then random search in each training
+/// world with the budget the GA spent on the same seed; finished runs found in `jobs/` are
+/// kept.
 fn run_plan(plan: &Plan, tasks: &BTreeMap<String, Task>, out: &Path) -> anyhow::Result<Runs> {
     let evolutions = jobs::evolutions(plan);
+    let online = plan.online();
     let progress = Progress::new(
-        evolutions.len() + TRAINING.len() * plan.seeds.len(),
+        evolutions.len() + online.len() + TRAINING.len() * plan.seeds.len(),
         plan.generations,
     );
     let runs: Vec<SeedRun> = evolutions
@@ -363,13 +390,18 @@ fn run_plan(plan: &Plan, tasks: &BTreeMap<String, Task>, out: &Path) -> anyhow::
         .map(|definition| evolve(definition, tasks, out, &progress))
         .collect::<anyhow::Result<_>>()?;
     let runs = jobs::runs_by_experiment(plan, runs);
+    let records: Vec<Record> = online
+        .par_iter()
+        .map(|definition| run_online(definition, tasks, out, &progress))
+        .collect::<anyhow::Result<_>>()?;
+    let online = online.into_iter().zip(records).collect();
     let searches = jobs::searches(&runs);
     let found: Vec<RandomSearch> = searches
         .par_iter()
         .map(|(w, definition)| search(w, definition, &tasks[*w], out, &progress))
         .collect::<anyhow::Result<_>>()?;
     progress.bar.finish_and_clear();
-    Ok((runs, jobs::searches_by_world(&searches, found)))
+    Ok((runs, online, jobs::searches_by_world(&searches, found)))
 }
 
 /// One bar over the whole plan, counted in generations; a random search counts as one
@@ -455,6 +487,45 @@ fn search(
     write_atomic(&path, serde_json::to_string(&job)?.as_bytes(), true)?;
     progress.finished(0);
     Ok(job.search)
+}
+
+/// One on-line run in reality at its default parameters, kept in `jobs/` as an evolution is
+/// (its progress counted as one run's).
+fn run_online(
+    definition: &OnlineDef,
+    tasks: &BTreeMap<String, Task>,
+    out: &Path,
+    progress: &Progress,
+) -> anyhow::Result<Record> {
+    if let Some(record) = finished_online(definition, out)? {
+        progress.finished(0);
+        return Ok(record);
+    }
+    let path = out.join("jobs").join(definition.file_name());
+    let task = &tasks[online::WORLD];
+    let real = crate::cmd_online::real_world(
+        task,
+        RealityParams::default(),
+        definition.noise,
+        definition.seed,
+    );
+    let record = definition.run(task, &real, &mut ());
+    let job = OnlineJob {
+        definition: definition.clone(),
+        record,
+    };
+    write_atomic(&path, serde_json::to_string(&job)?.as_bytes(), true)?;
+    progress.finished(0);
+    Ok(job.record)
+}
+
+/// The on-line run of `definition` kept in `out`'s `jobs/`, if it finished with that
+/// definition.
+fn finished_online(definition: &OnlineDef, out: &Path) -> anyhow::Result<Option<Record>> {
+    let path = out.join("jobs").join(definition.file_name());
+    Ok(read_job::<OnlineJob>(&path)?
+        .filter(|job| job.definition == *definition)
+        .map(|job| job.record))
 }
 
 /// The run of `definition` kept in `out`'s `jobs/`, if it finished with that definition.

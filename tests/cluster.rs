@@ -134,7 +134,7 @@ fn slurm_writes_two_arrays_and_a_collect_job_after_them() {
     let slurm = tmp.path().join("p/slurm");
     let read = |f: &str| std::fs::read_to_string(slurm.join(f)).unwrap();
     let evolutions = jobs.iter().filter(|j| j["after"].is_null()).count();
-    let e = read("evolutions.sbatch");
+    let e = read("runs.sbatch");
     for line in [
         "#SBATCH --partition=short",
         "#SBATCH --time=0:30:00",
@@ -218,7 +218,7 @@ fn queued() -> Vec<String> {
             "-h",
             "-o",
             "%i %T",
-            "--name=gatebot-evolutions,gatebot-searches,gatebot-collect",
+            "--name=gatebot-runs,gatebot-searches,gatebot-collect",
         ])
         .output()
         .expect("squeue runs");
@@ -294,7 +294,7 @@ fn a_reproduction_on_slurm_is_the_local_one_even_after_scancel() {
         );
         std::thread::sleep(Duration::from_millis(500));
     }
-    for name in ["gatebot-evolutions", "gatebot-searches", "gatebot-collect"] {
+    for name in ["gatebot-runs", "gatebot-searches", "gatebot-collect"] {
         let cancel = Command::new("scancel").args(["--name", name]).status();
         assert!(cancel.unwrap().success(), "scancel --name {name}");
     }

@@ -45,6 +45,8 @@ fn a_short_run_reports_the_spec_fields_the_same_on_any_thread_count() {
     assert_eq!(one["real_legs"], 6);
     assert_eq!(one["fault"], "blind:FL,F@leg=3");
     assert_eq!(one["fault_onset"]["leg"], 3);
+    // a sensor fault: whether the final controller still reads the failed sensors
+    assert!(one["ignores_failed"].is_boolean());
     assert!(one["real_motions"].as_u64().unwrap() >= 6);
     assert!(one["model_evaluations"].as_u64().unwrap() > 0);
     assert_eq!(one["controller"]["format"], "gatebot-controller");

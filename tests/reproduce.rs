@@ -1,8 +1,8 @@
 //! `gatebot reproduce`: the quick smoke test of the whole reproduction, its files and the
 //! claims it must hold even when small (the slow tier: `cargo test -- --ignored`); and, on
 //! the quick plan cut to two generations, thread-count independence and resuming, and on the
-//! tiny plan (one seed, two generations, the whole sim-to-real section), refusing to
-//! overwrite (the fast tier).
+//! tiny plan (one seed, two generations, the whole sim-to-real section, no on-line section),
+//! refusing to overwrite (the fast tier).
 
 use std::path::Path;
 
@@ -15,9 +15,19 @@ fn quick(dir: &Path, out: &str, extra: &[&str]) -> Value {
 }
 
 /// The tiny plan: every experiment and random search, for seed 1 and 2 generations, with
-/// the whole sim-to-real section (every world, level and reality seed: most of its time).
+/// the whole sim-to-real section (every world, level and reality seed: most of its time)
+/// and without the on-line section (its full runs take about 30 CPU-minutes a seed).
 fn tiny(dir: &Path, out: &str, extra: &[&str]) -> Value {
-    let plan = ["--seeds", "1", "--generations", "2", "--out", out];
+    let plan = [
+        "--seeds",
+        "1",
+        "--generations",
+        "2",
+        "--online-seeds",
+        "0",
+        "--out",
+        out,
+    ];
     reproduce(dir, &[&plan[..], extra].concat())
 }
 
@@ -245,9 +255,54 @@ fn quick_reproduction_writes_every_table_and_figure() {
     }
     assert_eq!(real["figure"]["world"], "complex");
 
+    // the paper's outlook: on-line in reality, model-based against model-free, with faults;
+    // the quick plan's runs are a few legs of seed 1, too few to succeed
+    let online = &r["online"];
+    assert_eq!(online["world"], "concave");
+    let configurations: Vec<&str> = online["configurations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["configuration"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        configurations,
+        [
+            "model-based-none",
+            "model-free-none",
+            "model-based-blind",
+            "model-based-stuck1",
+            "model-based-motor"
+        ]
+    );
+    for c in online["configurations"].as_array().unwrap() {
+        let runs = c["runs"].as_array().unwrap();
+        assert_eq!(runs.len(), 1, "{c}");
+        let run = &runs[0];
+        assert_eq!(run["seed"], 1);
+        assert!(run["real_legs"].as_u64().unwrap() >= 1, "{run}");
+        assert_eq!(c["succeeded"], u64::from(run["succeeded"] == true));
+        // a run that did not succeed bounds the median from below with what it drove
+        let median = &c["median_real_motions"];
+        assert_eq!(median["at_least"], run["succeeded"] != true);
+        assert_eq!(
+            median["value"].as_f64().unwrap(),
+            run["real_motions"].as_f64().unwrap()
+        );
+        let model_steps = run["model_robot_steps"].as_u64().unwrap();
+        assert_eq!(c["mode"] == "model-based", model_steps > 0, "{c}");
+        // a sensor fault's final controller is checked for reading the failed sensors
+        let sensor_fault = c["fault"].as_str().is_some_and(|f| !f.starts_with("motor"));
+        assert_eq!(run["ignores_failed"].is_boolean(), sensor_fault, "{c}");
+    }
+
     let md = std::fs::read_to_string(out.join("reproduction.md")).unwrap();
     assert!(
         md.contains("9. Beyond the paper: from the simulator to the real world"),
+        "{md}"
+    );
+    assert!(
+        md.contains("10. The paper's outlook: on-line evolution"),
         "{md}"
     );
     assert!(
@@ -269,6 +324,8 @@ fn quick_reproduction_writes_every_table_and_figure() {
         "fig11-handcoded",
         "fig-generalisation-curve",
         "fig10-real",
+        "online-learned-map",
+        "online-legs",
     ] {
         let file = out.join("figures").join(format!("{fig}.svg"));
         let svg = std::fs::read_to_string(&file).unwrap();
@@ -279,7 +336,7 @@ fn quick_reproduction_writes_every_table_and_figure() {
         );
     }
     let html = std::fs::read_to_string(out.join("reproduction.html")).unwrap();
-    assert_eq!(html.matches("<svg").count(), 8, "every figure inline");
+    assert_eq!(html.matches("<svg").count(), 10, "every figure inline");
     for outside in ["http://", "https://", "src=", "<link"] {
         assert!(!html.contains(outside), "self-contained: {outside}");
     }

@@ -3,7 +3,7 @@
 //! time with the fault and the downloads marked ([`TrialsFigure`]).
 
 use gatebot_core::ehw::pla::{ControllerFile, Pla};
-use gatebot_core::learn::online::{Mode, OnlineRun};
+use gatebot_core::learn::online::{Mode, OnlineRun, Record};
 use gatebot_core::sim::fault::sensor_list;
 use gatebot_core::sim::geom::Vec2;
 use gatebot_core::sim::task::Task;
@@ -75,6 +75,7 @@ pub fn online_json(setup: &OnlineSetup, run: &OnlineRun) -> Value {
             "sensors": sensor_list(mask),
             "motion": motion,
         })),
+        "ignores_failed": run.ignores_failed(),
         "downloads": run.downloads.len(),
         "controller": controller_file(run.controller(), setup, run),
     })
@@ -149,10 +150,8 @@ const TOP: f64 = 50.0;
 pub struct LearnedMapFigure<'a> {
     /// The task in the true world.
     pub task: &'a Task,
-    /// The run, model-based (with its map).
-    pub run: &'a OnlineRun,
-    /// The last legs to draw the paths of.
-    pub last_legs: u64,
+    /// The run, model-based (with its map and the paths of its last legs).
+    pub run: &'a Record,
 }
 
 impl LearnedMapFigure<'_> {
@@ -187,20 +186,29 @@ impl LearnedMapFigure<'_> {
         c.polygon(&corners, &Style::stroke(WALL, 3.0).class("wall"));
     }
 
+    /// The legs the record keeps the paths of.
+    fn legs_drawn(&self) -> u64 {
+        let path = self.run.map.as_ref().map_or(&[][..], |m| &m.path[..]);
+        match (path.first(), path.last()) {
+            (Some(a), Some(b)) => b.0 - a.0 + 1,
+            _ => 0,
+        }
+    }
+
     /// The paths of the last legs, true or believed, a polyline a leg.
     fn paths(&self, c: &mut dyn Canvas, f: &Frame, believed: bool) {
-        let last = self.run.trajectory.last().map_or(0, |s| s.leg);
-        let first = last.saturating_sub(self.last_legs.saturating_sub(1));
         let color = if believed { BELIEVED_PATH } else { TRUE_PATH };
         let mut leg = Vec::new();
         let mut current = None;
-        for s in self.run.trajectory.iter().filter(|s| s.leg >= first) {
-            if current != Some(s.leg) && !leg.is_empty() {
+        let path = self.run.map.as_ref().map_or(&[][..], |m| &m.path[..]);
+        for &(n, real, thought) in path {
+            if current != Some(n) && !leg.is_empty() {
                 c.polyline(&leg, &Style::stroke(color.alpha(0.6), 1.2).class("path"));
                 leg.clear();
             }
-            current = Some(s.leg);
-            leg.push(f.to_px(if believed { s.believed } else { s.pose }.position()));
+            current = Some(n);
+            let [x, y] = if believed { thought } else { real };
+            leg.push(f.to_px(Vec2::new(x, y)));
         }
         if !leg.is_empty() {
             c.polyline(&leg, &Style::stroke(color.alpha(0.6), 1.2).class("path"));
@@ -244,13 +252,14 @@ impl Figure for LearnedMapFigure<'_> {
         );
         Self::arena(c, &learned, world, false);
         if let Some(map) = &self.run.map {
-            let half = map.cell() / 2.0;
-            for p in map.occupied_cells() {
+            let half = map.cell / 2.0;
+            for &[x, y] in &map.occupied {
                 let corners = [(-half, -half), (half, -half), (half, half), (-half, half)]
-                    .map(|(dx, dy)| learned.to_px(Vec2::new(p.x + dx, p.y + dy)));
+                    .map(|(dx, dy)| learned.to_px(Vec2::new(x + dx, y + dy)));
                 c.polygon(&corners, &Style::fill(LEARNED.alpha(0.75)).class("learned"));
             }
-            Self::target(c, &learned, map.target(), reach);
+            let [x, y] = map.target;
+            Self::target(c, &learned, Vec2::new(x, y), reach);
         }
         self.paths(c, &learned, true);
         c.text(
@@ -263,7 +272,7 @@ impl Figure for LearnedMapFigure<'_> {
             (truth.origin.0, bottom),
             &format!(
                 "the last {} of {} real legs; true obstacles outlined on the right",
-                plural(self.last_legs, "leg"),
+                plural(self.legs_drawn(), "leg"),
                 self.run.trials.len()
             ),
             &small,
@@ -276,7 +285,7 @@ impl Figure for LearnedMapFigure<'_> {
 #[derive(Debug, Clone, Copy)]
 pub struct TrialsFigure<'a> {
     /// The run.
-    pub run: &'a OnlineRun,
+    pub run: &'a Record,
 }
 
 const CHART_W: f64 = 820.0;
@@ -329,9 +338,9 @@ impl Figure for TrialsFigure<'_> {
             &format!("real motions per {unit}, {}", run.mode.as_str()),
             &TextStyle::new(TITLE_SIZE, INK).class("title"),
         );
-        for d in run.downloads.iter().skip(1) {
-            let legs: u64 = run.trials.iter().map(|t| u64::from(t.legs)).sum();
-            let at = x(d.after_legs as f64 / legs.max(1) as f64 * n);
+        let legs = run.real_legs();
+        for &after_legs in &run.downloads {
+            let at = x(after_legs as f64 / legs.max(1) as f64 * n);
             c.line(
                 (at, TOP + CHART_H),
                 (at, TOP + CHART_H + 6.0),
@@ -346,7 +355,7 @@ impl Figure for TrialsFigure<'_> {
                 (at, TOP + CHART_H),
                 &Style::stroke(FAULT, 2.0).class("fault"),
             );
-            let label = run.fault.map(|f| f.spec()).unwrap_or_default();
+            let label = run.fault.as_deref().unwrap_or_default();
             c.text(
                 (at + 4.0, TOP + 12.0),
                 &format!("fault {label}"),

@@ -1,5 +1,6 @@
-//! The jobs of a reproduction: one evolution (experiment × seed) or one random search (world
-//! × seed, on the budget the GA spent on that seed). A job's definition holds everything its
+//! The jobs of a reproduction: one evolution (experiment × seed), one on-line run (its
+//! configuration × seed) or one random search (world × seed, on the budget the GA spent on
+//! that seed). A job's definition holds everything its
 //! result depends on — the model version, the experiment, the worlds' text, the seed — so a
 //! finished job kept in a file is reused only for the same definition. The command line reads
 //! and writes the job files; running one is here.
@@ -8,6 +9,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+use crate::experiments::online::OnlineDef;
 use crate::experiments::plan::Plan;
 use crate::experiments::reproduce::{self, Experiment, RandomSearch, SeedRun};
 use crate::learn::evolve::State;
@@ -135,12 +137,15 @@ pub struct SearchJob {
     pub search: RandomSearch,
 }
 
-/// One job of a plan, as `gatebot job DIR INDEX` runs it: an evolution, or a random search,
-/// which runs on the budget of robot steps its world's evolution of the same seed spent.
+/// One job of a plan, as `gatebot job DIR INDEX` runs it: an evolution, an on-line run, or a
+/// random search, which runs on the budget of robot steps its world's evolution of the same
+/// seed spent.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Job {
     /// An evolution.
     Evolution(Box<EvolutionDef>),
+    /// An on-line run in the real world.
+    Online(Box<OnlineDef>),
     /// Random search in `world`, after job `after`, the evolution of the same seed there,
     /// finished.
     Search {
@@ -158,6 +163,7 @@ impl Job {
     pub fn file_name(&self) -> String {
         match self {
             Job::Evolution(definition) => definition.file_name(),
+            Job::Online(definition) => definition.file_name(),
             Job::Search {
                 world, evolution, ..
             } => search_file(world, evolution.seed),
@@ -167,14 +173,15 @@ impl Job {
     /// The job it waits for, if any.
     pub fn after(&self) -> Option<usize> {
         match self {
-            Job::Evolution(_) => None,
+            Job::Evolution(_) | Job::Online(_) => None,
             Job::Search { after, .. } => Some(*after),
         }
     }
 }
 
-/// Every job of `plan`, numbered as a job array numbers them: its [`evolutions`], then one
-/// random search per [`TRAINING`] world and seed (in the order [`searches`] gives them).
+/// Every job of `plan`, numbered as a job array numbers them: its [`evolutions`], its on-line
+/// runs ([`Plan::online`]), then one random search per [`TRAINING`] world and seed (in the
+/// order [`searches`] gives them).
 pub fn all(plan: &Plan) -> Vec<Job> {
     let evolutions = evolutions(plan);
     let mut searches = Vec::new();
@@ -192,6 +199,7 @@ pub fn all(plan: &Plan) -> Vec<Job> {
     evolutions
         .into_iter()
         .map(|e| Job::Evolution(Box::new(e)))
+        .chain(plan.online().into_iter().map(|d| Job::Online(Box::new(d))))
         .chain(searches)
         .collect()
 }
@@ -275,10 +283,19 @@ mod tests {
         let plan = Plan::new(3, Some(5), false);
         let jobs = all(&plan);
         let evolutions = evolutions(&plan);
-        assert_eq!(jobs.len(), evolutions.len() + TRAINING.len() * 3);
+        let online = plan.online();
+        assert_eq!(
+            jobs.len(),
+            evolutions.len() + online.len() + TRAINING.len() * 3
+        );
         for (job, e) in jobs.iter().zip(&evolutions) {
             assert_eq!(job, &Job::Evolution(Box::new(e.clone())));
             assert_eq!(job.file_name(), e.file_name());
+            assert_eq!(job.after(), None);
+        }
+        for (job, d) in jobs[evolutions.len()..].iter().zip(&online) {
+            assert_eq!(job, &Job::Online(Box::new(d.clone())));
+            assert_eq!(job.file_name(), d.file_name());
             assert_eq!(job.after(), None);
         }
         // the searches as `searches` makes them from finished runs, with the same files
@@ -300,7 +317,7 @@ mod tests {
             .collect();
         let grouped = runs_by_experiment(&plan, runs);
         let defs = searches(&grouped);
-        let listed = &jobs[evolutions.len()..];
+        let listed = &jobs[evolutions.len() + online.len()..];
         assert_eq!(listed.len(), defs.len());
         for (job, (world, def)) in listed.iter().zip(&defs) {
             assert_eq!(job.file_name(), def.file_name(world));

@@ -5,7 +5,8 @@
 //! a controller in one world ([`assess`], for `run` and `assess`) and a controller minimized,
 //! with the states a world never shows it left free ([`minimization`]), and a controller's
 //! transfer from the exact simulator to another model of the world ([`transfer`]), and the
-//! reproduction's controllers in that model ([`sim_to_real`]).
+//! reproduction's controllers in that model ([`sim_to_real`]), and its on-line runs, model-based
+//! against model-free in the real world, with and without faults ([`online`]).
 //!
 //! It may use every other part of the core; nothing in the core uses it. It does no I/O: the
 //! command line reads and writes the jobs, the render crate writes the findings up.
@@ -13,6 +14,7 @@
 pub mod assess;
 pub mod jobs;
 pub mod minimization;
+pub mod online;
 pub mod plan;
 pub mod replays;
 pub mod reproduce;

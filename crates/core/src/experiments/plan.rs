@@ -9,7 +9,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::ehw::pla::{ControllerError, Pla};
 use crate::error::FieldError;
+use crate::experiments::online::OnlineDef;
 use crate::experiments::reproduce::{self, Experiment, RandomSearch, SeedRun, Spread};
+use crate::learn::online::Record;
 use crate::learn::params::GaParams;
 use crate::sim::task::{Controller, Task};
 use crate::sim::world;
@@ -34,6 +36,10 @@ pub struct Plan {
     pub generations: u32,
     /// Whether this is the `--quick` smoke test.
     pub quick: bool,
+    /// How many of the seeds, from the first, the on-line section runs with
+    /// ([`Plan::online`]); 0 (as in a plan written before it): no on-line section.
+    #[serde(default)]
+    pub online_seeds: u64,
 }
 
 impl Plan {
@@ -55,7 +61,8 @@ impl Plan {
     }
 
     /// The plan of seeds 1 to `seeds` (the quick test's two when `quick`) with at most
-    /// `generations` generations (by default [`Plan::default_generations`]).
+    /// `generations` generations (by default [`Plan::default_generations`]), its on-line
+    /// section over every seed (the quick test: over its first).
     pub fn new(seeds: u64, generations: Option<u32>, quick: bool) -> Self {
         let seeds = if quick { Self::QUICK.0 } else { seeds };
         Self {
@@ -64,6 +71,7 @@ impl Plan {
             seeds: (1..=seeds).collect(),
             generations: generations.unwrap_or(Self::default_generations(quick)),
             quick,
+            online_seeds: if quick { 1 } else { seeds },
         }
     }
 
@@ -115,6 +123,12 @@ impl Plan {
                 format!("must hold 1 to {MAX_SEEDS} seeds"),
             ));
         }
+        if self.online_seeds > self.seeds.len() as u64 {
+            return Err(FieldError::new(
+                "online_seeds",
+                format!("must be at most the plan's {} seeds", self.seeds.len()),
+            ));
+        }
         let mut distinct = self.seeds.clone();
         distinct.sort_unstable();
         distinct.dedup();
@@ -133,6 +147,8 @@ pub struct Findings {
     pub runs: Vec<(Experiment, Vec<SeedRun>)>,
     /// Random search on each training world, in seed order, on the GA's budget of that seed.
     pub random: Vec<(String, Vec<RandomSearch>)>,
+    /// The on-line runs, in the order of [`Plan::online`].
+    pub online: Vec<(OnlineDef, Record)>,
     /// The tasks of every world, by name.
     pub tasks: BTreeMap<String, Task>,
     /// Wall time of this invocation.

@@ -326,6 +326,7 @@ mod tests {
             plan,
             runs: vec![(experiment, runs)],
             random: Vec::new(),
+            online: Vec::new(),
             tasks,
             seconds: 0.0,
             resumed: false,

@@ -19,6 +19,7 @@
 //! a run is the same bits on any thread count.
 
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 use crate::ehw::pla::Pla;
 use crate::learn::ga::{self, Purpose};
@@ -34,7 +35,8 @@ use crate::sim::task::{Controller, Task};
 use crate::sim::world::RESTARTS;
 
 /// How the robot learns on-line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Mode {
     /// Evolution in the learned model, between real legs.
     ModelBased,
@@ -53,7 +55,8 @@ impl Mode {
 }
 
 /// The parameters of an on-line run, plain data.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct OnlineParams {
     /// The GA (its `generations` and `selection` are not used: the run goes on until it
     /// succeeds, with leg credit).
@@ -87,7 +90,8 @@ impl Default for OnlineParams {
 
 /// A trial on the real robot: one leg (model-based), or an individual's 64 legs, each from its
 /// new position (model-free).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Trial {
     /// Legs driven.
     pub legs: u32,
@@ -168,12 +172,128 @@ impl OnlineRun {
         &self.downloads[self.downloads.len() - 1].pla
     }
 
+    /// With a sensor fault: whether the final controller moves the same whatever the failed
+    /// sensors read (its motion table unchanged when those inputs flip).
+    pub fn ignores_failed(&self) -> Option<bool> {
+        let mask = self.fault.map_or(0, |f| f.sensors());
+        (mask != 0).then(|| {
+            let table = self.controller().motion_table();
+            (0..=255u8).all(|x| table[usize::from(x)] == table[usize::from(x & !mask)])
+        })
+    }
+
     /// Whether it completed 64 legs in a row (after the fault, with one).
     pub fn succeeded(&self) -> bool {
         match self.fault {
             None => self.legs_to_first_success.is_some(),
             Some(_) => self.real_motions_to_recover.is_some(),
         }
+    }
+}
+
+/// An on-line run as plain data, for a file: its numbers and trials, when it downloaded, and
+/// (model-based) what it learned; what its figures and a reproduction's on-line section read.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Record {
+    /// How it learned.
+    pub mode: Mode,
+    /// The fault's spec, if any.
+    pub fault: Option<String>,
+    /// Whether it completed 64 legs in a row (after the fault, with one).
+    pub succeeded: bool,
+    /// Motions executed in the real world.
+    pub real_motions: u64,
+    /// Real legs that ended on a hit.
+    pub real_hits: u64,
+    /// Controllers scored in the model.
+    pub model_evaluations: u64,
+    /// Robot steps simulated in the model.
+    pub model_robot_steps: u64,
+    /// Real legs up to the end of the first 64 in a row.
+    pub legs_to_first_success: Option<u64>,
+    /// Real motions up to the end of the first 64 in a row.
+    pub real_motions_to_first_success: Option<u64>,
+    /// The real leg and motion the fault started at.
+    pub fault_onset: Option<(u64, u64)>,
+    /// Real motions from the fault's onset to the end of 64 legs in a row after it.
+    pub real_motions_to_recover: Option<u64>,
+    /// The sensors found failed (bit i = input xi), and the real motion they were.
+    pub diagnosed: Option<(u8, u64)>,
+    /// The final controller's architecture bits.
+    pub controller: String,
+    /// With a sensor fault: whether the final controller moves the same whatever the failed
+    /// sensors read (its motion table unchanged when those inputs flip).
+    pub ignores_failed: Option<bool>,
+    /// Every trial, in order.
+    pub trials: Vec<Trial>,
+    /// The real legs driven before each download after the first.
+    pub downloads: Vec<u64>,
+    /// Model-based: the learned map and the last legs' paths.
+    pub map: Option<MapRecord>,
+}
+
+/// What a model-based run learned, as its figure draws it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MapRecord {
+    /// Side of a cell, m.
+    pub cell: f64,
+    /// The occupied cells' centres.
+    pub occupied: Vec<[f64; 2]>,
+    /// Where the robot believes the target is.
+    pub target: [f64; 2],
+    /// The real motions of the last legs: leg, true position, believed position.
+    pub path: Vec<(u64, [f64; 2], [f64; 2])>,
+}
+
+impl OnlineRun {
+    /// The run as a [`Record`], with the paths of its last `last_legs` legs.
+    pub fn record(&self, last_legs: u64) -> Record {
+        let last = self.trajectory.last().map_or(0, |s| s.leg);
+        let first = last.saturating_sub(last_legs.saturating_sub(1));
+        let map = self.map.as_ref().map(|map| MapRecord {
+            cell: map.cell(),
+            occupied: map.occupied_cells().iter().map(|p| [p.x, p.y]).collect(),
+            target: [map.target().x, map.target().y],
+            path: self
+                .trajectory
+                .iter()
+                .filter(|s| s.leg >= first)
+                .map(|s| (s.leg, [s.pose.x, s.pose.y], [s.believed.x, s.believed.y]))
+                .collect(),
+        });
+        Record {
+            mode: self.mode,
+            fault: self.fault.map(|f| f.spec()),
+            succeeded: self.succeeded(),
+            real_motions: self.real_motions,
+            real_hits: self.real_hits,
+            model_evaluations: self.model_evaluations,
+            model_robot_steps: self.model_robot_steps,
+            legs_to_first_success: self.legs_to_first_success,
+            real_motions_to_first_success: self.real_motions_to_first_success,
+            fault_onset: self.fault_onset,
+            real_motions_to_recover: self.real_motions_to_recover,
+            diagnosed: self.diagnosed,
+            controller: self.controller().to_bit_string(),
+            ignores_failed: self.ignores_failed(),
+            trials: self.trials.clone(),
+            downloads: self
+                .downloads
+                .iter()
+                .skip(1)
+                .map(|d| d.after_legs)
+                .collect(),
+            map,
+        }
+    }
+}
+
+impl Record {
+    /// Real legs driven.
+    pub fn real_legs(&self) -> u64 {
+        self.trials.iter().map(|t| u64::from(t.legs)).sum()
     }
 }
 
@@ -792,5 +912,32 @@ mod tests {
         for x in 0..=255u8 {
             assert_eq!(last.motion(x), last.motion(x & !found), "state {x}");
         }
+        // the final controller ignores the blinded sensors when both were found
+        let ignores = run.ignores_failed();
+        assert!(ignores.is_some());
+        if found == 0b0110 {
+            assert_eq!(ignores, Some(true));
+        }
+        // its record: the run's numbers, kept through a file
+        let record = run.record(4);
+        assert_eq!(record.ignores_failed, ignores);
+        assert_eq!(record.real_legs(), run.trials.len() as u64);
+        assert_eq!(record.downloads.len(), run.downloads.len() - 1);
+        let map = record.map.as_ref().unwrap();
+        let legs: Vec<u64> = map.path.iter().map(|p| p.0).collect();
+        let last_leg = run.trajectory.last().unwrap().leg;
+        assert!(
+            legs.iter().all(|&l| l + 4 > last_leg),
+            "only the last 4 legs' path"
+        );
+        assert_eq!(
+            legs.len(),
+            run.trajectory
+                .iter()
+                .filter(|s| s.leg + 4 > last_leg)
+                .count()
+        );
+        let text = serde_json::to_string(&record).unwrap();
+        assert_eq!(serde_json::from_str::<Record>(&text).unwrap(), record);
     }
 }

@@ -6,6 +6,7 @@
 //! then printed as Markdown and as HTML, so the two never disagree.
 
 use gatebot_core::ehw::handcoded;
+use gatebot_core::experiments::online::WORLD as ONLINE_WORLD;
 use gatebot_core::experiments::plan::{Findings, Plan, TRAINED_ON, solved_at};
 use gatebot_core::experiments::replays::{Curve, ReplayError, Replays};
 use gatebot_core::experiments::reproduce::{
@@ -19,6 +20,7 @@ use serde_json::{Value, json};
 use crate::document::{self, Block, FigureFile, table};
 
 mod curve;
+mod online;
 mod sim_to_real;
 
 /// The write-up of a reproduction, ready to be written to files.
@@ -47,6 +49,12 @@ pub fn write_up(
     let mut figures = figures(findings)?;
     figures.extend(curve.map(curve::figure));
     figures.extend(real.and_then(|s| sim_to_real::figure(s, &findings.tasks[FIGURE_WORLD])));
+    if !findings.online.is_empty() {
+        figures.extend(online::figures(
+            &findings.online,
+            &findings.tasks[ONLINE_WORLD],
+        ));
+    }
     let blocks = document(findings, replays, curve, real, &figures);
     let mut summary = summary_json(findings, replays);
     if let Some(curve) = curve {
@@ -54,6 +62,9 @@ pub fn write_up(
     }
     if let Some(real) = real {
         summary["sim_to_real"] = sim_to_real::json(real);
+    }
+    if !findings.online.is_empty() {
+        summary["online"] = online::json(&findings.online);
     }
     let mut json = serde_json::to_string_pretty(&summary).expect("JSON values print");
     json.push('\n');
@@ -240,6 +251,9 @@ fn document(
     }
     if let Some(real) = real {
         sim_to_real::section(real, &mut doc, figure(sim_to_real::FIGURE));
+    }
+    if !findings.online.is_empty() {
+        online::section(&findings.online, &mut doc, &figure);
     }
     how_to(&mut doc, &findings.plan);
     doc
