@@ -47,6 +47,10 @@ fn a_short_run_reports_the_spec_fields_the_same_on_any_thread_count() {
     assert_eq!(one["fault_onset"]["leg"], 3);
     // a sensor fault: whether the final controller still reads the failed sensors
     assert!(one["ignores_failed"].is_boolean());
+    for key in ["map_precision", "map_recall"] {
+        let share = one[key].as_f64().unwrap();
+        assert!((0.0..=1.0).contains(&share), "{key}: {share}");
+    }
     assert!(one["real_motions"].as_u64().unwrap() >= 6);
     assert!(one["model_evaluations"].as_u64().unwrap() > 0);
     assert_eq!(one["controller"]["format"], "gatebot-controller");

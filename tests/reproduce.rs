@@ -291,6 +291,16 @@ fn quick_reproduction_writes_every_table_and_figure() {
         );
         let model_steps = run["model_robot_steps"].as_u64().unwrap();
         assert_eq!(c["mode"] == "model-based", model_steps > 0, "{c}");
+        // a model-based run's map, scored against the true world
+        assert_eq!(
+            c["mode"] == "model-based",
+            run["map_agreement"].is_object(),
+            "{c}"
+        );
+        for key in ["precision", "recall"] {
+            let share = run["map_agreement"][key].as_f64().unwrap_or(0.0);
+            assert!((0.0..=1.0).contains(&share), "{run}");
+        }
         // a sensor fault's final controller is checked for reading the failed sensors
         let sensor_fault = c["fault"].as_str().is_some_and(|f| !f.starts_with("motor"));
         assert_eq!(run["ignores_failed"].is_boolean(), sensor_fault, "{c}");

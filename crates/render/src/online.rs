@@ -76,6 +76,8 @@ pub fn online_json(setup: &OnlineSetup, run: &OnlineRun) -> Value {
             "motion": motion,
         })),
         "ignores_failed": run.ignores_failed(),
+        "map_precision": run.agreement.map(|a| a.precision),
+        "map_recall": run.agreement.map(|a| a.recall),
         "downloads": run.downloads.len(),
         "controller": controller_file(run.controller(), setup, run),
     })

@@ -27,7 +27,7 @@ use crate::learn::params::GaParams;
 #[cfg(doc)]
 use crate::learn::params::Selection;
 use crate::sim::fault::{Fault, FaultKind, Faulty, Onset};
-use crate::sim::learned::{LearnedMap, SensorCheck};
+use crate::sim::learned::{Agreement, LearnedMap, SensorCheck};
 use crate::sim::noisy::{NoiseParams, Noisy};
 use crate::sim::robot::{Pose, Scene};
 use crate::sim::simulator::Simulator;
@@ -162,6 +162,8 @@ pub struct OnlineRun {
     pub downloads: Vec<Download>,
     /// Model-based: the learned map at the end.
     pub map: Option<LearnedMap>,
+    /// Model-based: how well the map agrees with the true world where the robot has been.
+    pub agreement: Option<Agreement>,
     /// Model-based: every real motion.
     pub trajectory: Vec<RealStep>,
 }
@@ -243,6 +245,8 @@ pub struct MapRecord {
     pub occupied: Vec<[f64; 2]>,
     /// Where the robot believes the target is.
     pub target: [f64; 2],
+    /// How well the map agrees with the true world where the robot has been.
+    pub agreement: Agreement,
     /// The real motions of the last legs: leg, true position, believed position.
     pub path: Vec<(u64, [f64; 2], [f64; 2])>,
 }
@@ -252,10 +256,12 @@ impl OnlineRun {
     pub fn record(&self, last_legs: u64) -> Record {
         let last = self.trajectory.last().map_or(0, |s| s.leg);
         let first = last.saturating_sub(last_legs.saturating_sub(1));
-        let map = self.map.as_ref().map(|map| MapRecord {
+        let learned = self.map.as_ref().zip(self.agreement);
+        let map = learned.map(|(map, agreement)| MapRecord {
             cell: map.cell(),
             occupied: map.occupied_cells().iter().map(|p| [p.x, p.y]).collect(),
             target: [map.target().x, map.target().y],
+            agreement,
             path: self
                 .trajectory
                 .iter()
@@ -598,6 +604,8 @@ pub fn model_based<S: Simulator + Sync, R: RealWorld>(
             }
         }
     }
+    let visited: Vec<_> = run.trajectory.iter().map(|s| s.pose.position()).collect();
+    run.agreement = Some(map.agreement(world, &visited, &model));
     run.map = Some(map);
     run
 }
@@ -761,6 +769,7 @@ impl OnlineRun {
             diagnosed: None,
             downloads: Vec::new(),
             map: None,
+            agreement: None,
             trajectory: Vec::new(),
         }
     }

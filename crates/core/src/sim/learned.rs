@@ -21,6 +21,8 @@
 //! believed pose; the estimate is the centre of the cells with the most votes until the robot
 //! first reaches the target, then the mean of the believed poses at its reaches.
 
+use serde::{Deserialize, Serialize};
+
 use crate::sim::geom::{Segment, Vec2};
 use crate::sim::params::ModelParams;
 use crate::sim::robot::{FOLD, Frame, Motion, Pose, RAY_BEARINGS_DEG, Scene, target_sector};
@@ -392,6 +394,82 @@ impl LearnedMap {
     }
 }
 
+/// How near a learned cell must lie to a true edge to agree with it, m (two cells).
+pub const AGREEMENT_TOLERANCE: f64 = 0.1;
+
+/// How well a learned map agrees with the true world, where the robot has been.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Agreement {
+    /// Of the occupied cells, the share whose centre lies within [`AGREEMENT_TOLERANCE`] of a
+    /// true obstacle's edge or a wall.
+    pub precision: f64,
+    /// Of the true edges where the robot has been (points a cell apart along every obstacle
+    /// and wall, each within the sensors' reach of a real position), the share with an
+    /// occupied cell within [`AGREEMENT_TOLERANCE`].
+    pub recall: f64,
+}
+
+impl LearnedMap {
+    /// The map against `world`, the true world, where the robot was at `visited`.
+    pub fn agreement(&self, world: &World, visited: &[Vec2], model: &ModelParams) -> Agreement {
+        let edges = world.edges();
+        let occupied: Vec<usize> = (0..self.evidence.len())
+            .filter(|&k| self.is_occupied(k))
+            .collect();
+        let near_edge = |p: Vec2| {
+            edges
+                .iter()
+                .any(|e| e.dist_to_point(p) <= AGREEMENT_TOLERANCE)
+        };
+        let precise = occupied
+            .iter()
+            .filter(|&&k| near_edge(self.centre(k)))
+            .count();
+        let mut was_near = vec![false; self.evidence.len()];
+        for &p in visited {
+            if let Some(k) = self.cell_of(p) {
+                was_near[k] = true;
+            }
+        }
+        let reach = model.robot_radius() + model.sensor_range;
+        let (mut seen, mut found) = (0usize, 0usize);
+        for e in &edges {
+            let n = (e.b - e.a).norm() / self.cell;
+            for i in 0..=n.ceil() as usize {
+                let p = e.a + (e.b - e.a) * (i as f64 / n.ceil().max(1.0));
+                if !self.any_cell_near(p, reach, |k| was_near[k]) {
+                    continue;
+                }
+                seen += 1;
+                found += usize::from(
+                    self.any_cell_near(p, AGREEMENT_TOLERANCE, |k| self.is_occupied(k)),
+                );
+            }
+        }
+        let share = |a: usize, b: usize| if b == 0 { 0.0 } else { a as f64 / b as f64 };
+        Agreement {
+            precision: share(precise, occupied.len()),
+            recall: share(found, seen),
+        }
+    }
+
+    /// Whether a cell whose centre lies within `radius` of `p` is `wanted`.
+    fn any_cell_near(&self, p: Vec2, radius: f64, wanted: impl Fn(usize) -> bool) -> bool {
+        let span = |v: f64, n: usize| {
+            let lo = ((v - radius) / self.cell).floor().max(0.0) as usize;
+            let hi = (((v + radius) / self.cell).floor() as usize).min(n - 1);
+            lo..=hi
+        };
+        span(p.y, self.rows).any(|r| {
+            span(p.x, self.columns).any(|c| {
+                let k = r * self.columns + c;
+                self.centre(k).dist(p) <= radius && wanted(k)
+            })
+        })
+    }
+}
+
 /// The maximal runs of `0..n` on which `side` holds, each as `(first, end)`: `first` the
 /// first index of the run, `end` one past its last.
 fn runs(n: usize, side: impl Fn(usize) -> bool) -> Vec<(usize, usize)> {
@@ -565,6 +643,18 @@ mod tests {
             "{near} of {} occupied cells near an obstacle",
             cells.len()
         );
+        // where the robot has been, the map agrees with the world
+        let visited: Vec<Vec2> = task
+            .restarts()
+            .iter()
+            .take(16)
+            .map(|p| p.position())
+            .collect();
+        let agreement = map.agreement(&world, &visited, &model);
+        assert!(agreement.precision >= 0.5, "{agreement:?}");
+        assert!((0.0..=1.0).contains(&agreement.recall), "{agreement:?}");
+        let empty = LearnedMap::new(world.width, world.height, 0.05);
+        assert_eq!(empty.agreement(&world, &visited, &model).recall, 0.0);
         let learned = map.world(&world);
         assert_eq!(learned.width, world.width);
         assert!(!learned.obstacles.is_empty());

@@ -6,8 +6,10 @@
 //! runs (the learned map beside the true world; the real legs over time with the fault).
 
 use gatebot_core::experiments::online::{self, Bound, Configuration, OnlineDef};
+use gatebot_core::experiments::reproduce::Spread;
 use gatebot_core::learn::online::{Mode, Record};
 use gatebot_core::sim::fault::sensor_list;
+use gatebot_core::sim::learned::Agreement;
 use gatebot_core::sim::task::Task;
 use serde_json::{Value, json};
 
@@ -169,7 +171,10 @@ pub fn section(
          at most {} real legs. Model-free: every individual of the same GA drives its 64 legs \
          on the real robot. Real motions are the paper's \"interactions\": to 64 legs in a \
          row, or with a fault from its onset to the recovery; a run that did not succeed \
-         counts as at least what it drove and ranks above every run that did (a \"≥\"). \
+         counts as at least what it drove and ranks above every run that did (a \"≥\"). The \
+         learned map is scored where the robot has been: the share of its occupied cells within \
+         10 cm of a true edge, and of the true edges within its sensors' reach of its path, the \
+         share with an occupied cell within 10 cm. \
          `docs/online.md` has the method.",
         online::WORLD,
         based.map_or(0, |p| p.generations_per_update),
@@ -191,6 +196,18 @@ pub fn section(
             .map(|(_, r)| (r.model_robot_steps / r.real_motions.max(1), true))
             .collect();
         let (found, ignores) = diagnosis_text(c);
+        let agreement: Vec<_> = c
+            .runs
+            .iter()
+            .filter_map(|(_, r)| r.map.as_ref().map(|m| m.agreement))
+            .collect();
+        let share = |of: fn(&Agreement) -> f64| {
+            Spread::of(agreement.iter().map(|a| 100.0 * of(a))).map(|s| s.median)
+        };
+        let map_text = match (share(|a| a.precision), share(|a| a.recall)) {
+            (Some(p), Some(r)) => format!("{p:.0}% / {r:.0}%"),
+            _ => "—".into(),
+        };
         rows.push(vec![
             what(c),
             format!("{} of {}", c.succeeded(), c.runs.len()),
@@ -206,6 +223,7 @@ pub fn section(
             },
             bound_text(online::quantile(&legs, 0.5)),
             bound_text(online::quantile(&steps, 0.5)),
+            map_text,
             found,
             ignores,
         ]);
@@ -217,6 +235,7 @@ pub fn section(
             "real motions: median (quartiles)",
             "real legs, median",
             "model steps per real motion, median",
+            "learned map: cells on a true edge / true edges seen and mapped, median",
             "sensors found failed",
             "final controller ignores them",
         ],
@@ -268,6 +287,10 @@ pub fn json(runs: &[(OnlineDef, Record)]) -> Value {
                     "model_robot_steps": r.model_robot_steps,
                     "diagnosed": r.diagnosed.map(|(mask, _)| sensor_list(mask)),
                     "ignores_failed": r.ignores_failed,
+                    "map_agreement": r.map.as_ref().map(|m| json!({
+                        "precision": m.agreement.precision,
+                        "recall": m.agreement.recall,
+                    })),
                 })).collect::<Vec<_>>(),
             })
         }).collect::<Vec<_>>(),
