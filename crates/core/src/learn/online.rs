@@ -156,7 +156,8 @@ pub struct OnlineRun {
     pub fault_onset: Option<(u64, u64)>,
     /// Real motions from the fault's onset to the end of 64 legs in a row, all after it.
     pub real_motions_to_recover: Option<u64>,
-    /// The sensors the robot found failed (bit i = input xi), and the real motion it did.
+    /// The sensors the robot found failed (bit i = input xi), and the real motion it found the
+    /// first; the circuit on the robot is rewired then (a download).
     pub diagnosed: Option<(u8, u64)>,
     /// The controllers downloaded, in order; the first is the one it started with.
     pub downloads: Vec<Download>,
@@ -220,7 +221,7 @@ pub struct Record {
     pub fault_onset: Option<(u64, u64)>,
     /// Real motions from the fault's onset to the end of 64 legs in a row after it.
     pub real_motions_to_recover: Option<u64>,
-    /// The sensors found failed (bit i = input xi), and the real motion they were.
+    /// The sensors found failed (bit i = input xi), and the real motion the first was.
     pub diagnosed: Option<(u8, u64)>,
     /// The final controller's architecture bits.
     pub controller: String,
@@ -550,6 +551,17 @@ pub fn model_based<S: Simulator + Sync, R: RealWorld>(
                 let (earlier, at) = run.diagnosed.unwrap_or((0, run.real_motions));
                 run.diagnosed = Some((earlier | failed, at));
                 ga.disconnect(failed);
+                // the circuit on the robot is rewired at once, as every individual is
+                controller.disconnect_inputs(u32::from(failed));
+                table =
+                    Controller::from_pla(&controller).expect("on-line individuals are robot-sized");
+                let model_legs = run.downloads.last().map_or(0, |d| d.model_legs);
+                run.downloads.push(Download {
+                    after_legs: leg,
+                    after_motions: run.real_motions,
+                    pla: controller.clone(),
+                    model_legs,
+                });
             }
             map.observe(&believed, inputs, &model);
             hit = bumped;
