@@ -7,7 +7,6 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::experiments::plan::Plan;
 use crate::learn::online::{self, Mode, OnlineObserver, OnlineParams, RealWorld, Record};
 use crate::learn::params::GaParams;
 use crate::sim::fault::Fault;
@@ -126,42 +125,6 @@ pub struct OnlineJob {
     pub record: Record,
 }
 
-impl Plan {
-    /// The section's runs, configuration by configuration (model-based, model-free, then
-    /// model-based with each fault), each over the plan's first `online_seeds` seeds.
-    /// Model-free is given 50 generations (64,000 legs). The quick smoke test's runs have a
-    /// population of 4 and a few legs.
-    pub fn online(&self) -> Vec<OnlineDef> {
-        let p = OnlineParams::default();
-        let n = (self.online_seeds as usize).min(self.seeds.len());
-        let seeds = &self.seeds[..n];
-        let (population, based_legs, free_legs, per_update, faults) = if self.quick {
-            (4, 6, 4 * 64, 2, QUICK_FAULTS)
-        } else {
-            let free_legs = 50 * p.ga.population as u64 * 64;
-            let per_update = p.generations_per_update;
-            (p.ga.population, p.max_legs, free_legs, per_update, FAULTS)
-        };
-        let mut configurations = vec![
-            (Mode::ModelBased, None, based_legs),
-            (Mode::ModelFree, None, free_legs),
-        ];
-        configurations.extend(
-            faults
-                .iter()
-                .map(|f| (Mode::ModelBased, Some(*f), based_legs)),
-        );
-        configurations
-            .into_iter()
-            .flat_map(|(mode, fault, legs)| {
-                seeds
-                    .iter()
-                    .map(move |&s| OnlineDef::of(mode, fault, s, (population, legs, per_update)))
-            })
-            .collect()
-    }
-}
-
 /// A quantile of real motions over seeds where some runs did not succeed: exact, or (when a
 /// run that did not succeed enters it) only bounded below by the motions it drove.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -276,38 +239,6 @@ mod tests {
         for f in FAULTS.iter().chain(&QUICK_FAULTS) {
             assert!(Fault::parse(f).is_ok(), "{f}");
         }
-    }
-
-    #[test]
-    fn the_section_is_each_configuration_over_the_seeds() {
-        let plan = Plan::new(3, Some(5), false);
-        let defs = plan.online();
-        assert_eq!(defs.len(), 5 * 3);
-        assert_eq!(defs[0].file_name(), "online-model-based-none-seed1.json");
-        assert_eq!(defs[3].file_name(), "online-model-free-none-seed1.json");
-        assert_eq!(defs[6].file_name(), "online-model-based-blind-seed1.json");
-        let mut names: Vec<String> = defs.iter().map(OnlineDef::file_name).collect();
-        names.sort();
-        names.dedup();
-        assert_eq!(names.len(), defs.len(), "every run has a file of its own");
-        let quick = Plan::new(10, None, true).online();
-        assert_eq!(quick.len(), 5);
-        let none = Plan {
-            online_seeds: 0,
-            ..plan.clone()
-        };
-        assert!(none.online().is_empty());
-        assert!(none.check().is_ok());
-        let more = Plan {
-            online_seeds: 4,
-            ..plan
-        };
-        assert_eq!(more.check().unwrap_err().field, "online_seeds");
-        assert!(
-            quick
-                .iter()
-                .all(|d| d.seed == 1 && d.params.max_legs <= 1_280)
-        );
     }
 
     #[test]
