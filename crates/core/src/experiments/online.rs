@@ -214,7 +214,8 @@ impl Configuration<'_> {
     }
 }
 
-/// The section's runs grouped by configuration, in the order of [`Plan::online`].
+/// The section's runs grouped by configuration, in the order of
+/// [`Plan::online`](crate::experiments::plan::Plan::online).
 pub fn configurations(runs: &[(OnlineDef, Record)]) -> Vec<Configuration<'_>> {
     let mut grouped: Vec<Configuration> = Vec::new();
     for run in runs {
