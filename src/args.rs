@@ -469,6 +469,10 @@ pub struct OnlineArgs {
     /// 1 as `evolve --train-noise 1`).
     #[arg(long, value_name = "LEVEL", default_value_t = 1.0, value_parser = noise_level)]
     pub model_noise: f64,
+    /// Model-based: draws of the model's noise each controller is scored in each generation; a
+    /// leg counts in the model only when completed in every draw.
+    #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=16))]
+    pub model_draws: u32,
     /// Reality's noise level: 0 the same physics with no noise, 1 the realistic envelope, 2
     /// double.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(0..=2))]

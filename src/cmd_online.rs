@@ -42,6 +42,7 @@ pub fn online(args: &OnlineArgs) -> anyhow::Result<()> {
         generations_per_update: args.generations_per_update,
         model_noise: args.model_noise,
         model_steps: args.model_steps,
+        model_draws: args.model_draws,
         max_legs: args
             .max_legs
             .unwrap_or(if args.model_free { 200_000 } else { 2_000 }),

@@ -73,6 +73,16 @@ pub struct OnlineParams {
     /// Model-based: the share of MaxSteps a leg may take in the model and still count as
     /// completed (the real robot, slower and noisier than the model, keeps the margin).
     pub model_steps: f64,
+    /// Model-based, with `model_noise`: the draws of the noise each controller is scored in,
+    /// each generation; a leg counts only when completed in every draw, the score is their
+    /// mean (one draw lets a fragile controller pass by luck).
+    #[serde(default = "one_draw")]
+    pub model_draws: u32,
+}
+
+/// The draws of an [`OnlineParams`] that does not name them.
+fn one_draw() -> u32 {
+    1
 }
 
 impl Default for OnlineParams {
@@ -84,6 +94,7 @@ impl Default for OnlineParams {
             cell: 0.05,
             model_noise: 1.0,
             model_steps: 0.8,
+            model_draws: 1,
         }
     }
 }
@@ -638,8 +649,13 @@ fn evolve_in_model(
     let score_in = |ga: &OnlineGa, population: &[Pla], run: &mut OnlineRun| {
         let scored = match noise {
             Some(noise) => {
-                let key = key_of(seed, u64::from(ga.generation), u64::MAX);
-                score_all(&Noisy::task(model, noise, key), population, run)
+                let draws: Vec<_> = (0..params.model_draws.max(1))
+                    .map(|d| {
+                        let key = key_of(seed, u64::from(ga.generation), u64::MAX - u64::from(d));
+                        score_all(&Noisy::task(model, noise, key), population, run)
+                    })
+                    .collect();
+                in_every_draw(&draws)
             }
             None => score_all(model, population, run),
         };
@@ -666,6 +682,19 @@ fn evolve_in_model(
     let scores: Vec<f64> = scored.iter().map(|s| s.0).collect();
     let best = best_of(&scores);
     (ga.population[best].clone(), scored[best].1)
+}
+
+/// Each individual's score and legs over several draws of the model: the mean score, and the
+/// fewest legs of any draw.
+fn in_every_draw(draws: &[Vec<(f64, u32)>]) -> Vec<(f64, u32)> {
+    let n = draws.len() as f64;
+    (0..draws[0].len())
+        .map(|i| {
+            let score = draws.iter().map(|d| d[i].0).sum::<f64>() / n;
+            let legs = draws.iter().map(|d| d[i].1).min().unwrap_or(0);
+            (score, legs)
+        })
+        .collect()
 }
 
 /// Each of `population` scored in `model`, in parallel, order kept; counted in `run`.
@@ -886,6 +915,15 @@ mod tests {
         let one = free(1);
         assert_eq!(one.trials.len(), 20);
         assert_eq!(free(2), one);
+    }
+
+    /// Over several draws an individual scores their mean and keeps only the legs of its worst
+    /// draw; over one draw, that draw itself.
+    #[test]
+    fn several_draws_give_the_mean_score_and_the_fewest_legs() {
+        let draws = vec![vec![(10.0, 64), (3.0, 2)], vec![(6.0, 60), (5.0, 7)]];
+        assert_eq!(in_every_draw(&draws), vec![(8.0, 60), (4.0, 2)]);
+        assert_eq!(in_every_draw(&draws[..1]), draws[0]);
     }
 
     /// The hand-coded controller completes every leg of `convex` in the exact simulator: on-line
