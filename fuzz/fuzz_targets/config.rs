@@ -1,8 +1,9 @@
 //! Run configs: any text is refused with a one-line `ConfigError` that agrees with what serde
 //! and `validate` say on their own, or gives a config that validates, round-trips through
-//! TOML to the same value, and is usable: the GA never draws a mutation kind of weight 0,
-//! accepts the config and breeds an offspring of the robot's size, and the built-in world
-//! builds a task for its model or refuses with an error.
+//! TOML to the same value (but for `[reality]`, which is never written back), and is usable:
+//! the GA never draws a mutation kind of weight 0, accepts the config and breeds an offspring
+//! of the robot's size, and the built-in world builds a task for its model or refuses with an
+//! error.
 #![no_main]
 
 use gatebot_core::learn::params::ConfigError;
@@ -44,8 +45,13 @@ fuzz_target!(|data: &[u8]| {
     assert_eq!(unchecked.as_ref(), Ok(&config));
     assert_eq!(config.validate(), Ok(()));
 
+    // `[reality]` is reality's to read and never written back
     let back = toml::to_string(&config).expect("a config serialises");
-    assert_eq!(RunConfig::from_toml(&back), Ok(config), "{back}");
+    let written = RunConfig {
+        reality: None,
+        ..config
+    };
+    assert_eq!(RunConfig::from_toml(&back), Ok(written), "{back}");
 
     let ga = config.ga;
     let parents: Vec<Pla> = (0..2)
