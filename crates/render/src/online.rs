@@ -75,6 +75,10 @@ pub fn online_json(setup: &OnlineSetup, run: &OnlineRun) -> Value {
             "sensors": sensor_list(mask),
             "motion": motion,
         })),
+        "weak_motor": run.weak_motor.map(|(motion, gains)| json!({
+            "motion": motion,
+            "gains": gains,
+        })),
         "ignores_failed": run.ignores_failed(),
         "map_precision": run.agreement.map(|a| a.precision),
         "map_recall": run.agreement.map(|a| a.recall),
@@ -113,6 +117,12 @@ pub fn online_lines(setup: &OnlineSetup, run: &OnlineRun) -> String {
         text += &format!(
             "  found failed: {} (at real motion {motion}), disconnected\n",
             sensor_list(mask)
+        );
+    }
+    if let Some((motion, [left, right])) = run.weak_motor {
+        text += &format!(
+            "  found a weak motor (at real motion {motion}): its model's wheels end at \
+             {left:.2} and {right:.2}\n"
         );
     }
     if run.mode == Mode::ModelBased {

@@ -10,7 +10,9 @@
 //!   drifts from the real pose), and checks its
 //!   sensors against the map ([`SensorCheck`]). After each leg it fails, the GA evolves in the
 //!   exact simulator on the learned map, and the best controller is downloaded. A sensor found
-//!   failed is left out of the map and disconnected from every controller's AND array.
+//!   failed is left out of the map and disconnected from every controller's AND array; a
+//!   motor found weak ([`MotorCheck`]) makes the model's robot drive with the wheels' gains
+//!   measured.
 //! - **Model-free** ([`Mode::ModelFree`]): every individual of the GA is tried on the real
 //!   robot, its 64 legs each from its new position; the baseline.
 //!
@@ -27,7 +29,7 @@ use crate::learn::params::GaParams;
 #[cfg(doc)]
 use crate::learn::params::Selection;
 use crate::sim::fault::{Fault, FaultKind, Faulty, Onset};
-use crate::sim::learned::{Agreement, LearnedMap, SensorCheck};
+use crate::sim::learned::{Agreement, LearnedMap, MotorCheck, SensorCheck};
 use crate::sim::noisy::{NoiseParams, Noisy};
 use crate::sim::robot::{Pose, Scene};
 use crate::sim::simulator::Simulator;
@@ -170,6 +172,10 @@ pub struct OnlineRun {
     /// The sensors the robot found failed (bit i = input xi), and the real motion it found the
     /// first; the circuit on the robot is rewired then (a download).
     pub diagnosed: Option<(u8, u64)>,
+    /// Model-based: the real motion at which the robot found a motor weak ([`MotorCheck`]),
+    /// and the wheels' gains (left, right) it measured at the end, with which its model's
+    /// robot drove in the last update.
+    pub weak_motor: Option<(u64, [f64; 2])>,
     /// The controllers downloaded, in order; the first is the one it started with.
     pub downloads: Vec<Download>,
     /// Model-based: the learned map at the end.
@@ -234,6 +240,10 @@ pub struct Record {
     pub real_motions_to_recover: Option<u64>,
     /// The sensors found failed (bit i = input xi), and the real motion the first was.
     pub diagnosed: Option<(u8, u64)>,
+    /// The real motion at which a motor was found weak, and the wheels' gains measured at the
+    /// end.
+    #[serde(default)]
+    pub weak_motor: Option<(u64, [f64; 2])>,
     /// The final controller's architecture bits.
     pub controller: String,
     /// With a sensor fault: whether the final controller moves the same whatever the failed
@@ -294,6 +304,7 @@ impl OnlineRun {
             fault_onset: self.fault_onset,
             real_motions_to_recover: self.real_motions_to_recover,
             diagnosed: self.diagnosed,
+            weak_motor: self.weak_motor,
             controller: self.controller().to_bit_string(),
             ignores_failed: self.ignores_failed(),
             trials: self.trials.clone(),
@@ -521,6 +532,8 @@ pub fn model_based<S: Simulator + Sync, R: RealWorld>(
     let world = task.world();
     let mut map = LearnedMap::new(world.width, world.height, params.cell);
     let mut check = SensorCheck::default();
+    let mut motors = MotorCheck::default();
+    let mut weak_found = None;
     // odometry: the exact arc of the wheels' travel (the scene's walls are not used)
     let odometry = Scene::new(Vec::new(), world.target, &model);
     let mut ga = OnlineGa::new(params.ga, seed, start);
@@ -547,6 +560,7 @@ pub fn model_based<S: Simulator + Sync, R: RealWorld>(
         let simulator = Faulty::new(real.leg(key_of(seed, 0, leg), gains), fault, from);
         let start = leg_start(task, leg);
         let mut robot = simulator.place(start);
+        motors.placed();
         let mut believed = start;
         let (mut motions, mut reached, mut hit) = (0u32, false, false);
         while motions < model.max_steps && !reached && !hit {
@@ -576,7 +590,15 @@ pub fn model_based<S: Simulator + Sync, R: RealWorld>(
             }
             map.observe(&believed, inputs, &model);
             hit = bumped;
-            believed = match simulator.encoders(&robot) {
+            let counted = simulator.encoders(&robot);
+            if let Some((left, right)) = counted.filter(|_| !hit) {
+                let (l, r) = motion.wheel_travel();
+                let commanded = [l * model.step_length, r * model.step_length];
+                if motors.record(commanded, [left, right]) {
+                    weak_found = Some(run.real_motions);
+                }
+            }
+            believed = match counted {
                 Some((left, right)) => odometry.pose_after_wheels(&believed, left, right),
                 None if hit => believed,
                 None => odometry.pose_after(&believed, motion, 1.0),
@@ -611,7 +633,7 @@ pub fn model_based<S: Simulator + Sync, R: RealWorld>(
         if !reached {
             ga.failed_in_reality(&controller, (leg % RESTARTS as u64) as usize);
             observer.model_starts();
-            let in_model = map.task(task).with_max_steps(model_steps);
+            let in_model = map.task(task, motors.gains()).with_max_steps(model_steps);
             let (best, legs) = evolve_in_model(&mut ga, &in_model, params, &mut run);
             observer.model_ends();
             if best != controller {
@@ -627,6 +649,7 @@ pub fn model_based<S: Simulator + Sync, R: RealWorld>(
             }
         }
     }
+    run.weak_motor = weak_found.map(|found| (found, motors.gains()));
     let visited: Vec<_> = run.trajectory.iter().map(|s| s.pose.position()).collect();
     run.agreement = Some(map.agreement(world, &visited, &model));
     run.map = Some(map);
@@ -808,6 +831,7 @@ impl OnlineRun {
             fault_onset: None,
             real_motions_to_recover: None,
             diagnosed: None,
+            weak_motor: None,
             downloads: Vec::new(),
             map: None,
             agreement: None,

@@ -20,6 +20,12 @@
 //! The target: each step's camera sector votes for every cell in that sector seen from the
 //! believed pose; the estimate is the centre of the cells with the most votes until the robot
 //! first reaches the target, then the mean of the believed poses at its reaches.
+//!
+//! The motors: the robot notices a weak wheel by its encoders counting less travel than it
+//! commanded, against the other wheel ([`MotorCheck`]); its model's robot then drives with
+//! the wheels' gains it measured.
+
+use std::collections::VecDeque;
 
 use serde::{Deserialize, Serialize};
 
@@ -378,10 +384,11 @@ impl LearnedMap {
     }
 
     /// `task` in the learned model: the exact simulator on the arena's walls and the occupied
-    /// cells' [`LearnedMap::outline`], with the target where the robot believes it is, from the
+    /// cells' [`LearnedMap::outline`], with the target where the robot believes it is and its
+    /// wheels turning as it measured them (`wheels`, from [`MotorCheck::gains`]), from the
     /// same new positions (the task's world is [`LearnedMap::world`]), where the GA can evolve
     /// controllers without touching the real world.
-    pub fn task<S: Simulator>(&self, task: &Task<S>) -> Task {
+    pub fn task<S: Simulator>(&self, task: &Task<S>, wheels: [f64; 2]) -> Task {
         let world = self.world(task.world());
         let walls = World {
             obstacles: Vec::new(),
@@ -389,7 +396,7 @@ impl LearnedMap {
         };
         let mut edges = walls.edges();
         edges.extend(self.outline());
-        let scene = Scene::new(edges, world.target, task.model());
+        let scene = Scene::new(edges, world.target, task.model()).with_wheel_gains(wheels);
         task.in_simulator(world, scene)
     }
 }
@@ -581,6 +588,79 @@ impl SensorCheck {
     }
 }
 
+/// Steady motions of each wheel that [`MotorCheck`] averages over.
+const MOTOR_WINDOW: usize = 512;
+
+/// How far apart the wheels' measured gains must be, as a share of the stronger's, for
+/// [`MotorCheck`] to find a motor weak: far beyond the few per cent the wheels differ by
+/// from leg to leg.
+const MOTOR_TOLERANCE: f64 = 0.15;
+
+/// The robot's watch over its motors: each wheel's travel as its encoder counted it against
+/// the travel it was commanded, in the motions where it was commanded as in the leg's motion
+/// before, so that it was already at speed and its lag does not count. A motor is found weak
+/// when the wheels' mean gains over their last [`MOTOR_WINDOW`] such motions differ by more
+/// than [`MOTOR_TOLERANCE`] of the stronger's; from then on the model's robot drives with
+/// the measured gains ([`MotorCheck::gains`]).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct MotorCheck {
+    /// Each wheel's latest measured gains (counted ÷ commanded), oldest first.
+    measured: [VecDeque<f64>; 2],
+    /// Each wheel's travel commanded in the leg's motion before, if there was one.
+    before: Option<[f64; 2]>,
+    /// Whether a motor has been found weak.
+    found: bool,
+}
+
+impl MotorCheck {
+    /// The robot is placed for a new leg: its wheels start at rest.
+    pub fn placed(&mut self) {
+        self.before = None;
+    }
+
+    /// One motion: the travel each wheel (left, right) was `commanded` and the travel its
+    /// encoder `counted`, m; true when a motor is found weak by it.
+    pub fn record(&mut self, commanded: [f64; 2], counted: [f64; 2]) -> bool {
+        for w in 0..2 {
+            let steady = commanded[w] != 0.0 && self.before.is_some_and(|b| b[w] == commanded[w]);
+            if steady {
+                let measured = &mut self.measured[w];
+                if measured.len() == MOTOR_WINDOW {
+                    measured.pop_front();
+                }
+                measured.push_back(counted[w] / commanded[w]);
+            }
+        }
+        self.before = Some(commanded);
+        if self.found {
+            return false;
+        }
+        self.found = self
+            .means()
+            .is_some_and(|[l, r]| (l - r).abs() > MOTOR_TOLERANCE * l.max(r));
+        self.found
+    }
+
+    /// Each wheel's mean measured gain over a whole window, once both have one.
+    fn means(&self) -> Option<[f64; 2]> {
+        let full = self.measured.iter().all(|m| m.len() == MOTOR_WINDOW);
+        full.then(|| {
+            self.measured
+                .each_ref()
+                .map(|m| m.iter().sum::<f64>() / MOTOR_WINDOW as f64)
+        })
+    }
+
+    /// The wheels' gains the model's robot drives with: 1 and 1 until a motor is found weak,
+    /// then the measured means as shares of the stronger's.
+    pub fn gains(&self) -> [f64; 2] {
+        match self.means() {
+            Some([l, r]) if self.found => [l / l.max(r), r / l.max(r)],
+            _ => [1.0; 2],
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -659,7 +739,7 @@ mod tests {
         assert_eq!(learned.width, world.width);
         assert!(!learned.obstacles.is_empty());
         // the model the GA would evolve in: the same new positions, the learned obstacles
-        let model_task = map.task(&task);
+        let model_task = map.task(&task, [1.0; 2]);
         assert_eq!(model_task.restarts(), task.restarts());
         assert_eq!(model_task.world().obstacles, learned.obstacles);
         let legs = model_task.assess(&controller).legs;
@@ -697,6 +777,46 @@ mod tests {
 
     /// Before the first reach the camera's votes place the target; after, the believed poses
     /// at the reaches do.
+    /// The left wheel commanded 5 cm every motion at `gain`; the right commanded 5, 5, 0 in
+    /// turn, losing a quarter of its travel to its lag when it starts and running on a quarter
+    /// when it stops. Returns the motions at which the check found a motor weak.
+    fn drive(check: &mut MotorCheck, gain: f64, motions: usize) -> Vec<usize> {
+        let d = 0.05;
+        check.placed();
+        (0..motions)
+            .filter(|k| {
+                let (right, counted) = match k % 3 {
+                    0 => (d, 0.75 * d),
+                    1 => (d, d),
+                    _ => (0.0, 0.25 * d),
+                };
+                check.record([d, right], [gain * d, counted])
+            })
+            .collect()
+    }
+
+    /// A motor is found weak once both wheels have a window of steady motions (commanded as
+    /// the leg's motion before), and only when their gains differ by more than the tolerance;
+    /// the lag of a wheel whose command changes is not counted.
+    #[test]
+    fn a_weak_motor_is_found_from_the_steady_motions_only() {
+        let mut healthy = MotorCheck::default();
+        assert!(drive(&mut healthy, 0.9, 4 * MOTOR_WINDOW).is_empty());
+        assert_eq!(healthy.gains(), [1.0; 2]);
+        let mut weak = MotorCheck::default();
+        // the right wheel is steady once in three motions, from motion 1 on
+        assert_eq!(
+            drive(&mut weak, 0.7, 4 * MOTOR_WINDOW),
+            [1 + 3 * (MOTOR_WINDOW - 1)]
+        );
+        let [left, right] = weak.gains();
+        assert!((left - 0.7).abs() < 1e-12 && right == 1.0, "{left} {right}");
+        // a new leg: its first motion is not steady
+        weak.placed();
+        weak.record([0.05, 0.05], [0.0, 0.0]);
+        assert!((weak.gains()[0] - 0.7).abs() < 1e-12);
+    }
+
     #[test]
     fn the_target_is_where_the_camera_and_the_reaches_put_it() {
         let task = Task::builtin("concave");
@@ -731,7 +851,7 @@ mod tests {
             let frame = crate::sim::robot::Frame::new(*start);
             map.observe(start, scene.sense(&frame), &model);
         }
-        let outline = map.task(&task);
+        let outline = map.task(&task, [1.0; 2]);
         let learned = map.world(&world);
         let scene = Scene::new(learned.edges(), learned.target, &model);
         let rectangles = task.in_simulator(learned, scene);

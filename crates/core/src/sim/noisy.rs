@@ -78,7 +78,8 @@ pub struct NoisyRobot {
 
 impl Noisy {
     /// `task` for one evaluation with `noise`: every obstacle moved and turned by a draw from
-    /// `seed`, the legs' noise drawn from it too; the new positions stay `task`'s.
+    /// `seed`, the legs' noise drawn from it too; the new positions and the wheels stay
+    /// `task`'s.
     pub fn task(task: &Task, noise: NoiseParams, seed: u64) -> Task<Self> {
         let mut rng = Prng::seed_from_u64(seed);
         let mut moved = task.world().clone();
@@ -90,7 +91,8 @@ impl Noisy {
             let turn = (normal(&mut rng) * noise.obstacle_turn_deg).to_radians();
             *polygon = moved_polygon(polygon, shift, turn);
         }
-        let scene = Scene::new(moved.edges(), moved.target, task.model());
+        let scene = Scene::new(moved.edges(), moved.target, task.model())
+            .with_wheel_gains(task.simulator().wheel_gains());
         task.in_simulator(moved, Self { scene, noise, seed })
     }
 

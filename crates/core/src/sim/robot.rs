@@ -226,6 +226,9 @@ pub struct Scene {
     ray_y: [f64; 10],
     /// Each motion, by code, as a whole step applies it.
     moves: [Move; 8],
+    /// The wheels' gains, left and right: the share of a motion's travel each turns (1 and 1
+    /// unless [`Scene::with_wheel_gains`]).
+    wheel_gains: [f64; 2],
     /// Each edge as the near-edge filter and the ray tests read it, by edge index.
     prepared: Vec<Prepared>,
     /// The square of the centre distance within which an edge can matter to one step's
@@ -290,6 +293,15 @@ impl Move {
             kind,
         }
     }
+}
+
+/// Each motion, by code, for wheels that travel `gains` of `step_length` on a robot of
+/// `radius`.
+fn moves(step_length: f64, radius: f64, [left, right]: [f64; 2]) -> [Move; 8] {
+    Motion::ALL.map(|m| {
+        let (l, r) = m.wheel_travel();
+        Move::new(l * left * step_length, r * right * step_length, radius)
+    })
 }
 
 /// An edge prepared for the hot loop: what the squared distance to a point and the ray tests
@@ -422,10 +434,6 @@ impl Scene {
         let radius = model.robot_radius();
         let near = radius + model.sensor_range.max(model.step_length);
         let reach = radius + model.step_length + 1e-9;
-        let moves = Motion::ALL.map(|m| {
-            let (l, r) = m.wheel_travel();
-            Move::new(l * model.step_length, r * model.step_length, radius)
-        });
         Self {
             grid: EdgeGrid::new(&edges, near),
             prepared: edges.iter().map(Prepared::new).collect(),
@@ -436,10 +444,30 @@ impl Scene {
             step_length: model.step_length,
             ray_x: rays.map(|u| u.x),
             ray_y: rays.map(|u| u.y),
-            moves,
+            moves: moves(model.step_length, radius, [1.0; 2]),
+            wheel_gains: [1.0; 2],
             near2: near * near,
             reach2: reach * reach,
         }
+    }
+
+    /// The same scene for a robot whose left and right wheels turn `gains` (each in (0, 1])
+    /// of a motion's travel: a weak motor, as the robot has measured it.
+    pub fn with_wheel_gains(self, gains: [f64; 2]) -> Self {
+        assert!(
+            gains.iter().all(|g| *g > 0.0 && *g <= 1.0),
+            "wheel gains in (0, 1]: a step never travels further than the model's"
+        );
+        Self {
+            moves: moves(self.step_length, self.radius, gains),
+            wheel_gains: gains,
+            ..self
+        }
+    }
+
+    /// The wheels' gains, left and right.
+    pub fn wheel_gains(&self) -> [f64; 2] {
+        self.wheel_gains
     }
 
     /// The walls and obstacle edges.
@@ -950,6 +978,20 @@ mod tests {
         }
         assert_eq!(steps, 18);
         assert!((pose.pose.x - 1.85).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_weak_wheel_turns_a_forward_step_towards_its_side() {
+        let (s, from) = (scene(), at(1.0, 2.0, 0.0));
+        let moved = |s: &Scene| match s.advance(&from, Motion::Forward) {
+            Step::Moved(f) => f.pose,
+            Step::Hit => panic!("nothing is in the way"),
+        };
+        assert_eq!(moved(&scene().with_wheel_gains([1.0; 2])), moved(&s));
+        // the left wheel travels 3.5 cm, the right 5: an arc to the left, as odometry has it
+        let weak = moved(&scene().with_wheel_gains([0.7, 1.0]));
+        assert_eq!(weak, s.pose_after_wheels(&from.pose, 0.7 * 0.05, 0.05));
+        assert!(weak.heading > 0.0 && weak.x < moved(&s).x);
     }
 
     #[test]

@@ -113,16 +113,26 @@ fn what(c: &Configuration) -> String {
 }
 
 /// For a sensor fault: in how many runs the failed sensors, and only they, were found, and in
-/// how many the final controller ignores them.
+/// how many the final controller ignores them; otherwise in how many a sensor was found
+/// failed (wrongly) and a motor weak.
 fn diagnosis_text(c: &Configuration) -> (String, String) {
     let sensor = |r: &Record| r.ignores_failed.is_some();
     if !c.runs.iter().all(|(_, r)| sensor(r)) {
+        let n = c.runs.len();
         let wrong = c.runs.iter().filter(|(_, r)| r.diagnosed.is_some()).count();
-        let found = if wrong == 0 {
+        let mut found = if wrong == 0 {
             "none found failed".into()
         } else {
-            format!("{wrong} of {} found one failed", c.runs.len())
+            format!("{wrong} of {n} found one failed")
         };
+        let weak = c
+            .runs
+            .iter()
+            .filter(|(_, r)| r.weak_motor.is_some())
+            .count();
+        if weak > 0 {
+            found += &format!("; {weak} of {n} found a motor weak");
+        }
         return (found, "—".into());
     }
     let n = c.runs.len();
@@ -286,6 +296,10 @@ pub fn json(runs: &[(OnlineDef, Record)]) -> Value {
                     "real_hits": r.real_hits,
                     "model_robot_steps": r.model_robot_steps,
                     "diagnosed": r.diagnosed.map(|(mask, _)| sensor_list(mask)),
+                    "weak_motor": r.weak_motor.map(|(motion, gains)| json!({
+                        "motion": motion,
+                        "gains": gains,
+                    })),
                     "ignores_failed": r.ignores_failed,
                     "map_agreement": r.map.as_ref().map(|m| json!({
                         "precision": m.agreement.precision,
