@@ -238,6 +238,9 @@ pub struct Scene {
     /// of a path at most one step long: a robot radius + one step length (+ 1 nm).
     reach2: f64,
     grid: EdgeGrid,
+    /// The broad phase of [`Scene::advance_fast`]: the edges within `reach` of each cell, a
+    /// few of `grid`'s.
+    reach_grid: EdgeGrid,
 }
 
 /// One motion as a step applies it, computed once from the model (SPEC §2).
@@ -436,6 +439,7 @@ impl Scene {
         let reach = radius + model.step_length + 1e-9;
         Self {
             grid: EdgeGrid::new(&edges, near),
+            reach_grid: EdgeGrid::new(&edges, reach),
             prepared: edges.iter().map(Prepared::new).collect(),
             edges,
             target,
@@ -581,11 +585,11 @@ impl Scene {
 
     /// [`Scene::advance`] with [`Scene::step`]'s shortcut, so with the same answers: only the
     /// edges within a robot radius + one step length (+ 1 nm) of the centre get the exact
-    /// swept-disc test.
+    /// swept-disc test, found from a grid of its own that lists only the edges that can be.
     pub fn advance_fast(&self, frame: &Frame, motion: Motion) -> Step {
         let p = frame.position();
         let (next, path) = self.apply(frame, &self.moves[motion as usize]);
-        let hit = self.grid.candidates(p).iter().any(|&k| {
+        let hit = self.reach_grid.candidates(p).iter().any(|&k| {
             let d2 = self.dist2(k, p);
             d2 <= self.near2
                 && d2 <= self.reach2
