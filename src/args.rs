@@ -431,6 +431,15 @@ fn share(text: &str) -> Result<f64, String> {
     }
 }
 
+/// A relative error of the IR rays' range in [0, 0.3].
+fn ir_noise(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(sd) if (0.0..=0.3).contains(&sd) => Ok(sd),
+        Ok(_) => Err("must be a number in 0..=0.3".into()),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
 #[derive(Debug, Args)]
 pub struct OnlineArgs {
     /// World the robot acts in: a built-in name or a TOML file. It learns its obstacles and
@@ -473,6 +482,10 @@ pub struct OnlineArgs {
     /// leg counts in the model only when completed in every draw.
     #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=16))]
     pub model_draws: u32,
+    /// Model-based: the relative error of each IR ray's range in the model, drawn per leg as
+    /// reality's thresholds differ from sensor to sensor (0: none; reality's is 0.1).
+    #[arg(long, value_name = "SD", default_value_t = 0.0, value_parser = ir_noise)]
+    pub model_ir_noise: f64,
     /// Reality's noise level: 0 the same physics with no noise, 1 the realistic envelope, 2
     /// double.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(0..=2))]

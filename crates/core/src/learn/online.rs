@@ -80,6 +80,10 @@ pub struct OnlineParams {
     /// mean (one draw lets a fragile controller pass by luck).
     #[serde(default = "one_draw")]
     pub model_draws: u32,
+    /// Model-based, with `model_noise`: the relative error of each IR ray's range in the
+    /// model, drawn per leg ([`NoiseParams::ir_range_sd`]; 0: none).
+    #[serde(default)]
+    pub model_ir_noise: f64,
 }
 
 /// The draws of an [`OnlineParams`] that does not name them.
@@ -97,6 +101,7 @@ impl Default for OnlineParams {
             model_noise: 1.0,
             model_steps: 0.8,
             model_draws: 1,
+            model_ir_noise: 0.0,
         }
     }
 }
@@ -667,7 +672,10 @@ fn evolve_in_model(
     params: &OnlineParams,
     run: &mut OnlineRun,
 ) -> (Pla, u32) {
-    let noise = (params.model_noise > 0.0).then(|| NoiseParams::at_level(params.model_noise));
+    let noise = (params.model_noise > 0.0).then(|| NoiseParams {
+        ir_range_sd: params.model_ir_noise,
+        ..NoiseParams::at_level(params.model_noise)
+    });
     let seed = ga.seed;
     let score_in = |ga: &OnlineGa, population: &[Pla], run: &mut OnlineRun| {
         let scored = match noise {

@@ -11,6 +11,7 @@
 
 use crate::rng::{Prng, normal};
 use crate::sim::geom::{Vec2, moved_polygon, wrap_angle};
+use crate::sim::params::ModelParams;
 use crate::sim::robot::{Frame, Motion, Pose, Scene, Step};
 use crate::sim::simulator::{Simulator, leg_stream};
 use crate::sim::task::Task;
@@ -30,6 +31,10 @@ pub struct NoiseParams {
     pub obstacle_shift: f64,
     /// Per obstacle and evaluation: how far it is turned about its centre.
     pub obstacle_turn_deg: f64,
+    /// Per IR ray and leg: the relative error of its range, as reality's thresholds differ
+    /// from sensor to sensor for a whole leg (0 at every level unless set; the per-step
+    /// shifts above flip bits near a threshold only now and then).
+    pub ir_range_sd: f64,
 }
 
 impl Default for NoiseParams {
@@ -42,6 +47,7 @@ impl Default for NoiseParams {
             motion_turn_deg: 2.0,
             obstacle_shift: 0.02,
             obstacle_turn_deg: 2.0,
+            ir_range_sd: 0.0,
         }
     }
 }
@@ -56,6 +62,7 @@ impl NoiseParams {
             motion_turn_deg: d.motion_turn_deg * level,
             obstacle_shift: d.obstacle_shift * level,
             obstacle_turn_deg: d.obstacle_turn_deg * level,
+            ir_range_sd: d.ir_range_sd * level,
         }
     }
 }
@@ -67,13 +74,20 @@ pub struct Noisy {
     scene: Scene,
     noise: NoiseParams,
     seed: u64,
+    /// The IR rays' range without error, m.
+    range: f64,
 }
+
+/// The most an IR ray's range errs with [`NoiseParams::ir_range_sd`], as a share of it.
+const IR_RANGE_ERROR_MAX: f64 = 0.3;
 
 /// The robot in a noisy leg: where it is, and the leg's random stream.
 #[derive(Debug, Clone)]
 pub struct NoisyRobot {
     frame: Frame,
     rng: Prng,
+    /// Each IR ray's range in this leg, when they err.
+    ranges: Option<[f64; 10]>,
 }
 
 impl Noisy {
@@ -91,9 +105,26 @@ impl Noisy {
             let turn = (normal(&mut rng) * noise.obstacle_turn_deg).to_radians();
             *polygon = moved_polygon(polygon, shift, turn);
         }
-        let scene = Scene::new(moved.edges(), moved.target, task.model())
+        let range = task.model().sensor_range;
+        // a scene whose every edge a ray at its longest can meet
+        let longest = ModelParams {
+            sensor_range: range * (1.0 + IR_RANGE_ERROR_MAX),
+            ..*task.model()
+        };
+        let model = if noise.ir_range_sd > 0.0 {
+            &longest
+        } else {
+            task.model()
+        };
+        let scene = Scene::new(moved.edges(), moved.target, model)
             .with_wheel_gains(task.simulator().wheel_gains());
-        task.in_simulator(moved, Self { scene, noise, seed })
+        let noisy = Self {
+            scene,
+            noise,
+            seed,
+            range,
+        };
+        task.in_simulator(moved, noisy)
     }
 
     /// `frame` moved by `shift` and turned by `turn` radians (with no turn its heading's
@@ -123,9 +154,16 @@ impl Simulator for Noisy {
     type Robot = NoisyRobot;
 
     fn place(&self, pose: Pose) -> NoisyRobot {
+        let mut rng = leg_stream(self.seed ^ 0x2545_f491_4f6c_dd1d, &pose);
+        let sd = self.noise.ir_range_sd;
+        let ranges = (sd > 0.0).then(|| {
+            let error = IR_RANGE_ERROR_MAX;
+            [0; 10].map(|_| self.range * (1.0 + (normal(&mut rng) * sd).clamp(-error, error)))
+        });
         NoisyRobot {
             frame: Frame::new(pose),
-            rng: leg_stream(self.seed ^ 0x2545_f491_4f6c_dd1d, &pose),
+            rng,
+            ranges,
         }
     }
 
@@ -142,7 +180,10 @@ impl Simulator for Noisy {
         let rng = &mut robot.rng;
         let shift = Vec2::new(normal(rng) * n.sense_shift, normal(rng) * n.sense_shift);
         let seen = Self::off(&robot.frame, shift, turn(rng, n.sense_turn_deg));
-        let inputs = self.scene.sense_fast(&seen);
+        let inputs = match &robot.ranges {
+            Some(ranges) => self.scene.sense_fast_with_ranges(&seen, ranges),
+            None => self.scene.sense_fast(&seen),
+        };
         let motion = decide(inputs);
         let still = Vec2::new(0.0, 0.0);
         let from = Self::off(&robot.frame, still, turn(rng, n.motion_turn_deg));
@@ -182,6 +223,21 @@ mod tests {
         let a = noisy(3);
         assert_eq!(a, noisy(3));
         assert!((4..8).any(|s| noisy(s) != a));
+    }
+
+    /// IR ranges that err for a whole leg change what the robot senses, and so its legs, the
+    /// same way for the same seed.
+    #[test]
+    fn ir_ranges_that_err_change_the_legs() {
+        let task = Task::builtin("concave");
+        let level = NoiseParams::at_level(1.0);
+        let erring = NoiseParams {
+            ir_range_sd: 0.1,
+            ..level
+        };
+        let a = Noisy::task(&task, erring, 3).assess(&handcoded());
+        assert_eq!(a, Noisy::task(&task, erring, 3).assess(&handcoded()));
+        assert_ne!(a, Noisy::task(&task, level, 3).assess(&handcoded()));
     }
 
     #[test]

@@ -382,9 +382,10 @@ impl EdgeGrid {
         let mut pairs: Vec<(u32, u32)> = Vec::new();
         for (k, e) in edges.iter().enumerate() {
             let [min_x, max_x, min_y, max_y] = bounding_box(e);
+            let prepared = Prepared::new(e);
             for j in range(min_y, max_y, ny) {
                 for i in range(min_x, max_x, nx) {
-                    if e.dist_to_point(centre(i, j)) <= reach {
+                    if prepared.dist2(e, centre(i, j)) <= reach * reach {
                         pairs.push(((j * nx + i) as u32, k as u32));
                     }
                 }
@@ -437,9 +438,14 @@ impl Scene {
         let radius = model.robot_radius();
         let near = radius + model.sensor_range.max(model.step_length);
         let reach = radius + model.step_length + 1e-9;
+        // the two broad phases are built side by side: each is the same whichever ends first
+        let (grid, reach_grid) = rayon::join(
+            || EdgeGrid::new(&edges, near),
+            || EdgeGrid::new(&edges, reach),
+        );
         Self {
-            grid: EdgeGrid::new(&edges, near),
-            reach_grid: EdgeGrid::new(&edges, reach),
+            grid,
+            reach_grid,
             prepared: edges.iter().map(Prepared::new).collect(),
             edges,
             target,
@@ -564,19 +570,35 @@ impl Scene {
     /// the widest vector unit. For simulators that sense from one frame and move from another
     /// (the noisy model, whose sensing is shifted).
     pub fn sense_fast(&self, frame: &Frame) -> u8 {
-        wide::widest(SenseKernel { scene: self, frame })
+        wide::widest(SenseKernel {
+            scene: self,
+            frame,
+            ranges: None,
+        })
     }
 
-    /// [`Scene::sense_fast`] as compiled for the baseline processor.
+    /// [`Scene::sense_fast`] with each IR ray reaching its own `ranges[k]` beyond the
+    /// periphery instead of the sensor range (none further than the scene's: its broad phase
+    /// finds only the edges within that).
+    pub fn sense_fast_with_ranges(&self, frame: &Frame, ranges: &[f64; 10]) -> u8 {
+        wide::widest(SenseKernel {
+            scene: self,
+            frame,
+            ranges: Some(ranges),
+        })
+    }
+
+    /// [`Scene::sense_fast`] as compiled for the baseline processor, its rays reaching
+    /// `ranges` if given.
     #[inline(always)]
-    pub(crate) fn sense_portable(&self, frame: &Frame) -> u8 {
+    pub(crate) fn sense_portable(&self, frame: &Frame, ranges: Option<&[f64; 10]>) -> u8 {
         let p = frame.position();
         let mut fan = None;
         let mut rays = 0u16;
         for &k in self.grid.candidates(p) {
             if self.dist2(k, p) <= self.near2 {
                 let k = k as usize;
-                let fan = fan.get_or_insert_with(|| RayFan::new(self, frame));
+                let fan = fan.get_or_insert_with(|| RayFan::new(self, frame, ranges));
                 rays |= fan.hits(&self.edges[k], &self.prepared[k]);
             }
         }
@@ -626,7 +648,7 @@ impl Scene {
         let near = &near[..n_near];
         let mut rays = 0u16;
         if !near.is_empty() {
-            let fan = RayFan::new(self, frame);
+            let fan = RayFan::new(self, frame, None);
             for &k in near {
                 let k = k as usize;
                 rays |= fan.hits(&self.edges[k], &self.prepared[k]);
@@ -705,6 +727,7 @@ impl<D: FnOnce(u8) -> Motion> Kernel for StepKernel<'_, D> {
 struct SenseKernel<'a> {
     scene: &'a Scene,
     frame: &'a Frame,
+    ranges: Option<&'a [f64; 10]>,
 }
 
 impl Kernel for SenseKernel<'_> {
@@ -712,7 +735,7 @@ impl Kernel for SenseKernel<'_> {
 
     #[inline(always)]
     fn run(self) -> Self::Output {
-        self.scene.sense_portable(self.frame)
+        self.scene.sense_portable(self.frame, self.ranges)
     }
 }
 
@@ -761,11 +784,13 @@ struct RayFan {
 }
 
 impl RayFan {
-    /// The rays of a robot at `frame`: each coordinate as [`Scene::ray`] computes it.
+    /// The rays of a robot at `frame`: each coordinate as [`Scene::ray`] computes it, each
+    /// ray reaching `ranges[k]` beyond the periphery if given, else the sensor range.
     #[inline(always)]
-    fn new(scene: &Scene, frame: &Frame) -> Self {
+    fn new(scene: &Scene, frame: &Frame, ranges: Option<&[f64; 10]>) -> Self {
         let (p, Vec2 { x: c, y: s }) = (frame.position(), frame.dir);
-        let (near, far) = (scene.radius, scene.radius + scene.range);
+        let near = scene.radius;
+        let far = |r: usize| scene.radius + ranges.map_or(scene.range, |ranges| ranges[r]);
         let (rx, ry) = (&scene.ray_x, &scene.ray_y);
         let (mut ax, mut ay, mut bx, mut by) = ([0.0; 10], [0.0; 10], [0.0; 10], [0.0; 10]);
         for r in 0..10 {
@@ -773,7 +798,7 @@ impl RayFan {
             let ux = c * rx[r] - s * ry[r];
             let uy = s * rx[r] + c * ry[r];
             (ax[r], ay[r]) = (p.x + ux * near, p.y + uy * near);
-            (bx[r], by[r]) = (p.x + ux * far, p.y + uy * far);
+            (bx[r], by[r]) = (p.x + ux * far(r), p.y + uy * far(r));
         }
         Self { ax, ay, bx, by }
     }
@@ -863,7 +888,10 @@ mod tests {
             .map(|(i, j)| {
                 let q = Vec2::new((i as f64 + 0.5) * cell, (j as f64 + 0.5) * cell);
                 (0..edges.len() as u32)
-                    .filter(|&k| edges[k as usize].dist_to_point(q) <= reach)
+                    .filter(|&k| {
+                        let e = &edges[k as usize];
+                        Prepared::new(e).dist2(e, q) <= reach * reach
+                    })
                     .collect()
             })
             .collect()
@@ -1094,7 +1122,8 @@ mod tests {
     fn step_agrees(s: &Scene, frame: &Frame) -> bool {
         let inputs = s.sense(frame);
         inputs == s.sense_fast(frame)
-            && inputs == s.sense_portable(frame)
+            && inputs == s.sense_portable(frame, None)
+            && inputs == s.sense_fast_with_ranges(frame, &[s.range; 10])
             && Motion::ALL.iter().all(|&motion| {
                 let reference = (inputs, motion, s.advance(frame, motion));
                 s.step(frame, |_| motion) == reference
