@@ -652,10 +652,13 @@ impl MotorCheck {
     }
 
     /// The wheels' gains the model's robot drives with: 1 and 1 until a motor is found weak,
-    /// then the measured means as shares of the stronger's.
+    /// then the measured means as shares of the stronger's, in [0, 1] (a wheel that does not
+    /// turn at all is 0).
     pub fn gains(&self) -> [f64; 2] {
         match self.means() {
-            Some([l, r]) if self.found => [l / l.max(r), r / l.max(r)],
+            Some([l, r]) if self.found && l.max(r) > 0.0 => {
+                [l, r].map(|g| (g / l.max(r)).clamp(0.0, 1.0))
+            }
             _ => [1.0; 2],
         }
     }
@@ -815,6 +818,10 @@ mod tests {
         weak.placed();
         weak.record([0.05, 0.05], [0.0, 0.0]);
         assert!((weak.gains()[0] - 0.7).abs() < 1e-12);
+        // a wheel that does not turn at all
+        let mut dead = MotorCheck::default();
+        assert_eq!(drive(&mut dead, 0.0, 4 * MOTOR_WINDOW).len(), 1);
+        assert_eq!(dead.gains(), [0.0, 1.0]);
     }
 
     #[test]

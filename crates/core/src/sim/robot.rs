@@ -461,12 +461,12 @@ impl Scene {
         }
     }
 
-    /// The same scene for a robot whose left and right wheels turn `gains` (each in (0, 1])
+    /// The same scene for a robot whose left and right wheels turn `gains` (each in [0, 1])
     /// of a motion's travel: a weak motor, as the robot has measured it.
     pub fn with_wheel_gains(self, gains: [f64; 2]) -> Self {
         assert!(
-            gains.iter().all(|g| *g > 0.0 && *g <= 1.0),
-            "wheel gains in (0, 1]: a step never travels further than the model's"
+            gains.iter().all(|g| (0.0..=1.0).contains(g)),
+            "wheel gains in [0, 1]: a step never travels further than the model's"
         );
         Self {
             moves: moves(self.step_length, self.radius, gains),
