@@ -599,9 +599,9 @@ const MOTOR_TOLERANCE: f64 = 0.15;
 /// The robot's watch over its motors: each wheel's travel as its encoder counted it against
 /// the travel it was commanded, in the motions where it was commanded as in the leg's motion
 /// before, so that it was already at speed and its lag does not count. A motor is found weak
-/// when the wheels' mean gains over their last [`MOTOR_WINDOW`] such motions differ by more
-/// than [`MOTOR_TOLERANCE`] of the stronger's; from then on the model's robot drives with
-/// the measured gains ([`MotorCheck::gains`]).
+/// when the wheels' mean gains over their last 512 such motions differ by more than 15% of
+/// the stronger's; from then on the model's robot drives with the measured gains
+/// ([`MotorCheck::gains`]).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct MotorCheck {
     /// Each wheel's latest measured gains (counted ÷ commanded), oldest first.
