@@ -415,9 +415,14 @@ fn thread_count(text: &str) -> Result<usize, String> {
 
 /// A training noise level: a number in 0..=4.
 fn noise_level(text: &str) -> Result<f64, String> {
+    number_in(text, 0.0, 4.0)
+}
+
+/// A number from `low` to `high`, both included.
+fn number_in(text: &str, low: f64, high: f64) -> Result<f64, String> {
     match text.parse::<f64>() {
-        Ok(level) if (0.0..=4.0).contains(&level) => Ok(level),
-        Ok(_) => Err("must be a number in 0..=4".into()),
+        Ok(x) if (low..=high).contains(&x) => Ok(x),
+        Ok(_) => Err(format!("must be a number in {low}..={high}")),
         Err(e) => Err(e.to_string()),
     }
 }
@@ -433,11 +438,7 @@ fn share(text: &str) -> Result<f64, String> {
 
 /// A relative error of the IR rays' range in [0, 0.3].
 fn ir_noise(text: &str) -> Result<f64, String> {
-    match text.parse::<f64>() {
-        Ok(sd) if (0.0..=0.3).contains(&sd) => Ok(sd),
-        Ok(_) => Err("must be a number in 0..=0.3".into()),
-        Err(e) => Err(e.to_string()),
-    }
+    number_in(text, 0.0, 0.3)
 }
 
 #[derive(Debug, Args)]

@@ -75,16 +75,19 @@ pub fn online_json(setup: &OnlineSetup, run: &OnlineRun) -> Value {
             "sensors": sensor_list(mask),
             "motion": motion,
         })),
-        "weak_motor": run.weak_motor.map(|(motion, gains)| json!({
-            "motion": motion,
-            "gains": gains,
-        })),
+        "weak_motor": weak_motor_json(run.weak_motor),
         "ignores_failed": run.ignores_failed(),
         "map_precision": run.agreement.map(|a| a.precision),
         "map_recall": run.agreement.map(|a| a.recall),
         "downloads": run.downloads.len(),
         "controller": controller_file(run.controller(), setup, run),
     })
+}
+
+/// A weak motor found, as the JSON reports it: the real motion it was found at and the
+/// wheels' gains at the end; null if none was.
+pub fn weak_motor_json(weak_motor: Option<(u64, [f64; 2])>) -> Value {
+    json!(weak_motor.map(|(motion, gains)| json!({"motion": motion, "gains": gains})))
 }
 
 /// The run in a few lines for a terminal.

@@ -106,17 +106,16 @@ impl Noisy {
             *polygon = moved_polygon(polygon, shift, turn);
         }
         let range = task.model().sensor_range;
-        // a scene whose every edge a ray at its longest can meet
-        let longest = ModelParams {
-            sensor_range: range * (1.0 + IR_RANGE_ERROR_MAX),
+        // a scene whose broad phase holds every edge a ray at its longest can meet
+        let model = ModelParams {
+            sensor_range: if noise.ir_range_sd > 0.0 {
+                range * (1.0 + IR_RANGE_ERROR_MAX)
+            } else {
+                range
+            },
             ..*task.model()
         };
-        let model = if noise.ir_range_sd > 0.0 {
-            &longest
-        } else {
-            task.model()
-        };
-        let scene = Scene::new(moved.edges(), moved.target, model)
+        let scene = Scene::new(moved.edges(), moved.target, &model)
             .with_wheel_gains(task.simulator().wheel_gains());
         let noisy = Self {
             scene,

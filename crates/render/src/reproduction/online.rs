@@ -14,7 +14,7 @@ use gatebot_core::sim::task::Task;
 use serde_json::{Value, json};
 
 use crate::document::{Block, FigureFile, table};
-use crate::online::{LearnedMapFigure, TrialsFigure};
+use crate::online::{LearnedMapFigure, TrialsFigure, weak_motor_json};
 
 /// The learned map's figure under `figures/`.
 pub const MAP_FIGURE: &str = "online-learned-map.svg";
@@ -116,43 +116,31 @@ fn what(c: &Configuration) -> String {
 /// how many the final controller ignores them; otherwise in how many a sensor was found
 /// failed (wrongly) and a motor weak.
 fn diagnosis_text(c: &Configuration) -> (String, String) {
-    let sensor = |r: &Record| r.ignores_failed.is_some();
-    if !c.runs.iter().all(|(_, r)| sensor(r)) {
-        let n = c.runs.len();
-        let wrong = c.runs.iter().filter(|(_, r)| r.diagnosed.is_some()).count();
+    let n = c.runs.len();
+    let count =
+        |f: &dyn Fn(&OnlineDef, &Record) -> bool| c.runs.iter().filter(|(d, r)| f(d, r)).count();
+    if count(&|_, r| r.ignores_failed.is_none()) > 0 {
+        let wrong = count(&|_, r| r.diagnosed.is_some());
         let mut found = if wrong == 0 {
             "none found failed".into()
         } else {
             format!("{wrong} of {n} found one failed")
         };
-        let weak = c
-            .runs
-            .iter()
-            .filter(|(_, r)| r.weak_motor.is_some())
-            .count();
+        let weak = count(&|_, r| r.weak_motor.is_some());
         if weak > 0 {
             found += &format!("; {weak} of {n} found a motor weak");
         }
         return (found, "—".into());
     }
-    let n = c.runs.len();
-    let right = c
-        .runs
-        .iter()
-        .filter(|(d, r)| {
-            let mask = d
-                .fault
-                .as_deref()
-                .and_then(|f| gatebot_core::sim::fault::Fault::parse(f).ok())
-                .map_or(0, |f| f.sensors());
-            r.diagnosed.is_some_and(|(found, _)| found == mask)
-        })
-        .count();
-    let ignores = c
-        .runs
-        .iter()
-        .filter(|(_, r)| r.ignores_failed == Some(true))
-        .count();
+    let right = count(&|d, r| {
+        let mask = d
+            .fault
+            .as_deref()
+            .and_then(|f| gatebot_core::sim::fault::Fault::parse(f).ok())
+            .map_or(0, |f| f.sensors());
+        r.diagnosed.is_some_and(|(found, _)| found == mask)
+    });
+    let ignores = count(&|_, r| r.ignores_failed == Some(true));
     (
         format!("{right} of {n} found exactly the failed"),
         format!("{ignores} of {n}"),
@@ -296,10 +284,7 @@ pub fn json(runs: &[(OnlineDef, Record)]) -> Value {
                     "real_hits": r.real_hits,
                     "model_robot_steps": r.model_robot_steps,
                     "diagnosed": r.diagnosed.map(|(mask, _)| sensor_list(mask)),
-                    "weak_motor": r.weak_motor.map(|(motion, gains)| json!({
-                        "motion": motion,
-                        "gains": gains,
-                    })),
+                    "weak_motor": weak_motor_json(r.weak_motor),
                     "ignores_failed": r.ignores_failed,
                     "map_agreement": r.map.as_ref().map(|m| json!({
                         "precision": m.agreement.precision,
