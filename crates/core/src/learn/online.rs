@@ -377,9 +377,10 @@ struct OnlineGa {
     population: Vec<Pla>,
     /// The inputs disconnected from every individual.
     disconnected: u8,
-    /// Each controller that failed a leg in reality, and the new positions (bit k: leg k of
-    /// the cycle) it failed from.
-    real_failures: Vec<(Pla, u64)>,
+    /// Each motion table that failed a leg in reality, and the new positions (bit k: leg k of
+    /// the cycle) it failed from. A table, not the fuse bits: every circuit with the same
+    /// table drives the robot the same way, so reality has judged them all.
+    real_failures: Vec<(Controller, u64)>,
 }
 
 impl OnlineGa {
@@ -407,27 +408,29 @@ impl OnlineGa {
         }
     }
 
-    /// Records that `pla` failed, in reality, the leg from new position `position` (0–63).
-    fn failed_in_reality(&mut self, pla: &Pla, position: usize) {
+    /// Records that `table` failed, in reality, the leg from new position `position` (0–63).
+    fn failed_in_reality(&mut self, table: &Controller, position: usize) {
         let bit = 1u64 << position;
-        match self.real_failures.iter_mut().find(|(p, _)| p == pla) {
+        match self.real_failures.iter_mut().find(|(t, _)| t == table) {
             Some((_, positions)) => *positions |= bit,
-            None => self.real_failures.push((pla.clone(), bit)),
+            None => self.real_failures.push((table.clone(), bit)),
         }
     }
 
     /// `scored` (score and legs in the model of each of `population`) with what reality
-    /// showed: a leg an individual failed in reality counts as failed, whatever the model
-    /// says, so that the controller the model misjudged is not chosen again for it.
+    /// showed: a leg an individual's motion table failed in reality counts as failed,
+    /// whatever the model says, so that no circuit with the table the model misjudged is
+    /// chosen again for it.
     fn corrected(&self, population: &[Pla], scored: Vec<(f64, u32)>) -> Vec<(f64, u32)> {
         scored
             .into_iter()
             .zip(population)
             .map(|((score, legs), pla)| {
+                let table = Controller::from_pla(pla).expect("on-line individuals are robot-sized");
                 let failed = self
                     .real_failures
                     .iter()
-                    .find(|(p, _)| p == pla)
+                    .find(|(t, _)| *t == table)
                     .map_or(0, |(_, positions)| positions.count_ones());
                 (score - f64::from(failed), legs.saturating_sub(failed))
             })
@@ -636,7 +639,7 @@ pub fn model_based<S: Simulator + Sync, R: RealWorld>(
             break;
         }
         if !reached {
-            ga.failed_in_reality(&controller, (leg % RESTARTS as u64) as usize);
+            ga.failed_in_reality(&table, (leg % RESTARTS as u64) as usize);
             observer.model_starts();
             let in_model = map.task(task, motors.gains()).with_max_steps(model_steps);
             let (best, legs) = evolve_in_model(&mut ga, &in_model, params, &mut run);
@@ -947,6 +950,31 @@ mod tests {
         let one = free(1);
         assert_eq!(one.trials.len(), 20);
         assert_eq!(free(2), one);
+    }
+
+    /// A leg failed in reality counts against every circuit with the failed motion table, its
+    /// twin with other fuse bits too, and against no other table.
+    #[test]
+    fn a_real_failure_counts_against_every_circuit_with_its_table() {
+        let ga = OnlineGa::new(GaParams::default(), 4, None);
+        let pla = ga.population[1].clone();
+        let flipped = |changes_table: bool| {
+            (0..pla.bit_len()).find_map(|k| {
+                let mut other = pla.clone();
+                other.set_bit(k, !other.bit(k));
+                (changes_table != (other.motion_table() == pla.motion_table())).then_some(other)
+            })
+        };
+        let twin = flipped(false).expect("a fuse that changes no motion");
+        let other = flipped(true).expect("a fuse that changes a motion");
+        assert_ne!(twin, pla);
+        let mut ga = ga;
+        let table = Controller::from_pla(&pla).unwrap();
+        ga.failed_in_reality(&table, 5);
+        ga.failed_in_reality(&table, 9);
+        ga.failed_in_reality(&table, 5);
+        let scored = ga.corrected(&[pla, twin, other], vec![(70.0, 64); 3]);
+        assert_eq!(scored, vec![(68.0, 62), (68.0, 62), (70.0, 64)]);
     }
 
     /// Over several draws an individual scores their mean and keeps only the legs of its worst
