@@ -182,6 +182,29 @@ const FOLDED: [u8; 1024] = {
     folded
 };
 
+/// For each 10-bit ray pattern, the rays whose proximity bit it already sets: every ray of
+/// each variable [`fold_rays`] makes 1. Testing those rays further cannot change the inputs.
+const SETTLED: [u16; 1024] = {
+    let mut settled = [0u16; 1024];
+    let mut rays = 0;
+    while rays < 1024 {
+        let mut i = 0;
+        while i < 6 {
+            if rays & FOLD[i] as usize != 0 {
+                settled[rays] |= FOLD[i];
+            }
+            i += 1;
+        }
+        rays += 1;
+    }
+    settled
+};
+
+/// The rays of pattern `rays` whose proximity bit is already set.
+fn settled(rays: u16) -> u16 {
+    SETTLED[(rays & 0x3ff) as usize]
+}
+
 /// The target's sector as seen from `pose` (SPEC §2): 0 front [−45°, 45°), 1 right
 /// [45°, 135°), 2 back, 3 left [−135°, −45°), bearings clockwise from the heading.
 pub fn target_sector(frame: &Frame, target: Vec2) -> u8 {
@@ -599,7 +622,7 @@ impl Scene {
             if self.dist2(k, p) <= self.near2 {
                 let k = k as usize;
                 let fan = fan.get_or_insert_with(|| RayFan::new(self, frame, ranges));
-                rays |= fan.hits(&self.edges[k], &self.prepared[k]);
+                rays |= fan.hits(&self.edges[k], &self.prepared[k], settled(rays));
             }
         }
         fold_rays(rays) | target_sector(frame, self.target) << 6
@@ -651,7 +674,7 @@ impl Scene {
             let fan = RayFan::new(self, frame, None);
             for &k in near {
                 let k = k as usize;
-                rays |= fan.hits(&self.edges[k], &self.prepared[k]);
+                rays |= fan.hits(&self.edges[k], &self.prepared[k], settled(rays));
             }
         }
         let sector = target_sector(frame, self.target);
@@ -813,9 +836,10 @@ impl RayFan {
 
     /// Bit k set: ray k meets `e` (touching counts), exactly as [`Segment::intersects`]: the
     /// rays whose bounding box meets the edge's (prepared once per scene) are found first, all
-    /// at once, and only they get the orientation tests.
+    /// at once, and only they get the orientation tests, but for those in `settled` (rays
+    /// whose proximity bit is already 1), which are left 0.
     #[inline(always)]
-    fn hits(&self, e: &Segment, prepared: &Prepared) -> u16 {
+    fn hits(&self, e: &Segment, prepared: &Prepared, settled: u16) -> u16 {
         let e_box = prepared.bbox;
         let [e_min_x, e_max_x, e_min_y, e_max_y] = e_box;
         let mut overlap = 0u16;
@@ -828,6 +852,7 @@ impl RayFan {
                 (max_x < e_min_x) | (e_max_x < min_x) | (max_y < e_min_y) | (e_max_y < min_y);
             overlap |= u16::from(!apart) << r;
         }
+        overlap &= !settled;
         let e_dir = prepared.d;
         let mut bits = 0u16;
         while overlap != 0 {
