@@ -162,48 +162,32 @@ pub const FOLD: [u16; 6] = [
 
 /// Folds the 10 ray bits into the 6 proximity bits x0..x5.
 pub fn fold_rays(rays: u16) -> u8 {
-    FOLDED[(rays & 0x3ff) as usize]
+    FOLDED.0[(rays & 0x3ff) as usize]
 }
 
-/// [`fold_rays`] of every 10-bit ray pattern.
-const FOLDED: [u8; 1024] = {
-    let mut folded = [0u8; 1024];
+/// The rays of pattern `rays` whose proximity bit is already set: every ray of each variable
+/// [`fold_rays`] makes 1. Testing those rays further cannot change the inputs.
+fn settled(rays: u16) -> u16 {
+    FOLDED.1[(rays & 0x3ff) as usize]
+}
+
+/// For every 10-bit ray pattern, [`fold_rays`] and [`settled`].
+const FOLDED: ([u8; 1024], [u16; 1024]) = {
+    let (mut folded, mut settled) = ([0u8; 1024], [0u16; 1024]);
     let mut rays = 0;
     while rays < 1024 {
         let mut i = 0;
         while i < 6 {
             if rays & FOLD[i] as usize != 0 {
                 folded[rays] |= 1 << i;
-            }
-            i += 1;
-        }
-        rays += 1;
-    }
-    folded
-};
-
-/// For each 10-bit ray pattern, the rays whose proximity bit it already sets: every ray of
-/// each variable [`fold_rays`] makes 1. Testing those rays further cannot change the inputs.
-const SETTLED: [u16; 1024] = {
-    let mut settled = [0u16; 1024];
-    let mut rays = 0;
-    while rays < 1024 {
-        let mut i = 0;
-        while i < 6 {
-            if rays & FOLD[i] as usize != 0 {
                 settled[rays] |= FOLD[i];
             }
             i += 1;
         }
         rays += 1;
     }
-    settled
+    (folded, settled)
 };
-
-/// The rays of pattern `rays` whose proximity bit is already set.
-fn settled(rays: u16) -> u16 {
-    SETTLED[(rays & 0x3ff) as usize]
-}
 
 /// The target's sector as seen from `pose` (SPEC §2): 0 front [−45°, 45°), 1 right
 /// [45°, 135°), 2 back, 3 left [−135°, −45°), bearings clockwise from the heading.
