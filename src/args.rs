@@ -485,7 +485,7 @@ pub struct OnlineArgs {
     pub model_draws: u32,
     /// Model-based: the relative error of each IR ray's range in the model, drawn per leg as
     /// reality's thresholds differ from sensor to sensor (0: none; reality's is 0.1).
-    #[arg(long, value_name = "SD", default_value_t = 0.0, value_parser = ir_noise)]
+    #[arg(long, value_name = "SD", default_value_t = 0.1, value_parser = ir_noise)]
     pub model_ir_noise: f64,
     /// Reality's noise level: 0 the same physics with no noise, 1 the realistic envelope, 2
     /// double.

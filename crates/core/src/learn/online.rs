@@ -29,6 +29,7 @@ use crate::learn::params::GaParams;
 #[cfg(doc)]
 use crate::learn::params::Selection;
 use crate::sim::fault::{Fault, FaultKind, Faulty, Onset};
+use crate::sim::geom::Segment;
 use crate::sim::learned::{Agreement, LearnedMap, MotorCheck, SensorCheck};
 use crate::sim::noisy::{NoiseParams, Noisy};
 use crate::sim::robot::{Pose, Scene};
@@ -101,7 +102,7 @@ impl Default for OnlineParams {
             model_noise: 1.0,
             model_steps: 0.8,
             model_draws: 1,
-            model_ir_noise: 0.0,
+            model_ir_noise: 0.1,
         }
     }
 }
@@ -642,7 +643,8 @@ pub fn model_based<S: Simulator + Sync, R: RealWorld>(
             ga.failed_in_reality(&table, (leg % RESTARTS as u64) as usize);
             observer.model_starts();
             let in_model = map.task(task, motors.gains()).with_max_steps(model_steps);
-            let (best, legs) = evolve_in_model(&mut ga, &in_model, params, &mut run);
+            let bodies = map.bodies();
+            let (best, legs) = evolve_in_model(&mut ga, &in_model, &bodies, params, &mut run);
             observer.model_ends();
             if best != controller {
                 controller = best;
@@ -672,6 +674,7 @@ pub fn model_based<S: Simulator + Sync, R: RealWorld>(
 fn evolve_in_model(
     ga: &mut OnlineGa,
     model: &Task,
+    bodies: &[Vec<Segment>],
     params: &OnlineParams,
     run: &mut OnlineRun,
 ) -> (Pla, u32) {
@@ -686,7 +689,8 @@ fn evolve_in_model(
                 let draws: Vec<_> = (0..params.model_draws.max(1))
                     .map(|d| {
                         let key = key_of(seed, u64::from(ga.generation), u64::MAX - u64::from(d));
-                        score_all(&Noisy::task(model, noise, key), population, run)
+                        let noisy = Noisy::with_bodies(model, bodies, noise, key);
+                        score_all(&noisy, population, run)
                     })
                     .collect();
                 in_every_draw(&draws)

@@ -355,6 +355,65 @@ impl LearnedMap {
     /// [`LearnedMap::world`]'s rectangles for the robot's disc and rays, without the sides
     /// between two occupied cells, which nothing outside can touch.
     pub fn outline(&self) -> Vec<Segment> {
+        self.outline_sides().into_iter().map(|(s, _)| s).collect()
+    }
+
+    /// The learned obstacles as bodies: the [`LearnedMap::outline`] of each set of occupied
+    /// cells that touch (at a side or a corner), which training noise moves as one, as reality
+    /// moves an obstacle whole.
+    pub fn bodies(&self) -> Vec<Vec<Segment>> {
+        let (labels, count) = self.body_labels();
+        let mut bodies = vec![Vec::new(); count];
+        for (segment, cell) in self.outline_sides() {
+            bodies[labels[cell]].push(segment);
+        }
+        bodies
+    }
+
+    /// Each occupied cell's body (the cells that touch it at a side or a corner, and theirs),
+    /// numbered from 0 in the order of their first cell, and how many bodies there are; free
+    /// cells get `usize::MAX`.
+    fn body_labels(&self) -> (Vec<usize>, usize) {
+        let mut labels = vec![usize::MAX; self.evidence.len()];
+        let mut count = 0;
+        for first in 0..labels.len() {
+            if labels[first] != usize::MAX || !self.is_occupied(first) {
+                continue;
+            }
+            labels[first] = count;
+            let mut queue = VecDeque::from([first]);
+            while let Some(k) = queue.pop_front() {
+                let (c, r) = ((k % self.columns) as isize, (k / self.columns) as isize);
+                for (dc, dr) in [
+                    (-1, -1),
+                    (0, -1),
+                    (1, -1),
+                    (-1, 0),
+                    (1, 0),
+                    (-1, 1),
+                    (0, 1),
+                    (1, 1),
+                ] {
+                    let (nc, nr) = (c + dc, r + dr);
+                    if !self.occupied_at(nc, nr) {
+                        continue;
+                    }
+                    let n = nr as usize * self.columns + nc as usize;
+                    if labels[n] == usize::MAX {
+                        labels[n] = count;
+                        queue.push_back(n);
+                    }
+                }
+            }
+            count += 1;
+        }
+        (labels, count)
+    }
+
+    /// The [`LearnedMap::outline`]'s segments, each with an occupied cell it bounds (every
+    /// cell along a run lies in one body: two in a row on its occupied side touch at a side,
+    /// on opposite sides at a corner).
+    fn outline_sides(&self) -> Vec<(Segment, usize)> {
         let nm = |v: f64| (v * 1e9).round() / 1e9;
         let at = |c: usize, r: usize| {
             Vec2::new(
@@ -367,20 +426,30 @@ impl LearnedMap {
             let (c, r) = (c as isize, r as isize);
             self.occupied_at(c, r) != self.occupied_at(c - dc, r - dr)
         };
-        let mut edges = Vec::new();
+        // the occupied one of cell (c, r) and the cell before it
+        let occupied = |c: usize, r: usize, dc: usize, dr: usize| {
+            if self.occupied_at(c as isize, r as isize) {
+                r * self.columns + c
+            } else {
+                (r - dr) * self.columns + (c - dc)
+            }
+        };
+        let mut sides = Vec::new();
         // horizontal sides: between row r − 1 and row r, along the columns
         for r in 0..=self.rows {
             for (first, end) in runs(self.columns, |c| side(c, r, 0, 1)) {
-                edges.push(Segment::new(at(first, r), at(end, r)));
+                let segment = Segment::new(at(first, r), at(end, r));
+                sides.push((segment, occupied(first, r, 0, 1)));
             }
         }
         // vertical sides: between column c − 1 and column c, along the rows
         for c in 0..=self.columns {
             for (first, end) in runs(self.rows, |r| side(c, r, 1, 0)) {
-                edges.push(Segment::new(at(c, first), at(c, end)));
+                let segment = Segment::new(at(c, first), at(c, end));
+                sides.push((segment, occupied(c, first, 1, 0)));
             }
         }
-        edges
+        sides
     }
 
     /// `task` in the learned model: the exact simulator on the arena's walls and the occupied
@@ -776,6 +845,50 @@ mod tests {
         }
         assert!(occupied > 0);
         assert!(learned.obstacles.len() < occupied, "runs merged");
+    }
+
+    /// A map of a 1 m square in 10 cm cells with `cells` (column, row) occupied by bumps.
+    fn map_of(cells: &[(usize, usize)]) -> LearnedMap {
+        let mut map = LearnedMap::new(1.0, 1.0, 0.1);
+        for &(c, r) in cells {
+            map.evidence[r * map.columns + c][BUMPS] = BUMP;
+        }
+        map
+    }
+
+    /// Cells that touch at a side or a corner are one body; the bodies' edges are the
+    /// outline's, each round its own cells.
+    #[test]
+    fn cells_that_touch_are_one_body() {
+        let map = map_of(&[(1, 1), (2, 1), (1, 2), (3, 2), (6, 6), (7, 6), (9, 0)]);
+        let bodies = map.bodies();
+        let ends = |body: &Vec<Segment>| {
+            let mut b = [
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+            ];
+            for p in body.iter().flat_map(|s| [s.a, s.b]) {
+                b = [b[0].min(p.x), b[1].max(p.x), b[2].min(p.y), b[3].max(p.y)];
+            }
+            b
+        };
+        let boxes: Vec<_> = bodies.iter().map(ends).collect();
+        assert_eq!(
+            boxes,
+            [
+                [0.9, 1.0, 0.0, 0.1],
+                [0.1, 0.4, 0.1, 0.3],
+                [0.6, 0.8, 0.6, 0.7]
+            ]
+        );
+        let mut outline = map.outline();
+        let mut all = bodies.concat();
+        let key = |s: &Segment| [s.a.x, s.a.y, s.b.x, s.b.y].map(f64::to_bits);
+        outline.sort_by_key(key);
+        all.sort_by_key(key);
+        assert_eq!(all, outline);
     }
 
     /// Before the first reach the camera's votes place the target; after, the believed poses

@@ -10,11 +10,12 @@
 //! same bits on any thread count.
 
 use crate::rng::{Prng, normal};
-use crate::sim::geom::{Vec2, moved_polygon, wrap_angle};
+use crate::sim::geom::{Segment, Vec2, moved_polygon, wrap_angle};
 use crate::sim::params::ModelParams;
 use crate::sim::robot::{Frame, Motion, Pose, Scene, Step};
 use crate::sim::simulator::{Simulator, leg_stream};
 use crate::sim::task::Task;
+use crate::sim::world::World;
 use rand::SeedableRng;
 
 /// How much noise training adds, as standard deviations at noise level 1 (lengths in metres,
@@ -98,13 +99,49 @@ impl Noisy {
         let mut rng = Prng::seed_from_u64(seed);
         let mut moved = task.world().clone();
         for polygon in &mut moved.obstacles {
-            let shift = Vec2::new(
-                normal(&mut rng) * noise.obstacle_shift,
-                normal(&mut rng) * noise.obstacle_shift,
-            );
-            let turn = (normal(&mut rng) * noise.obstacle_turn_deg).to_radians();
-            *polygon = moved_polygon(polygon, shift, turn);
+            let shift = obstacle_shift(&mut rng, &noise);
+            *polygon = moved_polygon(polygon, shift, obstacle_turn(&mut rng, &noise));
         }
+        let edges = moved.edges();
+        Self::in_edges(task, moved, edges, noise, seed)
+    }
+
+    /// [`Noisy::task`] with `task`'s obstacles given as `bodies`, each a set of edges moved
+    /// and turned as one about the mean of its ends (a learned map's [`bodies`]: an obstacle
+    /// the robot found cell by cell moves whole, as in reality, with no crack between its
+    /// cells); the arena's walls stay.
+    ///
+    /// [`bodies`]: crate::sim::learned::LearnedMap::bodies
+    pub fn with_bodies(
+        task: &Task,
+        bodies: &[Vec<Segment>],
+        noise: NoiseParams,
+        seed: u64,
+    ) -> Task<Self> {
+        let mut rng = Prng::seed_from_u64(seed);
+        let walls = World {
+            obstacles: Vec::new(),
+            ..task.world().clone()
+        };
+        let mut edges = walls.edges();
+        for body in bodies {
+            let ends: Vec<Vec2> = body.iter().flat_map(|s| [s.a, s.b]).collect();
+            let shift = obstacle_shift(&mut rng, &noise);
+            let moved = moved_polygon(&ends, shift, obstacle_turn(&mut rng, &noise));
+            edges.extend(moved.chunks(2).map(|e| Segment::new(e[0], e[1])));
+        }
+        Self::in_edges(task, task.world().clone(), edges, noise, seed)
+    }
+
+    /// `task` in a noisy scene of `edges` (the obstacles as moved for this evaluation; `world`
+    /// as the task then holds it).
+    fn in_edges(
+        task: &Task,
+        world: World,
+        edges: Vec<Segment>,
+        noise: NoiseParams,
+        seed: u64,
+    ) -> Task<Self> {
         let range = task.model().sensor_range;
         // a scene whose broad phase holds every edge a ray at its longest can meet
         let model = ModelParams {
@@ -115,7 +152,7 @@ impl Noisy {
             },
             ..*task.model()
         };
-        let scene = Scene::new(moved.edges(), moved.target, &model)
+        let scene = Scene::new(edges, world.target, &model)
             .with_wheel_gains(task.simulator().wheel_gains());
         let noisy = Self {
             scene,
@@ -123,7 +160,7 @@ impl Noisy {
             seed,
             range,
         };
-        task.in_simulator(moved, noisy)
+        task.in_simulator(world, noisy)
     }
 
     /// `frame` moved by `shift` and turned by `turn` radians (with no turn its heading's
@@ -142,6 +179,19 @@ impl Noisy {
             ..pose
         })
     }
+}
+
+/// A draw of how far an obstacle is moved.
+fn obstacle_shift(rng: &mut Prng, noise: &NoiseParams) -> Vec2 {
+    Vec2::new(
+        normal(rng) * noise.obstacle_shift,
+        normal(rng) * noise.obstacle_shift,
+    )
+}
+
+/// A draw of how far an obstacle is turned about its centre, in radians.
+fn obstacle_turn(rng: &mut Prng, noise: &NoiseParams) -> f64 {
+    turn(rng, noise.obstacle_turn_deg)
 }
 
 /// A draw of a normal angle of `sd_deg` degrees, in radians.
@@ -237,6 +287,53 @@ mod tests {
         let a = Noisy::task(&task, erring, 3).assess(&handcoded());
         assert_eq!(a, Noisy::task(&task, erring, 3).assess(&handcoded()));
         assert_ne!(a, Noisy::task(&task, level, 3).assess(&handcoded()));
+    }
+
+    /// The learned bodies of a map that saw `concave` from its first new positions.
+    fn learned() -> (Task, Vec<Vec<Segment>>) {
+        let task = Task::builtin("concave");
+        let model = *task.model();
+        let world = task.world();
+        let mut map = crate::sim::learned::LearnedMap::new(world.width, world.height, 0.05);
+        for start in task.restarts().iter().take(20) {
+            map.observe(start, task.simulator().sense(&Frame::new(*start)), &model);
+        }
+        (map.task(&task, [1.0; 2]), map.bodies())
+    }
+
+    #[test]
+    fn bodies_without_noise_are_the_learned_model() {
+        let (model, bodies) = learned();
+        assert!(bodies.len() > 1);
+        let noisy = Noisy::with_bodies(&model, &bodies, NoiseParams::at_level(0.0), 4);
+        assert_eq!(noisy.assess(&handcoded()), model.assess(&handcoded()));
+    }
+
+    /// Each body moves as one rigid piece, the walls stay, and two bodies move apart.
+    #[test]
+    fn each_body_moves_whole() {
+        let (model, bodies) = learned();
+        let noisy = Noisy::with_bodies(&model, &bodies, NoiseParams::at_level(1.0), 4);
+        let edges = noisy.simulator().scene.edges();
+        let walls = 4;
+        assert_eq!(edges[..walls], model.world().edges()[..walls]);
+        let mut moved = &edges[walls..];
+        let mut shifts = Vec::new();
+        for body in &bodies {
+            let (now, rest) = moved.split_at(body.len());
+            moved = rest;
+            let ends = |b: &[Segment]| b.iter().flat_map(|s| [s.a, s.b]).collect::<Vec<_>>();
+            let (before, after) = (ends(body), ends(now));
+            for (i, j) in [(0, before.len() - 1), (1, before.len() / 2)] {
+                let d = (before[i] - before[j]).norm() - (after[i] - after[j]).norm();
+                assert!(d.abs() < 1e-12, "a body keeps its shape");
+            }
+            let shift = after[0] - before[0];
+            assert!(shift.norm() > 0.0 && shift.norm() < 0.2, "{shift:?}");
+            shifts.push(shift);
+        }
+        assert!(moved.is_empty());
+        assert!(shifts.windows(2).any(|w| w[0] != w[1]));
     }
 
     #[test]
