@@ -600,10 +600,16 @@ impl Scene {
     #[inline(always)]
     pub(crate) fn sense_portable(&self, frame: &Frame, ranges: Option<&[f64; 10]>) -> u8 {
         let p = frame.position();
+        // no ray reaches an edge further than its own range beyond the periphery (+ 1 nm
+        // against rounding), however far the scene's broad phase reaches
+        let near2 = ranges.map_or(self.near2, |ranges| {
+            let longest = ranges.iter().fold(0.0f64, |a, &r| a.max(r));
+            (self.radius + longest + 1e-9).powi(2).min(self.near2)
+        });
         let mut fan = None;
         let mut rays = 0u16;
         for &k in self.grid.candidates(p) {
-            if self.dist2(k, p) <= self.near2 {
+            if self.dist2(k, p) <= near2 {
                 let k = k as usize;
                 let fan = fan.get_or_insert_with(|| RayFan::new(self, frame, ranges));
                 rays |= fan.hits(&self.edges[k], &self.prepared[k], settled(rays));
@@ -1205,6 +1211,58 @@ mod tests {
         }
         assert!(random >= 100_000, "{random} random poses");
         assert!(boundary >= 10_000, "{boundary} boundary poses");
+    }
+
+    /// Rays of their own ranges (training noise's IR error) sense what each ray, as long as
+    /// its range, meets among the edges within the scene's reach (as [`Scene::sense`] has
+    /// them), also where a ray's far end lies on an edge: the leg's shorter reach leaves out
+    /// no edge a ray meets.
+    #[test]
+    fn rays_of_their_own_ranges_sense_what_they_meet() {
+        use crate::rng::Prng;
+        use rand::{RngExt, SeedableRng};
+        let model = ModelParams::default();
+        let world = crate::sim::world::World::builtin("concave", &model)
+            .unwrap()
+            .unwrap();
+        let longest = ModelParams {
+            sensor_range: model.sensor_range * 1.3,
+            ..model
+        };
+        let s = Scene::new(world.edges(), world.target, &longest);
+        let brute_force = |frame: &Frame, ranges: &[f64; 10]| {
+            let rays = (0..10).fold(0u16, |bits, r| {
+                let u = frame.in_world(Vec2::new(s.ray_x[r], s.ray_y[r]));
+                let p = frame.position();
+                let ray = Segment::new(p + u * s.radius, p + u * (s.radius + ranges[r]));
+                let meets = s.near_edges(p).any(|e| ray.intersects(e));
+                bits | u16::from(meets) << r
+            });
+            fold_rays(rays) | target_sector(frame, s.target) << 6
+        };
+        let mut rng = Prng::seed_from_u64(23);
+        let mut frames: Vec<Frame> = (0..20_000)
+            .map(|_| {
+                at(
+                    rng.random_range(0.0..world.width),
+                    rng.random_range(0.0..world.height),
+                    rng.random_range(-PI..PI),
+                )
+            })
+            .collect();
+        frames.extend(boundary_frames(&s, &mut rng));
+        let mut sensed = 0;
+        for frame in frames {
+            let ranges = [0; 10].map(|_| model.sensor_range * rng.random_range(0.7..1.3));
+            // a ray's far end on an edge's point, for the boundary frames' ray lengths
+            for ranges in [ranges, [s.range; 10], [model.sensor_range * 0.7; 10]] {
+                let inputs = s.sense_fast_with_ranges(&frame, &ranges);
+                assert_eq!(inputs, brute_force(&frame, &ranges), "{frame:?} {ranges:?}");
+                assert_eq!(inputs, s.sense_portable(&frame, Some(&ranges)));
+                sensed += u32::from(inputs & 0x3f != 0);
+            }
+        }
+        assert!(sensed > 5_000, "the sample must sense obstacles: {sensed}");
     }
 
     #[test]
