@@ -1101,14 +1101,19 @@ mod tests {
         }
     }
 
+    /// The built-in `concave` world for a robot of `model`.
+    fn concave(model: &ModelParams) -> crate::sim::world::World {
+        crate::sim::world::World::builtin("concave", model)
+            .unwrap()
+            .unwrap()
+    }
+
     #[test]
     fn fast_step_matches_sense_then_advance() {
         use crate::rng::Prng;
         use rand::{RngExt, SeedableRng};
         let model = ModelParams::default();
-        let world = crate::sim::world::World::builtin("concave", &model)
-            .unwrap()
-            .unwrap();
+        let world = concave(&model);
         let s = Scene::new(world.edges(), world.target, &model);
         let mut rng = Prng::seed_from_u64(9);
         let mut hits = 0;
@@ -1222,9 +1227,7 @@ mod tests {
         use crate::rng::Prng;
         use rand::{RngExt, SeedableRng};
         let model = ModelParams::default();
-        let world = crate::sim::world::World::builtin("concave", &model)
-            .unwrap()
-            .unwrap();
+        let world = concave(&model);
         let longest = ModelParams {
             sensor_range: model.sensor_range * 1.3,
             ..model
