@@ -573,8 +573,8 @@ impl Scene {
     }
 
     /// [`Scene::sense`] with [`Scene::step`]'s arithmetic, so with the same answers: the rays
-    /// laid out only when some edge is near, and tested together against each, compiled for
-    /// the widest vector unit. For simulators that sense from one frame and move from another
+    /// laid out only when the broad phase lists some edge, and tested together against each,
+    /// compiled for the widest vector unit. For simulators that sense from one frame and move from another
     /// (the noisy model, whose sensing is shifted).
     pub fn sense_fast(&self, frame: &Frame) -> u8 {
         wide::widest(SenseKernel {
@@ -599,20 +599,20 @@ impl Scene {
     /// `ranges` if given.
     #[inline(always)]
     pub(crate) fn sense_portable(&self, frame: &Frame, ranges: Option<&[f64; 10]>) -> u8 {
+        // the rays' bounding boxes first, as they turn most far edges away without the
+        // distance, and without a branch that goes either way; then the distance, as
+        // [`Scene::sense`] tests only the edges near
         let p = frame.position();
-        // no ray reaches an edge further than its own range beyond the periphery (+ 1 nm
-        // against rounding), however far the scene's broad phase reaches
-        let near2 = ranges.map_or(self.near2, |ranges| {
-            let longest = ranges.iter().fold(0.0f64, |a, &r| a.max(r));
-            (self.radius + longest + 1e-9).powi(2).min(self.near2)
-        });
-        let mut fan = None;
+        let candidates = self.grid.candidates(p);
         let mut rays = 0u16;
-        for &k in self.grid.candidates(p) {
-            if self.dist2(k, p) <= near2 {
-                let k = k as usize;
-                let fan = fan.get_or_insert_with(|| RayFan::new(self, frame, ranges));
-                rays |= fan.hits(&self.edges[k], &self.prepared[k], settled(rays));
+        if !candidates.is_empty() {
+            let fan = RayFan::new(self, frame, ranges);
+            for &k in candidates {
+                let prepared = &self.prepared[k as usize];
+                let overlap = fan.overlap(prepared) & !settled(rays);
+                if overlap != 0 && self.dist2(k, p) <= self.near2 {
+                    rays |= fan.crossings(&self.edges[k as usize], prepared, overlap);
+                }
             }
         }
         fold_rays(rays) | target_sector(frame, self.target) << 6
@@ -794,6 +794,11 @@ struct RayFan {
     /// Each ray's far end, x and y: `p + u · (radius + range)`.
     bx: [f64; 10],
     by: [f64; 10],
+    /// Each ray's bounding box: min x, max x, min y, max y.
+    min_x: [f64; 10],
+    max_x: [f64; 10],
+    min_y: [f64; 10],
+    max_y: [f64; 10],
 }
 
 impl RayFan {
@@ -813,7 +818,23 @@ impl RayFan {
             (ax[r], ay[r]) = (p.x + ux * near, p.y + uy * near);
             (bx[r], by[r]) = (p.x + ux * far(r), p.y + uy * far(r));
         }
-        Self { ax, ay, bx, by }
+        // each ray's bounding box, as `bounding_box` makes it
+        let (mut min_x, mut max_x, mut min_y, mut max_y) =
+            ([0.0; 10], [0.0; 10], [0.0; 10], [0.0; 10]);
+        for r in 0..10 {
+            (min_x[r], max_x[r]) = ordered(ax[r], bx[r]);
+            (min_y[r], max_y[r]) = ordered(ay[r], by[r]);
+        }
+        Self {
+            ax,
+            ay,
+            bx,
+            by,
+            min_x,
+            max_x,
+            min_y,
+            max_y,
+        }
     }
 
     /// Ray `r` as a segment.
@@ -825,24 +846,35 @@ impl RayFan {
     }
 
     /// Bit k set: ray k meets `e` (touching counts), exactly as [`Segment::intersects`]: the
-    /// rays whose bounding box meets the edge's (prepared once per scene) are found first, all
-    /// at once, and only they get the orientation tests, but for those in `settled` (rays
-    /// whose proximity bit is already 1), which are left 0.
+    /// rays whose bounding box meets the edge's are found first ([`RayFan::overlap`]), and
+    /// only they get the orientation tests, but for those in `settled` (rays whose proximity
+    /// bit is already 1), which are left 0.
     #[inline(always)]
     fn hits(&self, e: &Segment, prepared: &Prepared, settled: u16) -> u16 {
-        let e_box = prepared.bbox;
-        let [e_min_x, e_max_x, e_min_y, e_max_y] = e_box;
+        self.crossings(e, prepared, self.overlap(prepared) & !settled)
+    }
+
+    /// Bit k set: ray k's bounding box meets that of the edge `prepared` is of (prepared once
+    /// per scene), for all rays at once. No ray meets an edge whose box its own misses.
+    #[inline(always)]
+    fn overlap(&self, prepared: &Prepared) -> u16 {
+        let [e_min_x, e_max_x, e_min_y, e_max_y] = prepared.bbox;
         let mut overlap = 0u16;
         for r in 0..10 {
-            let (ax, ay, bx, by) = (self.ax[r], self.ay[r], self.bx[r], self.by[r]);
-            // the ray's bounding box, as `bounding_box` makes it
-            let [min_x, max_x] = if ax < bx { [ax, bx] } else { [bx, ax] };
-            let [min_y, max_y] = if ay < by { [ay, by] } else { [by, ay] };
-            let apart =
-                (max_x < e_min_x) | (e_max_x < min_x) | (max_y < e_min_y) | (e_max_y < min_y);
+            let apart = (self.max_x[r] < e_min_x)
+                | (e_max_x < self.min_x[r])
+                | (self.max_y[r] < e_min_y)
+                | (e_max_y < self.min_y[r]);
             overlap |= u16::from(!apart) << r;
         }
-        overlap &= !settled;
+        overlap
+    }
+
+    /// Bit k set: ray k, one of those in `overlap`, meets `e`, by the orientation tests of
+    /// [`Segment::intersects`], operand for operand.
+    #[inline(always)]
+    fn crossings(&self, e: &Segment, prepared: &Prepared, mut overlap: u16) -> u16 {
+        let e_box = prepared.bbox;
         let e_dir = prepared.d;
         let mut bits = 0u16;
         while overlap != 0 {
@@ -850,7 +882,6 @@ impl RayFan {
             overlap &= overlap - 1;
             let ray = self.ray(r);
             let (a, b, dir) = (ray.a, ray.b, ray.b - ray.a);
-            // the orientations of `intersects`, operand for operand
             let d1 = e_dir.cross(a - e.a);
             let d2 = e_dir.cross(b - e.a);
             let d3 = dir.cross(e.a - a);
@@ -875,17 +906,14 @@ fn within(p: Vec2, [min_x, max_x, min_y, max_y]: [f64; 4]) -> bool {
 /// Min x, max x, min y, max y of a segment. Plain comparisons instead of `f64::min`: the same
 /// for the finite coordinates of a scene, and cheaper.
 fn bounding_box(s: &Segment) -> [f64; 4] {
-    let (min_x, max_x) = if s.a.x < s.b.x {
-        (s.a.x, s.b.x)
-    } else {
-        (s.b.x, s.a.x)
-    };
-    let (min_y, max_y) = if s.a.y < s.b.y {
-        (s.a.y, s.b.y)
-    } else {
-        (s.b.y, s.a.y)
-    };
+    let (min_x, max_x) = ordered(s.a.x, s.b.x);
+    let (min_y, max_y) = ordered(s.a.y, s.b.y);
     [min_x, max_x, min_y, max_y]
+}
+
+/// The smaller and the larger of `u` and `v`.
+fn ordered(u: f64, v: f64) -> (f64, f64) {
+    if u < v { (u, v) } else { (v, u) }
 }
 
 #[cfg(test)]
