@@ -574,8 +574,8 @@ impl Scene {
 
     /// [`Scene::sense`] with [`Scene::step`]'s arithmetic, so with the same answers: the rays
     /// laid out only when the broad phase lists some edge, and tested together against each,
-    /// compiled for the widest vector unit. For simulators that sense from one frame and move from another
-    /// (the noisy model, whose sensing is shifted).
+    /// compiled for the widest vector unit. For simulators that sense from one frame and move
+    /// from another (the noisy model, whose sensing is shifted).
     pub fn sense_fast(&self, frame: &Frame) -> u8 {
         wide::widest(SenseKernel {
             scene: self,
@@ -1248,8 +1248,8 @@ mod tests {
 
     /// Rays of their own ranges (training noise's IR error) sense what each ray, as long as
     /// its range, meets among the edges within the scene's reach (as [`Scene::sense`] has
-    /// them), also where a ray's far end lies on an edge: the leg's shorter reach leaves out
-    /// no edge a ray meets.
+    /// them), also where a ray's far end lies on an edge: the rays' boxes tested before the
+    /// distance leave out no edge a ray meets, and count none the reference leaves out.
     #[test]
     fn rays_of_their_own_ranges_sense_what_they_meet() {
         use crate::rng::Prng;
