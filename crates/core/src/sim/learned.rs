@@ -226,7 +226,8 @@ impl LearnedMap {
     /// its range along its rays occupied (evidence 3 or more, 2 cells to 0.7 of the range
     /// beyond the rim: not the cells by the rim, where every sensor's rays meet, nor the far
     /// ones, where a sensor's threshold and a little drift of the pose decide), 0 when they
-    /// hold every cell along them out to the range free as surely; unknown otherwise.
+    /// hold every cell along them out to the range free as surely and no ray leaves the arena
+    /// (its wall, which the robot was told of, lies beyond the cells); unknown otherwise.
     pub fn predicted(&self, pose: &Pose, bit: usize, model: &ModelParams) -> Option<bool> {
         let rim = model.robot_radius() + 2.0 * self.cell;
         let reach = SURE_RANGE * model.sensor_range - 2.0 * self.cell;
@@ -237,13 +238,30 @@ impl LearnedMap {
         {
             return Some(true);
         }
-        let rim = model.robot_radius();
-        let all = self.cells_along(pose, bit, rim, model.sensor_range + self.cell);
+        let (rim, reach) = (model.robot_radius(), model.sensor_range + self.cell);
+        if self.leaves_arena(pose, bit, rim + reach) {
+            return None;
+        }
+        let all = self.cells_along(pose, bit, rim, reach);
         let free = !all.is_empty()
             && all
                 .iter()
                 .all(|&c| self.evidence_without(c, 1 << bit) <= -SURE);
         free.then_some(false)
+    }
+
+    /// Whether a ray of proximity input `bit` from `pose` ends outside the arena within
+    /// `length` of the centre (the arena is a rectangle, so such a ray meets its wall).
+    fn leaves_arena(&self, pose: &Pose, bit: usize, length: f64) -> bool {
+        RAY_BEARINGS_DEG
+            .iter()
+            .enumerate()
+            .filter(|&(k, _)| FOLD[bit] & (1 << k) != 0)
+            .any(|(_, bearing)| {
+                let angle = pose.heading - bearing.to_radians();
+                let end = pose.position() + Vec2::new(angle.cos(), angle.sin()) * length;
+                self.cell_of(end).is_none()
+            })
     }
 
     /// Whether the cell holding `p` is occupied.
@@ -759,6 +777,34 @@ mod tests {
         assert!(h.blind());
         // the zeros it read kept the other count at 0: it is not stuck
         assert!(!h.stuck());
+    }
+
+    /// A sensor whose rays leave the arena within its range is not predicted to read 0, even
+    /// where every cell along them is free: the arena's wall lies beyond them (a working right
+    /// sensor beside the wall reads 1 there). In the open, the same free cells predict 0.
+    #[test]
+    fn a_ray_that_meets_the_arena_wall_is_not_predicted_free() {
+        let model = ModelParams::default();
+        let mut map = LearnedMap::new(2.0, 2.0, 0.05);
+        for i in 0..15 {
+            for j in 0..15 {
+                for heading in [0.0, 1.6, 3.1, -1.6] {
+                    let pose =
+                        Pose::new(0.3 + 0.1 * f64::from(i), 0.3 + 0.1 * f64::from(j), heading);
+                    map.observe(&pose, 0, &model);
+                }
+            }
+        }
+        let right = 4;
+        let north = std::f64::consts::FRAC_PI_2;
+        assert_eq!(
+            map.predicted(&Pose::new(1.0, 1.0, north), right, &model),
+            Some(false)
+        );
+        let by_the_east_wall = Pose::new(2.0 - model.robot_radius() - 0.05, 1.0, north);
+        assert_eq!(map.predicted(&by_the_east_wall, right, &model), None);
+        // the left sensor's rays there stay in the arena, over the same free cells
+        assert_eq!(map.predicted(&by_the_east_wall, 0, &model), Some(false));
     }
 
     /// The hand-coded controller's legs in `concave`, sensing with the exact simulator and
