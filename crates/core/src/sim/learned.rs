@@ -109,12 +109,7 @@ impl LearnedMap {
     fn cells_along(&self, pose: &Pose, bit: usize, rim: f64, reach: f64) -> Vec<usize> {
         let samples = (reach / (self.cell / 2.0)).ceil().max(1.0) as usize;
         let mut cells = Vec::new();
-        for (k, bearing) in RAY_BEARINGS_DEG.iter().enumerate() {
-            if FOLD[bit] & (1 << k) == 0 {
-                continue;
-            }
-            let angle = pose.heading - bearing.to_radians();
-            let dir = Vec2::new(angle.cos(), angle.sin());
+        for dir in ray_directions(pose, bit) {
             let mut last = None;
             for s in 1..=samples {
                 let d = rim + reach * s as f64 / samples as f64;
@@ -253,15 +248,7 @@ impl LearnedMap {
     /// Whether a ray of proximity input `bit` from `pose` ends outside the arena within
     /// `length` of the centre (the arena is a rectangle, so such a ray meets its wall).
     fn leaves_arena(&self, pose: &Pose, bit: usize, length: f64) -> bool {
-        RAY_BEARINGS_DEG
-            .iter()
-            .enumerate()
-            .filter(|&(k, _)| FOLD[bit] & (1 << k) != 0)
-            .any(|(_, bearing)| {
-                let angle = pose.heading - bearing.to_radians();
-                let end = pose.position() + Vec2::new(angle.cos(), angle.sin()) * length;
-                self.cell_of(end).is_none()
-            })
+        ray_directions(pose, bit).any(|dir| self.cell_of(pose.position() + dir * length).is_none())
     }
 
     /// Whether the cell holding `p` is occupied.
@@ -486,6 +473,18 @@ impl LearnedMap {
         let scene = Scene::new(edges, world.target, task.model()).with_wheel_gains(wheels);
         task.in_simulator(world, scene)
     }
+}
+
+/// The unit directions, in the world, of the rays of proximity input `bit` from `pose`.
+fn ray_directions(pose: &Pose, bit: usize) -> impl Iterator<Item = Vec2> + '_ {
+    RAY_BEARINGS_DEG
+        .iter()
+        .enumerate()
+        .filter(move |&(k, _)| FOLD[bit] & (1 << k) != 0)
+        .map(|(_, bearing)| {
+            let angle = pose.heading - bearing.to_radians();
+            Vec2::new(angle.cos(), angle.sin())
+        })
 }
 
 /// How near a learned cell must lie to a true edge to agree with it, m (two cells).
