@@ -83,6 +83,11 @@ pub struct EvolveArgs {
     /// Worker threads for evaluation (default: one per core). Results do not depend on it.
     #[arg(long, value_parser = thread_count)]
     pub threads: Option<usize>,
+    /// Simulate every leg: no leg is taken from an earlier one whose controller chose the
+    /// same motions in every state that leg sensed. The files are the same bits either way;
+    /// only the time differs.
+    #[arg(long)]
+    pub no_memo: bool,
     /// Output directory (default: runs/WORLD-seedSEED/, runs/generated-seedSEED/ for
     /// --worlds generated).
     #[arg(long, value_name = "DIR", conflicts_with = "resume")]

@@ -68,7 +68,7 @@ pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
         }
     };
     let evolution = match (&args.resume, spec.evolution()) {
-        (_, Ok(evolution)) => evolution,
+        (_, Ok(evolution)) => evolution.with_leg_reuse(!args.no_memo),
         (Some(dir), Err(e)) => {
             return bad(dir.join(CHECKPOINT).display(), format!("run.world: {e}"));
         }
@@ -104,6 +104,7 @@ pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
     write_checkpoint(&run, &final_state, true)?;
     let final_state = pool.install(|| kept(&evolution, final_state));
     let elapsed = started.elapsed().as_secs_f64();
+
     let summary = write_outputs(&run, &final_state)?;
     if args.json {
         outln!("{}", serde_json::to_string_pretty(&summary)?)?;

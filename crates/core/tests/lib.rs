@@ -7,6 +7,7 @@ mod export;
 mod generated_worlds;
 mod golden;
 mod layering;
+mod leg_reuse;
 mod minimize;
 mod pla_equivalence;
 mod test_worlds;

@@ -24,6 +24,7 @@ use crate::ehw::pla::Pla;
 use crate::error::FieldError;
 use crate::learn::ga::{self, Purpose};
 use crate::learn::params::{GaParams, Selection};
+use crate::sim::memo::{ReuseCounter, ReuseStats};
 use crate::sim::noisy::{NoiseParams, Noisy};
 use crate::sim::params::{ModelParams, ParamError};
 use crate::sim::simulator::Simulator;
@@ -177,6 +178,10 @@ pub struct Evolution {
     validation: Arc<[Task]>,
     /// Training noise, when every evaluation is noisy (none in the paper).
     noise: Option<NoiseParams>,
+    /// Whether the tasks keep a memo of their legs ([`Task::with_leg_reuse`]; on by default).
+    leg_reuse: bool,
+    /// Where the memos count what they save.
+    reuse: ReuseCounter,
     ga: GaParams,
     seed: u64,
 }
@@ -228,12 +233,15 @@ impl Evolution {
     /// An evolution of `task` with `ga` from `seed`.
     pub fn new(task: Task, ga: GaParams, seed: u64) -> Result<Self, ParamError> {
         ga.validate()?;
+        let reuse = ReuseCounter::default();
         Ok(Self {
-            task,
+            task: task.with_leg_reuse(&reuse),
             also: Vec::new(),
             training: Training::One,
             validation: Arc::from(Vec::new()),
             noise: None,
+            leg_reuse: true,
+            reuse,
             ga,
             seed,
         })
@@ -246,10 +254,12 @@ impl Evolution {
         let Some(first) = tasks.first().cloned() else {
             return Err(ParamError::new("worlds", "at least one world is needed"));
         };
+        let evolution = Self::new(first, ga, seed)?;
         Ok(Self {
             training: Training::Several(tasks.into()),
-            ..Self::new(first, ga, seed)?
-        })
+            ..evolution
+        }
+        .with_leg_reuse(true))
     }
 
     /// An evolution in worlds drawn by the generator (beyond the paper), scored as
@@ -282,7 +292,8 @@ impl Evolution {
             training: Training::Drawn(draws),
             validation,
             ..Self::new(task, ga, seed)?
-        })
+        }
+        .with_leg_reuse(true))
     }
 
     /// The same evolution, training also in `worlds`: to its score each individual adds the
@@ -290,10 +301,56 @@ impl Evolution {
     /// trains in one world). What is reported (the episode, its fitness, its reaches) is still
     /// that of the main task.
     pub fn also_in(self, worlds: Vec<Task>) -> Self {
-        Self {
-            also: worlds,
+        let also = worlds.into_iter().map(|t| self.prepared(t)).collect();
+        Self { also, ..self }
+    }
+
+    /// The same evolution with leg reuse on (the default) or off: with it, every task keeps a
+    /// memo of the legs driven in it ([`Task::with_leg_reuse`]), so that a leg whose
+    /// controller chooses the motions of one driven before in every state that leg sensed is
+    /// not simulated again. The results are the same bits either way; only the time differs.
+    pub fn with_leg_reuse(self, on: bool) -> Self {
+        let evolution = Self {
+            leg_reuse: on,
             ..self
+        };
+        let tasks = |tasks: &[Task]| -> Arc<[Task]> {
+            tasks
+                .iter()
+                .map(|t| evolution.prepared(t.clone()))
+                .collect()
+        };
+        let training = match &evolution.training {
+            Training::Several(t) => Training::Several(tasks(t)),
+            other => other.clone(),
+        };
+        Self {
+            task: evolution.prepared(evolution.task.clone()),
+            also: evolution
+                .also
+                .iter()
+                .map(|t| evolution.prepared(t.clone()))
+                .collect(),
+            validation: tasks(&evolution.validation),
+            training,
+            ..evolution
         }
+    }
+
+    /// `task` with a fresh memo of its legs when this evolution reuses legs, else without.
+    fn prepared(&self, task: Task) -> Task {
+        if self.leg_reuse {
+            task.with_leg_reuse(&self.reuse)
+        } else {
+            task.without_leg_reuse()
+        }
+    }
+
+    /// What leg reuse has saved in this evolution so far, over every generation run by it
+    /// and its clones (nothing without leg reuse, or with training noise, whose draws are
+    /// each individual's own).
+    pub fn reuse_stats(&self) -> ReuseStats {
+        self.reuse.stats()
     }
 
     /// The same evolution with training noise: every individual of generation `g` is scored
@@ -362,7 +419,10 @@ impl Evolution {
         match &self.training {
             Training::One => Arc::from(vec![self.task.clone()]),
             Training::Several(tasks) => tasks.clone(),
-            Training::Drawn(draws) => draw(draws, self.task.model(), self.seed, d).into(),
+            Training::Drawn(draws) => draw(draws, self.task.model(), self.seed, d)
+                .into_iter()
+                .map(|t| self.prepared(t))
+                .collect(),
         }
     }
 

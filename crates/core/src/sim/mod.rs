@@ -9,6 +9,7 @@ pub mod fault;
 pub mod geom;
 pub mod lattice;
 pub mod learned;
+pub mod memo;
 pub mod noisy;
 pub mod params;
 pub mod robot;

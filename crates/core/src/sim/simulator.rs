@@ -23,8 +23,10 @@ pub trait Simulator {
     fn pose(&self, robot: &Self::Robot) -> Pose;
 
     /// One control step: senses the input state at `robot`, lets `decide` choose the motion
-    /// from it, and moves `robot` by that motion. Returns the input state, the motion, and
-    /// whether the robot hit a wall or obstacle.
+    /// from it, and moves `robot` by that motion. Returns the input state `decide` was given,
+    /// the motion, and whether the robot hit a wall or obstacle. Given the same `robot` and
+    /// the same motion, a step must be the same: a leg's memo
+    /// ([`Task::with_leg_reuse`](super::task::Task::with_leg_reuse)) rests on it.
     fn step(
         &self,
         robot: &mut Self::Robot,

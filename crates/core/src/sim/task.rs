@@ -9,10 +9,15 @@
 //! [`Task::evaluate`] is a pure function of the controller. [`Task::run`] takes an
 //! [`Observer`], whose methods do nothing by default, to record what happened.
 //! [`Task::leg_visits`] drives each of the 64 legs on its own and records, with [`StateSet`],
-//! which of the 256 input states it senses.
+//! which of the 256 input states it senses. [`Task::with_leg_reuse`] gives a task a memo of
+//! the legs driven in it ([`crate::sim::memo`]): a leg whose controller agrees with one driven
+//! before on every state that leg sensed is taken from it, not simulated, with the same bits.
 
 use crate::ehw::pla::{ControllerError, Pla};
+use std::sync::Arc;
+
 use crate::ehw::states::StateSet;
+use crate::sim::memo::{self, LegEnd, LegMemo, LegOutcome, MotionPlanes, ReuseCounter, StateBits};
 use crate::sim::params::ModelParams;
 use crate::sim::robot::{Motion, Pose, Scene};
 use crate::sim::simulator::Simulator;
@@ -146,14 +151,6 @@ pub trait Observer {
 
 impl Observer for () {}
 
-/// How one leg ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum LegEnd {
-    Reached,
-    Hit,
-    Stuck,
-}
-
 /// One leg driven: how it ended, the robot then, and its steps.
 struct Leg<R> {
     end: LegEnd,
@@ -161,22 +158,16 @@ struct Leg<R> {
     steps: u32,
 }
 
-/// One leg driven on its own, as [`Task::assess`] gathers them: how it ended, its steps and
-/// where the robot was at the end.
-struct LegSummary {
-    end: LegEnd,
-    steps: u32,
-    pose: Pose,
-}
-
 /// A world made ready for episodes: its simulator (by default the exact one, [`Scene`]), the
-/// 64 new positions, and the model.
+/// 64 new positions, and the model; with [`Task::with_leg_reuse`], the memo of the legs
+/// driven in it, shared by its clones.
 #[derive(Debug, Clone)]
 pub struct Task<S = Scene> {
     world: World,
     model: ModelParams,
     simulator: S,
     restarts: Vec<Pose>,
+    memo: Option<Arc<LegMemo>>,
 }
 
 impl Task {
@@ -214,7 +205,26 @@ impl<S: Simulator> Task<S> {
             model,
             simulator,
             restarts,
+            memo: None,
         })
+    }
+
+    /// The same task with a memo of its legs (none before): each leg asked of
+    /// [`Task::evaluate`] or [`Task::assess`] is taken from a leg driven before whose
+    /// controller chose the same motion in every state that leg sensed, and simulated only
+    /// when there is none. The results are the same bits; the clones of the task share the
+    /// memo. What it saves is counted in `counter`. `Task::run`, which reports every step
+    /// to its observer, always simulates.
+    pub fn with_leg_reuse(self, counter: &ReuseCounter) -> Self {
+        Self {
+            memo: Some(Arc::new(LegMemo::new(RESTARTS, counter.clone()))),
+            ..self
+        }
+    }
+
+    /// The same task without a memo of its legs.
+    pub fn without_leg_reuse(self) -> Self {
+        Self { memo: None, ..self }
     }
 
     /// The same task in another model of its world: `world` (as that model has it) with this
@@ -225,12 +235,18 @@ impl<S: Simulator> Task<S> {
             model: self.model,
             simulator,
             restarts: self.restarts.clone(),
+            memo: None,
         }
     }
 
-    /// The same task with legs cut at `max_steps` motions instead of the model's MaxSteps.
+    /// The same task with legs cut at `max_steps` motions instead of the model's MaxSteps (a
+    /// memo of its legs starts empty: they are other legs).
     pub fn with_max_steps(mut self, max_steps: u32) -> Self {
         self.model.max_steps = max_steps;
+        if let Some(memo) = &self.memo {
+            let counter = memo.counter().clone();
+            self = self.with_leg_reuse(&counter);
+        }
         self
     }
 
@@ -254,9 +270,59 @@ impl<S: Simulator> Task<S> {
         &self.restarts
     }
 
-    /// The fitness of a controller: one episode with nothing watching.
+    /// The fitness of a controller: one episode with nothing watching (with a memo, its legs
+    /// taken from it where they can be).
     pub fn evaluate(&self, controller: &Controller) -> Evaluation {
-        self.run(controller, &mut ())
+        let Some(memo) = &self.memo else {
+            return self.run(controller, &mut ());
+        };
+        let motions = MotionPlanes::of(controller.table());
+        let mut legs = Vec::new();
+        for k in 0..RESTARTS {
+            let leg = self.leg_outcome(controller, k, Some((memo, &motions)));
+            legs.push(leg);
+            if leg.end != LegEnd::Reached {
+                break;
+            }
+        }
+        self.episode_of(&legs)
+    }
+
+    /// Leg `k` driven on its own (leg 0 from the start, leg k from new position k): taken from
+    /// `memo` when a leg driven before fits `motions` (the controller's), else simulated (and
+    /// kept there).
+    fn leg_outcome(
+        &self,
+        controller: &Controller,
+        k: usize,
+        memo: Option<(&LegMemo, &MotionPlanes)>,
+    ) -> LegOutcome {
+        let Some((memo, motions)) = memo else {
+            return self.drive_alone(controller, k, &mut ());
+        };
+        if let Some(outcome) = memo.find(k, motions) {
+            return outcome;
+        }
+        let mut sensed = Sensed::default();
+        let outcome = self.drive_alone(controller, k, &mut sensed);
+        memo.keep(k, motions, sensed.0, outcome);
+        outcome
+    }
+
+    /// Leg `k` simulated on its own from its start, reported to `observer`.
+    fn drive_alone<O: Observer>(
+        &self,
+        controller: &Controller,
+        k: usize,
+        observer: &mut O,
+    ) -> LegOutcome {
+        let robot = self.simulator.place(self.leg_start(k));
+        let leg = self.drive_leg(controller, robot, k as u32, observer);
+        LegOutcome {
+            end: leg.end,
+            steps: leg.steps,
+            pose: self.simulator.pose(&leg.robot),
+        }
     }
 
     /// Each of the 64 legs driven on its own, as [`Task::assess`] counts them (leg 0 from the
@@ -389,6 +455,27 @@ impl<S: Simulator> Task<S> {
         }
     }
 
+    /// The episode read off legs driven on their own, in order: it drives the same legs and
+    /// stops at the first that fails (`legs` may end there).
+    fn episode_of(&self, legs: &[LegOutcome]) -> Evaluation {
+        let failed = legs.iter().position(|l| l.end != LegEnd::Reached);
+        let episode_legs = &legs[..failed.map_or(legs.len(), |f| f + 1)];
+        let last = &episode_legs[episode_legs.len() - 1];
+        let outcome = match last.end {
+            LegEnd::Hit => Outcome::Hit,
+            LegEnd::Stuck => Outcome::Stuck,
+            LegEnd::Reached => Outcome::Done,
+        };
+        let reaches = failed.unwrap_or(legs.len()) as u32;
+        self.evaluation(
+            reaches,
+            steps_of(episode_legs),
+            last.steps,
+            &last.pose,
+            outcome,
+        )
+    }
+
     /// Where leg `k` starts: the start for leg 0, new position k for leg k.
     pub fn leg_start(&self, k: usize) -> Pose {
         if k == 0 {
@@ -408,40 +495,33 @@ impl<S: Simulator + Sync> Task<S> {
     /// at the first failure, is read off them. Gathered in order, the result is the same on
     /// any number of threads, and the same as [`Task::evaluate`]'s episode.
     pub fn assess(&self, controller: &Controller) -> Assessment {
-        let legs: Vec<LegSummary> = (0..RESTARTS)
+        let memo = self.memo.as_deref();
+        let motions = memo.map(|_| MotionPlanes::of(controller.table()));
+        let legs: Vec<LegOutcome> = (0..RESTARTS)
             .into_par_iter()
-            .map(|k| {
-                let robot = self.simulator.place(self.leg_start(k));
-                let leg = self.drive_leg(controller, robot, k as u32, &mut ());
-                LegSummary {
-                    end: leg.end,
-                    steps: leg.steps,
-                    pose: self.simulator.pose(&leg.robot),
-                }
-            })
+            .map(|k| self.leg_outcome(controller, k, memo.zip(motions.as_ref())))
             .collect();
-        let failed = legs.iter().position(|l| l.end != LegEnd::Reached);
-        let episode_legs = &legs[..failed.map_or(RESTARTS, |f| f + 1)];
-        let last = &episode_legs[episode_legs.len() - 1];
-        let outcome = match last.end {
-            LegEnd::Hit => Outcome::Hit,
-            LegEnd::Stuck => Outcome::Stuck,
-            LegEnd::Reached => Outcome::Done,
-        };
-        let steps = |legs: &[LegSummary]| legs.iter().map(|l| u64::from(l.steps)).sum();
-        let reaches = failed.unwrap_or(RESTARTS) as u32;
         Assessment {
-            episode: self.evaluation(
-                reaches,
-                steps(episode_legs),
-                last.steps,
-                &last.pose,
-                outcome,
-            ),
+            episode: self.episode_of(&legs),
             legs: legs.iter().filter(|l| l.end == LegEnd::Reached).count() as u32,
             hits: legs.iter().filter(|l| l.end == LegEnd::Hit).count() as u32,
-            steps: steps(&legs),
+            steps: steps_of(&legs),
         }
+    }
+}
+
+/// The robot steps of `legs`.
+fn steps_of(legs: &[LegOutcome]) -> u64 {
+    legs.iter().map(|l| u64::from(l.steps)).sum()
+}
+
+/// The input states a leg sensed, as the memo keeps them.
+#[derive(Default)]
+struct Sensed(StateBits);
+
+impl Observer for Sensed {
+    fn step(&mut self, step: &StepRecord) {
+        memo::insert(&mut self.0, step.inputs);
     }
 }
 
@@ -616,6 +696,69 @@ target = { x = 3.0, y = 2.0 }
             }
             assert!(outcomes.contains(&Outcome::Hit), "{name}: {outcomes:?}");
         }
+    }
+
+    /// `parent` with a few motion-table entries changed, as breeding changes them.
+    fn mutated(parent: &Controller, rng: &mut crate::rng::Prng) -> Controller {
+        use rand::RngExt;
+        let mut table = *parent.table();
+        for _ in 0..rng.random_range(0..4) {
+            table[rng.random_range(0..256)] = rng.random_range(0..8);
+        }
+        Controller::from_table(table)
+    }
+
+    #[test]
+    fn a_memo_of_the_legs_gives_the_same_results_and_reuses_legs() {
+        use rand::SeedableRng;
+        let model = ModelParams::default();
+        let mut rng = crate::rng::Prng::seed_from_u64(41);
+        for name in ["convex", "concave"] {
+            let world = World::builtin(name, &model).unwrap().unwrap();
+            let plain = Task::new(world, model).unwrap();
+            let counter = ReuseCounter::default();
+            let memo = plain.clone().with_leg_reuse(&counter);
+            let mut family = vec![Controller::from_pla(&crate::ehw::handcoded::pla()).unwrap()];
+            for _ in 0..10 {
+                family.push(random_controller(&mut rng));
+            }
+            for i in 0..60 {
+                let parent = family[i % family.len()].clone();
+                family.push(mutated(&parent, &mut rng));
+            }
+            for c in &family {
+                assert_eq!(memo.assess(c), plain.assess(c), "{name}");
+                assert_eq!(memo.evaluate(c), plain.evaluate(c), "{name}");
+            }
+            // asked again, every leg is known
+            let before = counter.stats();
+            for c in &family {
+                assert_eq!(memo.assess(c), plain.assess(c), "{name}");
+            }
+            let after = counter.stats();
+            assert_eq!(after.legs_driven, before.legs_driven, "{name}");
+            assert_eq!(
+                after.legs_reused - before.legs_reused,
+                (family.len() * RESTARTS) as u64
+            );
+            // and the mutants found legs of their parents the first time
+            assert!(
+                before.legs_reused > before.legs_driven / 4,
+                "{name}: {before:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_task_cut_shorter_forgets_its_legs() {
+        let counter = ReuseCounter::default();
+        let t = task().with_leg_reuse(&counter);
+        let turn = constant(3);
+        assert_eq!(t.evaluate(&turn).steps, 400);
+        let short = t.clone().with_max_steps(50);
+        assert_eq!(short.evaluate(&turn).steps, 50);
+        assert_eq!(t.evaluate(&turn).steps, 400);
+        assert_eq!(counter.stats().legs_reused, 1);
     }
 
     #[test]
