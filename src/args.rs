@@ -218,6 +218,13 @@ pub struct BenchArgs {
     /// Generations of the paper-scale run (population 20, no early stop).
     #[arg(long, default_value_t = 300)]
     pub generations: u32,
+    /// Generations of the default generated-world evolution, timed with leg reuse and
+    /// without it (`evolve --worlds generated`, seed 1, cut short).
+    #[arg(long, default_value_t = 50, value_name = "N")]
+    pub generated_generations: u32,
+    /// Time the generated-world evolution without leg reuse only.
+    #[arg(long)]
+    pub no_memo: bool,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -338,6 +345,11 @@ pub struct ReproduceArgs {
     /// leaves it out. A seed's on-line runs take about 30 CPU-minutes.
     #[arg(long, value_name = "N", conflicts_with = "resume")]
     pub online_seeds: Option<u64>,
+    /// Simulate every leg of the evolutions and of the on-line runs' models: none taken from
+    /// an earlier one whose controller chose the same motions in every state that leg sensed.
+    /// The results are the same bits either way; only the time differs.
+    #[arg(long)]
+    pub no_memo: bool,
     #[command(flatten)]
     pub plan: PlanFlags,
 }
@@ -514,4 +526,9 @@ pub struct OnlineArgs {
     /// Worker threads (default: one per core). Results do not depend on it.
     #[arg(long, value_parser = thread_count)]
     pub threads: Option<usize>,
+    /// Model-based: simulate every leg in the model, none taken from an earlier one whose
+    /// controller chose the same motions in every state that leg sensed. The results are the
+    /// same bits either way; only the time differs.
+    #[arg(long)]
+    pub no_memo: bool,
 }

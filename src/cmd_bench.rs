@@ -1,9 +1,11 @@
 //! `gatebot bench`: the speed of the parts that matter, on this machine: the PLA truth table,
 //! one robot step, the cost of a step as worlds grow (lattice worlds of 10 to 10,000 obstacles
 //! at one density, and 100 obstacles in ever larger arenas), and a paper-scale evolution
-//! (population 20, 300 generations, no early stop) on one thread and on all; beside the step,
-//! the same step and a whole episode in reality; and the batch that Python's
-//! `Task.evaluate_batch` runs, so that the package's overhead can be read against it.
+//! (population 20, 300 generations, no early stop, every leg simulated) on one thread and on
+//! all; the default generated-world evolution, cut short, with leg reuse and without it (the
+//! same bits, checked); beside the step, the same step and a whole episode in reality; and the
+//! batch that Python's `Task.evaluate_batch` runs, so that the package's overhead can be read
+//! against it.
 
 use std::hint::black_box;
 use std::io::Write as _;
@@ -12,15 +14,17 @@ use std::time::Instant;
 use gatebot_core::ehw::handcoded;
 use gatebot_core::ehw::pla::Pla;
 use gatebot_core::experiments::assess;
-use gatebot_core::learn::evolve::Evolution;
+use gatebot_core::learn::evolve::{Draws, Evolution, State};
 use gatebot_core::learn::ga;
 use gatebot_core::learn::params::GaParams;
 use gatebot_core::sim::lattice;
+use gatebot_core::sim::memo::ReuseStats;
 use gatebot_core::sim::params::ModelParams;
 use gatebot_core::sim::robot::Scene;
 use gatebot_core::sim::simulator::Simulator;
 use gatebot_core::sim::task::{Controller, Task};
 use gatebot_core::sim::world::World;
+use gatebot_core::sim::worldgen::Recipe;
 use gatebot_reality::{Reality, RealityParams};
 use gatebot_render::{ScalingFigure, Sweep};
 use serde_json::json;
@@ -95,6 +99,17 @@ pub fn bench(args: &BenchArgs) -> anyhow::Result<()> {
         all.seconds,
         all.ns_per_step()
     ));
+    let generated = GaParams {
+        generations: args.generated_generations,
+        ..GaParams::default()
+    };
+    say(&format!(
+        "evolution in generated worlds (the default): {} generations, {threads} threads, \
+         with leg reuse and without ...",
+        generated.generations
+    ));
+    let reuse = generated_runs(&model, generated, threads, !args.no_memo)?;
+    say(&reuse.line());
     say(&format!(
         "batch: {BATCH} assessments in concave from architecture bits, {threads} threads ..."
     ));
@@ -116,6 +131,7 @@ pub fn bench(args: &BenchArgs) -> anyhow::Result<()> {
         "all_threads_seconds": all.seconds,
         "all_threads_ns_per_step": all.ns_per_step(),
         "all_threads_speedup": one.ns_per_step() / all.ns_per_step(),
+        "generated": reuse.json(),
         "batch_assessments": BATCH,
         "batch_seconds": batch_seconds,
         "peak_rss_mb": peak_rss_mb(),
@@ -139,6 +155,11 @@ pub fn bench(args: &BenchArgs) -> anyhow::Result<()> {
             one.ns_per_step(),
             all.seconds,
             peak_rss_mb().unwrap_or(f64::NAN)
+        )?;
+        outln!(
+            "generated worlds, {} generations: {}",
+            generated.generations,
+            reuse.line().trim_start()
         )?;
         outln!("cost of a step as worlds grow (hand-coded controller, lattice worlds):")?;
         outln!("  sweep      obstacles   arena m   ns/step")?;
@@ -345,14 +366,116 @@ impl RunTime {
     }
 }
 
+/// The paper-scale run with every leg simulated, so that its time over its robot steps is the
+/// simulator's speed.
 fn paper_run(task: &Task, ga: GaParams, threads: usize) -> anyhow::Result<RunTime> {
-    let evolution = Evolution::new(task.clone(), ga, 1)?;
+    let evolution = Evolution::new(task.clone(), ga, 1)?.with_leg_reuse(false);
     let pool = crate::worker_pool(Some(threads))?;
     let start = Instant::now();
     let state = pool.install(|| evolution.run(|_| {}));
     let seconds = start.elapsed().as_secs_f64();
     let steps = state.history.last().map_or(0, |h| h.robot_steps);
     Ok(RunTime { seconds, steps })
+}
+
+/// The default generated-world evolution cut short, timed without leg reuse and (unless
+/// `with_reuse` is off) with it, and what reuse saved in each generation.
+struct ReuseRuns {
+    without_seconds: f64,
+    /// The run with reuse: its time, and the legs and steps reused in each generation.
+    with: Option<(f64, Vec<ReuseStats>)>,
+}
+
+impl ReuseRuns {
+    fn total(&self) -> Option<ReuseStats> {
+        let (_, generations) = self.with.as_ref()?;
+        Some(
+            generations
+                .iter()
+                .fold(ReuseStats::default(), |a, g| a.plus(*g)),
+        )
+    }
+
+    fn line(&self) -> String {
+        match (&self.with, self.total()) {
+            (Some((seconds, _)), Some(total)) => format!(
+                "  {seconds:.2} s with leg reuse, {:.2} s without ({:.2}×; the same bits): \
+                 {:.1}% of legs and {:.1}% of robot steps reused",
+                self.without_seconds,
+                self.without_seconds / seconds,
+                100.0 * total.leg_rate(),
+                100.0 * total.step_rate()
+            ),
+            _ => format!("  {:.2} s without leg reuse", self.without_seconds),
+        }
+    }
+
+    fn json(&self) -> serde_json::Value {
+        let rates = |s: &ReuseStats| json!({"legs": s.leg_rate(), "steps": s.step_rate()});
+        let with = self.with.as_ref().zip(self.total());
+        json!({
+            "without_reuse_seconds": self.without_seconds,
+            "with_reuse_seconds": with.map(|((seconds, _), _)| *seconds),
+            "speedup": with.map(|((seconds, _), _)| self.without_seconds / seconds),
+            "reused": with.map(|(_, total)| json!({
+                "legs": total.legs_reused,
+                "legs_driven": total.legs_driven,
+                "steps": total.steps_reused,
+                "steps_driven": total.steps_driven,
+                "leg_rate": total.leg_rate(),
+                "step_rate": total.step_rate(),
+            })),
+            "reuse_by_generation": with.map(|((_, g), _)| g.iter().map(rates).collect::<Vec<_>>()),
+        })
+    }
+}
+
+/// [`ReuseRuns`] of `evolve --worlds generated --seed 1` with `ga`'s generations, on
+/// `threads` threads; an error if the two runs differ in any bit of their history or best.
+fn generated_runs(
+    model: &ModelParams,
+    ga: GaParams,
+    threads: usize,
+    with_reuse: bool,
+) -> anyhow::Result<ReuseRuns> {
+    let draws = Draws {
+        recipe: Recipe::default(),
+        count: 8,
+        every: 10,
+    };
+    let evolution = Evolution::in_drawn_worlds(draws, *model, ga, 1)?;
+    let pool = crate::worker_pool(Some(threads))?;
+    let timed = |evolution: &Evolution, after: &mut (dyn FnMut(&State) + Send)| {
+        let start = Instant::now();
+        let state = pool.install(|| evolution.run(after));
+        (start.elapsed().as_secs_f64(), state)
+    };
+    let plain = evolution.clone().with_leg_reuse(false);
+    let (without_seconds, without) = timed(&plain, &mut |_| {});
+    if !with_reuse {
+        return Ok(ReuseRuns {
+            without_seconds,
+            with: None,
+        });
+    }
+    let memo = evolution.with_leg_reuse(true);
+    let mut generations = Vec::new();
+    let mut before = ReuseStats::default();
+    let (seconds, with) = timed(&memo, &mut |_| {
+        let now = memo.reuse_stats();
+        generations.push(now.minus(before));
+        before = now;
+    });
+    let same = with.generations_csv() == without.generations_csv()
+        && with.checkpoint(1) == without.checkpoint(1);
+    anyhow::ensure!(
+        same,
+        "leg reuse changed the generated-world evolution: a bug, please report it"
+    );
+    Ok(ReuseRuns {
+        without_seconds,
+        with: Some((seconds, generations)),
+    })
 }
 
 /// Assessments in the batch row: as many as `bench_batch.py` asks of `Task.evaluate_batch`.

@@ -44,6 +44,7 @@ pub fn online(args: &OnlineArgs) -> anyhow::Result<()> {
         model_steps: args.model_steps,
         model_draws: args.model_draws,
         model_ir_noise: args.model_ir_noise,
+        leg_reuse: !args.no_memo,
         max_legs: args
             .max_legs
             .unwrap_or(if args.model_free { 200_000 } else { 2_000 }),

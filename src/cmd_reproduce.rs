@@ -79,7 +79,8 @@ pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
     let pool = crate::worker_pool(args.plan.threads)?;
     let started = Instant::now();
     let tasks = reproduction_tasks()?;
-    let (runs, online, random) = pool.install(|| run_plan(&plan, &tasks, out))?;
+    let leg_reuse = !args.no_memo;
+    let (runs, online, random) = pool.install(|| run_plan(&plan, &tasks, out, leg_reuse))?;
     let findings = Findings {
         plan,
         runs,
@@ -199,7 +200,7 @@ pub(crate) fn run_job(plan: &Plan, out: &Path, index: usize) -> anyhow::Result<(
             if finished_evolution(definition, out)?.is_some() {
                 Ran::Before
             } else {
-                evolve(definition.as_ref().clone(), &tasks, out, &progress)?;
+                evolve(definition.as_ref().clone(), &tasks, out, true, &progress)?;
                 Ran::Now
             }
         }
@@ -207,7 +208,7 @@ pub(crate) fn run_job(plan: &Plan, out: &Path, index: usize) -> anyhow::Result<(
             if finished_online(definition, out)?.is_some() {
                 Ran::Before
             } else {
-                run_online(definition, &tasks, out, &progress)?;
+                run_online(definition, &tasks, out, true, &progress)?;
                 Ran::Now
             }
         }
@@ -378,7 +379,12 @@ type Runs = (
 /// Runs every evolution of the plan, its on-line runs, then random search in each training
 /// world with the budget the GA spent on the same seed; finished runs found in `jobs/` are
 /// kept.
-fn run_plan(plan: &Plan, tasks: &BTreeMap<String, Task>, out: &Path) -> anyhow::Result<Runs> {
+fn run_plan(
+    plan: &Plan,
+    tasks: &BTreeMap<String, Task>,
+    out: &Path,
+    leg_reuse: bool,
+) -> anyhow::Result<Runs> {
     let evolutions = jobs::evolutions(plan);
     let online = plan.online();
     let progress = Progress::new(
@@ -387,12 +393,12 @@ fn run_plan(plan: &Plan, tasks: &BTreeMap<String, Task>, out: &Path) -> anyhow::
     );
     let runs: Vec<SeedRun> = evolutions
         .into_par_iter()
-        .map(|definition| evolve(definition, tasks, out, &progress))
+        .map(|definition| evolve(definition, tasks, out, leg_reuse, &progress))
         .collect::<anyhow::Result<_>>()?;
     let runs = jobs::runs_by_experiment(plan, runs);
     let records: Vec<Record> = online
         .par_iter()
-        .map(|definition| run_online(definition, tasks, out, &progress))
+        .map(|definition| run_online(definition, tasks, out, leg_reuse, &progress))
         .collect::<anyhow::Result<_>>()?;
     let online = online.into_iter().zip(records).collect();
     let searches = jobs::searches(&runs);
@@ -441,12 +447,13 @@ impl Progress {
     }
 }
 
-/// One evolution: its finished job from `jobs/` when it has the same definition, else run and
-/// kept there.
+/// One evolution: its finished job from `jobs/` when it has the same definition, else run
+/// (with leg reuse or without) and kept there.
 fn evolve(
     definition: EvolutionDef,
     tasks: &BTreeMap<String, Task>,
     out: &Path,
+    leg_reuse: bool,
     progress: &Progress,
 ) -> anyhow::Result<SeedRun> {
     if let Some(run) = finished_evolution(&definition, out)? {
@@ -459,7 +466,7 @@ fn evolve(
         progress.bar.inc(1);
         shown += 1;
     };
-    let run = definition.run(tasks, after)?;
+    let run = definition.run(tasks, leg_reuse, after)?;
     let job = EvolutionJob { definition, run };
     write_atomic(&path, serde_json::to_string(&job)?.as_bytes(), true)?;
     progress.finished(shown);
@@ -489,12 +496,13 @@ fn search(
     Ok(job.search)
 }
 
-/// One on-line run in reality at its default parameters, kept in `jobs/` as an evolution is
-/// (its progress counted as one run's).
+/// One on-line run in reality at its default parameters (with leg reuse in the model or
+/// without), kept in `jobs/` as an evolution is (its progress counted as one run's).
 fn run_online(
     definition: &OnlineDef,
     tasks: &BTreeMap<String, Task>,
     out: &Path,
+    leg_reuse: bool,
     progress: &Progress,
 ) -> anyhow::Result<Record> {
     if let Some(record) = finished_online(definition, out)? {
@@ -509,7 +517,7 @@ fn run_online(
         definition.noise,
         definition.seed,
     );
-    let record = definition.run(task, &real, &mut ());
+    let record = definition.run(task, &real, leg_reuse, &mut ());
     let job = OnlineJob {
         definition: definition.clone(),
         record,

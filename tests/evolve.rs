@@ -91,6 +91,36 @@ fn thread_count_does_not_change_the_files() {
     assert_same_files(&dirs[0], &dirs[1]);
 }
 
+/// `--no-memo` (every leg simulated) writes the same bits as leg reuse (the default): in one
+/// world, in generated worlds across a redraw, and with training noise.
+#[test]
+fn leg_reuse_does_not_change_the_files() {
+    let tmp = tempfile::tempdir().unwrap();
+    let runs: [&[&str]; 3] = [
+        &["--world", "concave", "--generations", "8"],
+        &["--worlds", "generated", "--generations", "12"],
+        &[
+            "--world",
+            "concave",
+            "--generations",
+            "3",
+            "--train-noise",
+            "1",
+        ],
+    ];
+    for (k, run) in runs.iter().enumerate() {
+        let dirs = ["memo", "no-memo"].map(|d| tmp.path().join(format!("{d}{k}")));
+        for (flag, dir) in [None, Some("--no-memo")].iter().zip(&dirs) {
+            let mut args = vec!["evolve", "--seed", "2", "--out", dir.to_str().unwrap()];
+            args.extend(run.iter());
+            args.extend(flag.iter());
+            assert_ok(&gatebot(tmp.path(), &args));
+        }
+        assert!(dirs[0].join("checkpoint.json").exists());
+        assert_same_files(&dirs[0], &dirs[1]);
+    }
+}
+
 /// Evolving into a directory that holds a run exits 2 with one line on stderr naming it,
 /// leaves the run alone, and succeeds with `--force`.
 #[test]

@@ -55,6 +55,16 @@ fn a_short_run_reports_the_spec_fields_the_same_on_any_thread_count() {
     assert!(one["model_evaluations"].as_u64().unwrap() > 0);
     assert_eq!(one["controller"]["format"], "gatebot-controller");
     assert_eq!(run("2"), one);
+    // and without leg reuse in the model, the same bits
+    let mut args = SHORT.to_vec();
+    args.extend(["--json", "--no-memo"]);
+    let out = gatebot(tmp.path(), &args);
+    assert_ok(&out);
+    let mut v: serde_json::Value = serde_json::from_str(&stdout(&out)).unwrap();
+    for timing in ["seconds", "model_seconds_per_real_motion"] {
+        v.as_object_mut().unwrap().remove(timing);
+    }
+    assert_eq!(v, one);
 }
 
 #[test]

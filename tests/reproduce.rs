@@ -352,13 +352,13 @@ fn quick_reproduction_writes_every_table_and_figure() {
     }
 }
 
-/// One thread or two give the same numbers; and a reproduction resumed after losing runs
-/// (and its write-up) ends with the same numbers too.
+/// One thread with leg reuse or two without it (`--no-memo`) give the same numbers; and a
+/// reproduction resumed after losing runs (and its write-up) ends with the same numbers too.
 #[test]
 fn reproduction_is_deterministic_and_resumable() {
     let tmp = tempfile::tempdir().unwrap();
     let one = quick_two(tmp.path(), "one", &["--threads", "1"]);
-    let two = quick_two(tmp.path(), "two", &["--threads", "2"]);
+    let two = quick_two(tmp.path(), "two", &["--threads", "2", "--no-memo"]);
     assert_eq!(results(one.clone()), results(two));
 
     let dir = tmp.path().join("one");

@@ -253,9 +253,16 @@ impl Pla {
 
     /// The architecture bits as a string of `0` and `1`, bit 0 first.
     pub fn to_bit_string(&self) -> String {
-        (0..self.bit_len())
-            .map(|k| if self.bit(k) { '1' } else { '0' })
-            .collect()
+        let digit = |mask: u32, i: usize| if mask >> i & 1 == 1 { '1' } else { '0' };
+        let mut bits = String::with_capacity(self.bit_len());
+        for row in &self.rows {
+            for i in 0..self.inputs {
+                bits.push(digit(row.direct, i));
+                bits.push(digit(row.inverse, i));
+            }
+            bits.extend((0..self.outputs).map(|j| digit(row.or, j)));
+        }
+        bits
     }
 
     /// Parses architecture bits (bit 0 first) for an array of the given size.
@@ -761,6 +768,18 @@ mod tests {
         assert_eq!(s.find('1'), Some(0));
         let back = Pla::from_bit_string(2, 8, 3, &s).unwrap();
         assert_eq!(back, pla);
+    }
+
+    #[test]
+    fn the_bit_string_is_every_bit_in_order() {
+        let mut pla = Pla::empty(5, 8, 3).unwrap();
+        for k in (0..pla.bit_len()).filter(|k| k * 7 % 3 == 0 || k % 11 == 4) {
+            pla.set_bit(k, true);
+        }
+        let bits: String = (0..pla.bit_len())
+            .map(|k| if pla.bit(k) { '1' } else { '0' })
+            .collect();
+        assert_eq!(pla.to_bit_string(), bits);
     }
 
     #[test]

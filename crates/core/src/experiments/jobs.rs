@@ -59,20 +59,23 @@ impl EvolutionDef {
         }
     }
 
-    /// Runs the evolution in `tasks` (the tasks of every world, by name), calling `after`
-    /// after every generation; an error when the experiment's parameters are out of range.
+    /// Runs the evolution in `tasks` (the tasks of every world, by name), with leg reuse or
+    /// without (the same bits), calling `after` after every generation; an error when the
+    /// experiment's parameters are out of range.
     pub fn run(
         &self,
         tasks: &BTreeMap<String, Task>,
+        leg_reuse: bool,
         after: impl FnMut(&State),
     ) -> Result<SeedRun, ParamError> {
         let experiment = &self.experiment;
         if experiment.generated.is_some() {
-            reproduce::evolve_generated(&ModelParams::default(), experiment, self.seed, after)
+            let model = ModelParams::default();
+            reproduce::evolve_generated(&model, experiment, self.seed, leg_reuse, after)
         } else {
             let also: Vec<Task> = experiment.also.iter().map(|w| tasks[w].clone()).collect();
             let task = &tasks[&experiment.world];
-            reproduce::evolve_seed(task, also, experiment, self.seed, after)
+            reproduce::evolve_seed(task, also, experiment, self.seed, leg_reuse, after)
         }
     }
 }

@@ -95,11 +95,13 @@ impl OnlineDef {
         format!("online-{}-seed{}.json", self.configuration(), self.seed)
     }
 
-    /// Runs it: `task` is [`WORLD`]'s, `real` the real world keyed per leg.
+    /// Runs it: `task` is [`WORLD`]'s, `real` the real world keyed per leg; with leg reuse in
+    /// the model or without ([`OnlineParams::leg_reuse`]: the same bits).
     pub fn run<R: RealWorld>(
         &self,
         task: &Task,
         real: &R,
+        leg_reuse: bool,
         observer: &mut dyn OnlineObserver,
     ) -> Record {
         // the section's faults are the constants above, each tested to parse
@@ -111,7 +113,11 @@ impl OnlineDef {
             Mode::ModelBased => online::model_based,
             Mode::ModelFree => online::model_free,
         };
-        learn(task, real, &self.params, self.seed, None, fault, observer).record(64)
+        let params = OnlineParams {
+            leg_reuse,
+            ..self.params
+        };
+        learn(task, real, &params, self.seed, None, fault, observer).record(64)
     }
 }
 

@@ -298,7 +298,8 @@ impl SeedRun {
 }
 
 /// Runs `experiment` with `seed` in `task` (its world), and also in `also` (its `also`
-/// worlds, in order), calling `after` with each generation.
+/// worlds, in order), with leg reuse or without ([`Evolution::with_leg_reuse`]: the same
+/// bits), calling `after` with each generation.
 ///
 /// # Errors
 ///
@@ -308,15 +309,19 @@ pub fn evolve_seed(
     also: Vec<Task>,
     experiment: &Experiment,
     seed: u64,
+    leg_reuse: bool,
     after: impl FnMut(&State),
 ) -> Result<SeedRun, ParamError> {
-    let evolution = Evolution::new(task.clone(), experiment.ga, seed)?.also_in(also);
+    let evolution = Evolution::new(task.clone(), experiment.ga, seed)?
+        .also_in(also)
+        .with_leg_reuse(leg_reuse);
     let evolution = with_training_noise(evolution, experiment);
     Ok(seed_run(experiment, seed, evolution.run(after)))
 }
 
 /// Runs `experiment` (one of [`curve_experiments`]) with `seed` in generated worlds for a
-/// robot of `model`, calling `after` with each generation; the run's controller is its
+/// robot of `model`, with leg reuse or without, calling `after` with each generation; the
+/// run's controller is its
 /// champion, and its reaches, steps, outcome and fitness are the champion's in the
 /// validation worlds (summed).
 ///
@@ -328,6 +333,7 @@ pub fn evolve_generated(
     model: &ModelParams,
     experiment: &Experiment,
     seed: u64,
+    leg_reuse: bool,
     after: impl FnMut(&State),
 ) -> Result<SeedRun, ParamError> {
     let train = experiment.generated.unwrap_or_default();
@@ -336,7 +342,8 @@ pub fn evolve_generated(
         count: train.worlds,
         every: train.redraw_every,
     };
-    let evolution = Evolution::in_drawn_worlds(draws, *model, experiment.ga, seed)?;
+    let evolution =
+        Evolution::in_drawn_worlds(draws, *model, experiment.ga, seed)?.with_leg_reuse(leg_reuse);
     let evolution = with_training_noise(evolution, experiment);
     let mut state = evolution.run(after);
     if let Some(champion) = evolution.champion(&state) {
@@ -620,7 +627,7 @@ mod tests {
             ga,
             ..experiments(3)[1].clone()
         };
-        let run = |e: &Experiment| evolve_seed(&task, Vec::new(), e, 7, |_| {}).unwrap();
+        let run = |e: &Experiment| evolve_seed(&task, Vec::new(), e, 7, true, |_| {}).unwrap();
         let base = run(&exact);
         let noisy = run(&Experiment {
             noise: TRAINING_NOISE,

@@ -282,7 +282,7 @@ impl SweepDef {
             generated: None,
             noise: 0.0,
         };
-        reproduce::evolve_seed(&task, Vec::new(), &experiment, self.seed, after)
+        reproduce::evolve_seed(&task, Vec::new(), &experiment, self.seed, true, after)
     }
 }
 

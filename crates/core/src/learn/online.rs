@@ -31,6 +31,7 @@ use crate::learn::params::Selection;
 use crate::sim::fault::{Fault, FaultKind, Faulty, Onset};
 use crate::sim::geom::Segment;
 use crate::sim::learned::{Agreement, LearnedMap, MotorCheck, SensorCheck};
+use crate::sim::memo::ReuseCounter;
 use crate::sim::noisy::{NoiseParams, Noisy};
 use crate::sim::robot::{Pose, Scene};
 use crate::sim::simulator::Simulator;
@@ -85,6 +86,18 @@ pub struct OnlineParams {
     /// model, drawn per leg ([`NoiseParams::ir_range_sd`]; 0: none).
     #[serde(default)]
     pub model_ir_noise: f64,
+    /// Model-based: whether the model's tasks keep a memo of their legs
+    /// ([`Task::with_leg_reuse`]; on by default): within a generation's draw of the noise (or,
+    /// without noise, within an update), a leg whose controller chooses the motions of one
+    /// driven before in every state that leg sensed is not simulated again. The results are
+    /// the same bits either way, so it is no part of a run's definition and not written.
+    #[serde(skip, default = "reuse_on")]
+    pub leg_reuse: bool,
+}
+
+/// Leg reuse, on unless turned off (`--no-memo`).
+fn reuse_on() -> bool {
+    true
 }
 
 /// The draws of an [`OnlineParams`] that does not name them.
@@ -103,6 +116,7 @@ impl Default for OnlineParams {
             model_steps: 0.8,
             model_draws: 1,
             model_ir_noise: 0.1,
+            leg_reuse: true,
         }
     }
 }
@@ -683,6 +697,8 @@ fn evolve_in_model(
         ..NoiseParams::at_level(params.model_noise)
     });
     let seed = ga.seed;
+    let counter = ReuseCounter::default();
+    let exact = with_memo(model.clone(), params, &counter);
     let score_in = |ga: &OnlineGa, population: &[Pla], run: &mut OnlineRun| {
         let scored = match noise {
             Some(noise) => {
@@ -690,12 +706,13 @@ fn evolve_in_model(
                     .map(|d| {
                         let key = key_of(seed, u64::from(ga.generation), u64::MAX - u64::from(d));
                         let noisy = Noisy::with_bodies(model, bodies, noise, key);
+                        let noisy = with_memo(noisy, params, &counter);
                         score_all(&noisy, population, run)
                     })
                     .collect();
                 in_every_draw(&draws)
             }
-            None => score_all(model, population, run),
+            None => score_all(&exact, population, run),
         };
         ga.corrected(population, scored)
     };
@@ -720,6 +737,19 @@ fn evolve_in_model(
     let scores: Vec<f64> = scored.iter().map(|s| s.0).collect();
     let best = best_of(&scores);
     (ga.population[best].clone(), scored[best].1)
+}
+
+/// `task` with a memo of its legs counted in `counter`, when `params` reuse legs.
+fn with_memo<S: Simulator>(
+    task: Task<S>,
+    params: &OnlineParams,
+    counter: &ReuseCounter,
+) -> Task<S> {
+    if params.leg_reuse {
+        task.with_leg_reuse(counter)
+    } else {
+        task
+    }
 }
 
 /// Each individual's score and legs over several draws of the model: the mean score, and the
@@ -954,6 +984,31 @@ mod tests {
         let one = free(1);
         assert_eq!(one.trials.len(), 20);
         assert_eq!(free(2), one);
+    }
+
+    /// Leg reuse in the model moves no bit: with and without it, in the exact model and with
+    /// training noise (two draws), on 1 and 2 threads, a run is the same.
+    #[test]
+    fn a_run_is_the_same_with_and_without_leg_reuse() {
+        let task = task("concave");
+        let fault = Fault::parse("stuck1:R@leg=3").ok();
+        let noisy = OnlineParams {
+            model_noise: 1.0,
+            model_draws: 2,
+            ..params(6)
+        };
+        for base in [params(8), noisy] {
+            let run = |threads, leg_reuse| {
+                let params = OnlineParams { leg_reuse, ..base };
+                in_pool(threads, || {
+                    model_based(&task, &exact(&task), &params, 5, None, fault, &mut ())
+                })
+            };
+            let without = run(1, false);
+            assert!(without.model_evaluations > 0);
+            assert_eq!(run(1, true), without);
+            assert_eq!(run(2, true), without);
+        }
     }
 
     /// A leg failed in reality counts against every circuit with the failed motion table, its

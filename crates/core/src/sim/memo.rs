@@ -13,7 +13,6 @@
 //! only ever asked about that task's legs. What it returns is exact, so the results are the
 //! same bits with or without it, on any number of threads and whatever it holds.
 
-use std::collections::VecDeque;
 use std::fmt;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
@@ -73,6 +72,7 @@ impl MotionPlanes {
     }
 
     /// Whether the two tables give the same motion in every state of `set`.
+    #[inline]
     fn agree_on(&self, other: &Self, set: &StateBits) -> bool {
         (0..4).all(|w| {
             let differ = (self.0[0][w] ^ other.0[0][w])
@@ -89,6 +89,37 @@ struct Record {
     sensed: StateBits,
     motions: MotionPlanes,
     outcome: LegOutcome,
+}
+
+/// One leg's records: up to [`RECORDS_PER_LEG`] in a ring, the newest replacing the oldest.
+#[derive(Debug, Default)]
+struct Records {
+    ring: Vec<Record>,
+    /// Where the next record goes once the ring is full.
+    next: usize,
+}
+
+impl Records {
+    /// The outcome of the newest record whose motions `motions` agree with on its states.
+    fn find(&self, motions: &MotionPlanes) -> Option<LegOutcome> {
+        // below `next` the records that replaced the oldest, newest last; from it the rest
+        let (replaced, rest) = self.ring.split_at(self.next);
+        replaced
+            .iter()
+            .rev()
+            .chain(rest.iter().rev())
+            .find(|r| r.motions.agree_on(motions, &r.sensed))
+            .map(|r| r.outcome)
+    }
+
+    fn push(&mut self, record: Record) {
+        if self.ring.len() < RECORDS_PER_LEG {
+            self.ring.push(record);
+        } else {
+            self.ring[self.next] = record;
+            self.next = (self.next + 1) % RECORDS_PER_LEG;
+        }
+    }
 }
 
 /// What a memo has saved: legs taken from it and legs driven, and their robot steps.
@@ -122,6 +153,16 @@ impl ReuseStats {
             legs_driven: self.legs_driven + other.legs_driven,
             steps_reused: self.steps_reused + other.steps_reused,
             steps_driven: self.steps_driven + other.steps_driven,
+        }
+    }
+
+    /// What was counted since `earlier`, a count taken before this one.
+    pub fn minus(self, earlier: Self) -> Self {
+        Self {
+            legs_reused: self.legs_reused - earlier.legs_reused,
+            legs_driven: self.legs_driven - earlier.legs_driven,
+            steps_reused: self.steps_reused - earlier.steps_reused,
+            steps_driven: self.steps_driven - earlier.steps_driven,
         }
     }
 }
@@ -162,9 +203,9 @@ impl ReuseCounter {
 /// Records kept per leg; the oldest goes when a leg has this many.
 const RECORDS_PER_LEG: usize = 256;
 
-/// The legs driven in one task, per leg, newest first; safe to share between threads.
+/// The legs driven in one task, per leg; safe to share between threads.
 pub(crate) struct LegMemo {
-    legs: Box<[Mutex<VecDeque<Record>>]>,
+    legs: Box<[Mutex<Records>]>,
     counter: ReuseCounter,
 }
 
@@ -172,7 +213,7 @@ impl LegMemo {
     /// An empty memo of a task with `legs` legs, counting in `counter`.
     pub fn new(legs: usize, counter: ReuseCounter) -> Self {
         Self {
-            legs: (0..legs).map(|_| Mutex::new(VecDeque::new())).collect(),
+            legs: (0..legs).map(|_| Mutex::new(Records::default())).collect(),
             counter,
         }
     }
@@ -180,12 +221,7 @@ impl LegMemo {
     /// The outcome of leg `leg` for a controller of `motions`, when a leg driven before
     /// chose the same motions in every state it sensed.
     pub fn find(&self, leg: usize, motions: &MotionPlanes) -> Option<LegOutcome> {
-        let records = self.records(leg);
-        let found = records
-            .iter()
-            .find(|r| r.motions.agree_on(motions, &r.sensed))
-            .map(|r| r.outcome);
-        drop(records);
+        let found = self.records(leg).find(motions);
         if let Some(outcome) = found {
             let c = &self.counter.0;
             c.legs_reused.fetch_add(1, Ordering::Relaxed);
@@ -201,18 +237,9 @@ impl LegMemo {
         c.legs_driven.fetch_add(1, Ordering::Relaxed);
         c.steps_driven
             .fetch_add(u64::from(outcome.steps), Ordering::Relaxed);
-        let mut records = self.records(leg);
-        // a twin driven at the same time on another thread may have kept it already
-        if records
-            .iter()
-            .any(|r| r.sensed == sensed && r.motions.agree_on(motions, &sensed))
-        {
-            return;
-        }
-        if records.len() == RECORDS_PER_LEG {
-            records.pop_back();
-        }
-        records.push_front(Record {
+        // a twin driven at the same time on another thread may keep the same leg: the two
+        // records are the same, and either answers
+        self.records(leg).push(Record {
             sensed,
             motions: motions.within(&sensed),
             outcome,
@@ -224,7 +251,7 @@ impl LegMemo {
         &self.counter
     }
 
-    fn records(&self, leg: usize) -> std::sync::MutexGuard<'_, VecDeque<Record>> {
+    fn records(&self, leg: usize) -> std::sync::MutexGuard<'_, Records> {
         // a panic while holding the lock cannot leave the records half-changed
         self.legs[leg].lock().unwrap_or_else(|e| e.into_inner())
     }
