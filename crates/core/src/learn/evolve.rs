@@ -51,7 +51,8 @@ pub struct GenerationStats {
     pub mean_fitness: f64,
     /// Episodes simulated so far (elites are not simulated again).
     pub evaluations: u64,
-    /// Robot steps simulated so far.
+    /// Robot steps of those episodes so far (the steps of a leg taken from the memo count
+    /// as if driven, so that the count is the same with leg reuse and without).
     pub robot_steps: u64,
 }
 
@@ -83,7 +84,7 @@ pub struct Scored {
     pub episode: Evaluation,
     /// With [`Selection::LegCredit`], the legs completed when each is driven on its own.
     pub legs: Option<u32>,
-    /// Robot steps simulated to score it.
+    /// Robot steps of the legs that score it (driven, or taken from the memo).
     pub steps: u64,
     /// What selection and elitism compare: the episode's fitness, plus `legs`.
     pub score: f64,

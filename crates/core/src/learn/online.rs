@@ -177,7 +177,8 @@ pub struct OnlineRun {
     pub real_hits: u64,
     /// Controllers scored in the model (model-based).
     pub model_evaluations: u64,
-    /// Robot steps simulated in the model (model-based).
+    /// Robot steps in the model (model-based; a leg taken from the model's memo counts its
+    /// steps).
     pub model_robot_steps: u64,
     /// Every trial, in order.
     pub trials: Vec<Trial>,

@@ -6,7 +6,7 @@
 //! again, twins (the same motion table from other fuse bits) and offspring whose mutations and
 //! crossovers touch only states a leg never met are all such cases.
 //!
-//! A [`LegMemo`] keeps, for each leg of one task, the legs driven there: the states sensed (a
+//! A `LegMemo` keeps, for each leg of one task, the legs driven there: the states sensed (a
 //! 256-bit mask), the motions chosen in them (three 256-bit planes, one per bit of the motion
 //! code) and the outcome. A controller is matched against a record by twelve word compares.
 //! The memo belongs to one task — one simulator, one set of starts, one `max_steps` — and is

@@ -115,8 +115,8 @@ pub struct Assessment {
     /// Of the 64 legs driven on their own, those that ended in a hit (the others that failed
     /// ran out of steps: stuck).
     pub hits: u32,
-    /// Robot steps simulated: those of the 64 legs, each driven once (the episode's legs are
-    /// its first ones).
+    /// Robot steps of the 64 legs, each driven once or taken from the task's memo (the
+    /// episode's legs are its first ones).
     pub steps: u64,
 }
 
