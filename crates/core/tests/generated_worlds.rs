@@ -225,3 +225,68 @@ fn every_zero_keeps_the_first_draw() {
     };
     assert_eq!(names(&end.sample), names(&first));
 }
+
+/// The recipe `recipes/NAME.toml` shipped with the project.
+fn shipped(name: &str) -> Recipe {
+    let path = format!("{}/../../recipes/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    Recipe::from_toml(&text).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+/// Every family shipped in `recipes/` makes worlds that keep every rule, within its ranges;
+/// `sparse` is the default recipe; the mixture draws seed `s` from family `s mod 5`, the world
+/// the family alone makes of that seed.
+#[test]
+fn the_shipped_families_keep_every_rule_and_mix_by_seed() {
+    let m = model();
+    assert_eq!(shipped("sparse"), Recipe::default());
+    let families = ["sparse", "clutter", "corridors", "packed", "large"].map(shipped);
+    let mixture = shipped("mixture");
+    assert_eq!(mixture.families, families);
+    for seed in worldgen::HELD_OUT..worldgen::HELD_OUT + 30 {
+        let w = worldgen::generate(&mixture, seed, &m).unwrap_or_else(|e| panic!("{seed}: {e}"));
+        let family = &families[(seed % 5) as usize];
+        assert_eq!(w, worldgen::generate(family, seed, &m).unwrap());
+        assert_eq!(rules::check(&w, &m), vec![], "seed {seed}");
+        assert_eq!(w.restart_positions(&m).unwrap().len(), RESTARTS);
+        let [lo, hi] = family.obstacles;
+        assert!(
+            (lo as usize..=hi as usize).contains(&w.obstacles.len()),
+            "seed {seed}"
+        );
+        assert!((family.arena_width[0]..=family.arena_width[1]).contains(&w.width));
+        assert!((family.arena_height[0]..=family.arena_height[1]).contains(&w.height));
+    }
+}
+
+/// With `aligned = 1` every bar and wall lies along the axes: each edge is horizontal or
+/// vertical (to the millimetre the generator rounds to).
+#[test]
+fn aligned_obstacles_lie_along_the_axes() {
+    let recipe = Recipe::from_toml("shapes = [\"bar\", \"wall\"]\naligned = 1.0").unwrap();
+    for seed in 0..20 {
+        let w = worldgen::generate(&recipe, seed, &model()).unwrap();
+        for o in &w.obstacles {
+            for (a, b) in o.iter().zip(o.iter().cycle().skip(1)) {
+                let (dx, dy) = ((a.x - b.x).abs(), (a.y - b.y).abs());
+                assert!(dx < 2e-3 || dy < 2e-3, "seed {seed}: {a:?}–{b:?}");
+            }
+        }
+    }
+}
+
+/// A mixture's keys belong in its families; a family names its index; no mixture nests.
+#[test]
+fn bad_mixtures_name_their_field() {
+    let field = |text: &str| Recipe::from_toml(text).unwrap_err().field;
+    assert_eq!(field("min_gap = 0.5\n[[family]]\nmin_gap = 0.4"), "family");
+    assert_eq!(
+        field("[[family]]\nmin_gap = 0.4\n[[family]]\nobstacles = [9, 3]"),
+        "family[1].obstacles"
+    );
+    assert_eq!(field("[[family]]\n[[family.family]]"), "family[0].family");
+    assert_eq!(field("aligned = 1.5"), "aligned");
+    let mixture = Recipe::from_toml("[[family]]\nmin_gap = 0.4\n[[family]]\n").unwrap();
+    assert_eq!(mixture.family_of(4).min_gap, 0.4);
+    assert_eq!(mixture.family_of(3).min_gap, 0.6);
+}

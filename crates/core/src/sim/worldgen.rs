@@ -11,6 +11,10 @@
 //! from it are the same world. A draw that fails (too few obstacles fit, or too few new
 //! positions are reachable) is drawn again from the same stream.
 //!
+//! A recipe may instead be a mixture of families, each a recipe of its own (`[[family]]`
+//! tables): the world of seed `s` is drawn from family `s mod n`, so that consecutive seeds,
+//! as a draw of training worlds takes them, go through the families in turn.
+//!
 //! Same seed, same world on any platform: the generator uses only IEEE arithmetic and square
 //! roots (turns are random unit vectors, not angles) and a keyed ChaCha stream.
 
@@ -83,6 +87,20 @@ pub struct Recipe {
     pub min_gap: f64,
     /// The places the target is drawn from, each equally likely.
     pub targets: Vec<TargetPlace>,
+    /// The share of obstacles laid along the arena's axes (turned by a multiple of 90°), as
+    /// walls, corridors and furniture are; the rest are turned at random (default 0).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub aligned: f64,
+    /// A mixture: the families the worlds are drawn from in turn (`[[family]]` tables, each
+    /// a whole recipe); the recipe's own keys are then not used, and none may be given.
+    #[serde(rename = "family", skip_serializing_if = "Vec::is_empty")]
+    pub families: Vec<Recipe>,
+}
+
+/// Whether a share is 0: a recipe that aligns nothing writes no `aligned`, as before there
+/// was any.
+fn is_zero(share: &f64) -> bool {
+    *share == 0.0
 }
 
 impl Default for Recipe {
@@ -105,6 +123,8 @@ impl Default for Recipe {
             thickness: [0.15, 0.3],
             min_gap: 0.6,
             targets: vec![TargetPlace::Corner, TargetPlace::Wall, TargetPlace::Open],
+            aligned: 0.0,
+            families: Vec::new(),
         }
     }
 }
@@ -122,16 +142,55 @@ impl Recipe {
     /// Parses a recipe's TOML text and validates it.
     pub fn from_toml(text: &str) -> Result<Self, RecipeError> {
         let recipe: Self = toml::from_str(text).map_err(|e| {
-            // a recipe has no tables, so no key can land in one
+            // a recipe's only tables are its families, whose keys are a recipe's own
             let e = crate::sim::world::toml_error(text, &e, &[]);
             RecipeError::new(e.field, e.reason)
         })?;
+        if !recipe.families.is_empty() {
+            let outside = Self {
+                families: Vec::new(),
+                ..recipe.clone()
+            };
+            if outside != Self::default() {
+                return Err(RecipeError::new(
+                    "family",
+                    "a mixture's keys go inside its [[family]] tables, none before them",
+                ));
+            }
+        }
         recipe.validate()?;
         Ok(recipe)
     }
 
-    /// Checks every range, and that the smallest arena can hold the fewest obstacles.
+    /// The family the world of `seed` is drawn from: the recipe itself, or family `seed mod
+    /// n` of a mixture.
+    pub fn family_of(&self, seed: u64) -> &Recipe {
+        match self.families.len() {
+            0 => self,
+            n => &self.families[(seed % n as u64) as usize],
+        }
+    }
+
+    /// Checks every range, and that the smallest arena can hold the fewest obstacles; of a
+    /// mixture, every family (`family[i].FIELD`), none a mixture itself.
     pub fn validate(&self) -> Result<(), RecipeError> {
+        if !self.families.is_empty() {
+            if self.families.len() > 64 {
+                return Err(RecipeError::new("family", "at most 64 families"));
+            }
+            for (i, family) in self.families.iter().enumerate() {
+                let named =
+                    |e: RecipeError| RecipeError::new(format!("family[{i}].{}", e.field), e.reason);
+                if !family.families.is_empty() {
+                    return Err(named(RecipeError::new(
+                        "family",
+                        "a family cannot be a mixture",
+                    )));
+                }
+                family.validate().map_err(named)?;
+            }
+            return Ok(());
+        }
         range("arena_width", self.arena_width, 2.0, 50.0)?;
         range("arena_height", self.arena_height, 2.0, 50.0)?;
         range("size", self.size, 0.14, 10.0)?;
@@ -158,6 +217,12 @@ impl Recipe {
         }
         if self.targets.is_empty() {
             return Err(RecipeError::new("targets", "must name at least one place"));
+        }
+        if !(0.0..=1.0).contains(&self.aligned) {
+            return Err(RecipeError::new(
+                "aligned",
+                format!("must be a share in [0, 1], found {}", self.aligned),
+            ));
         }
         if self.size[0] < self.thickness[1] + 0.05 {
             return Err(RecipeError::new(
@@ -232,6 +297,7 @@ pub fn training_seed(run_seed: u64, index: u64) -> u64 {
 /// The world of `seed` under `recipe` for a robot of `model`; its name is `gen-SEED`. The
 /// recipe must be valid ([`Recipe::validate`]).
 pub fn generate(recipe: &Recipe, seed: u64, model: &ModelParams) -> Result<World, RecipeError> {
+    let recipe = recipe.family_of(seed);
     let mut rng = Prng::seed_from_u64(seed);
     rng.set_stream(STREAM);
     let name = format!("gen-{seed}");
@@ -354,7 +420,17 @@ impl<'a> Draw<'a> {
                 uniform(self.rng, [0.0, self.width]),
                 uniform(self.rng, [0.0, self.height]),
             );
-            let turn = if shape == Shape::U && pocket_depth(&local) > self.model.sensor_range {
+            let turn = if self.recipe.aligned > 0.0
+                && uniform(self.rng, [0.0, 1.0]) < self.recipe.aligned
+            {
+                // along the axes: one of the four exact quarter turns
+                [
+                    Vec2::new(1.0, 0.0),
+                    Vec2::new(0.0, 1.0),
+                    Vec2::new(-1.0, 0.0),
+                    Vec2::new(0.0, -1.0),
+                ][self.rng.random_range(0..4)]
+            } else if shape == Shape::U && pocket_depth(&local) > self.model.sensor_range {
                 // a deep U opens towards the target (its mouth is local +y), give or take
                 let to = target - centre;
                 let towards = to * (1.0 / to.norm().max(1e-9));
