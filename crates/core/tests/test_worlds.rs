@@ -31,3 +31,26 @@ fn held_out_test_worlds_are_the_files_and_valid() {
         assert_eq!(task.restarts().len(), 64, "{name}");
     }
 }
+
+/// The worlds converted from other projects' maps (`worlds/converted/`, a held-out suite) are
+/// valid, keep every rule and give 64 new positions.
+#[test]
+fn converted_worlds_are_valid_and_keep_the_rules() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../worlds/converted");
+    let model = ModelParams::default();
+    let mut count = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().and_then(|e| e.to_str()) != Some("toml") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        let world = World::from_toml(&text, "converted", &model)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let broken = gatebot_core::sim::rules::check(&world, &model);
+        assert_eq!(broken, vec![], "{}", path.display());
+        assert_eq!(world.restart_positions(&model).unwrap().len(), 64);
+        count += 1;
+    }
+    assert!(count >= 10, "{count} converted worlds");
+}
