@@ -24,7 +24,8 @@ fn short() -> GaParams {
     }
 }
 
-fn run_on(threads: usize, ev: &Evolution) -> State {
+/// `ev` run whole on a pool of `threads` threads.
+pub(crate) fn run_on(threads: usize, ev: &Evolution) -> State {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()

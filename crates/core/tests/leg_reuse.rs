@@ -12,6 +12,8 @@ use gatebot_core::sim::task::Task;
 use gatebot_core::sim::world::World;
 use gatebot_core::sim::worldgen::Recipe;
 
+use crate::evolution::run_on;
+
 const SEED: u64 = 7;
 
 fn task(name: &str) -> Task {
@@ -25,14 +27,6 @@ fn ga(generations: u32) -> GaParams {
         stop_when_solved: false,
         ..GaParams::default()
     }
-}
-
-fn run_on(threads: usize, ev: &Evolution) -> State {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap();
-    pool.install(|| ev.run(|_| {}))
 }
 
 /// Everything a run writes: `generations.csv`, the checkpoint's JSON (population, history,

@@ -2,9 +2,10 @@
 //! the start and the motions its controller chooses in the input states it senses. A
 //! controller whose motion table agrees with an already driven one on every state that leg
 //! sensed drives it step for step as that one did (the same first state, the same motion, the
-//! same next pose, and so on), so its outcome can be taken without simulating it. Elites scored
-//! again, twins (the same motion table from other fuse bits) and offspring whose mutations and
-//! crossovers touch only states a leg never met are all such cases.
+//! same next pose, and so on), so its outcome can be taken without simulating it. Twins (the
+//! same motion table from other fuse bits), offspring whose mutations and crossovers touch only
+//! states a leg never met, and successive champions in the same validation worlds are all such
+//! cases.
 //!
 //! A `LegMemo` keeps, for each leg of one task, the legs driven there: the states sensed (a
 //! 256-bit mask), the motions chosen in them (three 256-bit planes, one per bit of the motion

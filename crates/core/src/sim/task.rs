@@ -13,9 +13,9 @@
 //! the legs driven in it ([`crate::sim::memo`]): a leg whose controller agrees with one driven
 //! before on every state that leg sensed is taken from it, not simulated, with the same bits.
 
-use crate::ehw::pla::{ControllerError, Pla};
 use std::sync::Arc;
 
+use crate::ehw::pla::{ControllerError, Pla};
 use crate::ehw::states::StateSet;
 use crate::sim::memo::{self, LegEnd, LegMemo, LegOutcome, MotionPlanes, ReuseCounter, StateBits};
 use crate::sim::params::ModelParams;
