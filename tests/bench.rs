@@ -2,14 +2,24 @@
 
 use crate::common::{code, gatebot, stdout};
 
-/// `--json` has the truth table, the step, the batch, and the scaling table: the obstacle sweep (10 to
+/// `--json` has the truth table, the step, the batch, the generated-world evolution with and
+/// without leg reuse, and the scaling table: the obstacle sweep (10 to
 /// 10,000 at one density, the arena growing with them) and the arena sweep (100 obstacles).
 /// `--out` writes the same JSON and the scaling figure, and a second run into the same
 /// directory is refused at once unless `--force`.
 #[test]
 fn bench_json_reports_the_cost_as_worlds_grow() {
     let tmp = tempfile::tempdir().unwrap();
-    let args = ["bench", "--json", "--generations", "1", "--out", "b"];
+    let args = [
+        "bench",
+        "--json",
+        "--generations",
+        "1",
+        "--generated-generations",
+        "12",
+        "--out",
+        "b",
+    ];
     let out = gatebot(tmp.path(), &args);
     assert_eq!(code(&out), 0, "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_str(&stdout(&out)).unwrap();
@@ -32,6 +42,15 @@ fn bench_json_reports_the_cost_as_worlds_grow() {
     assert!(v["truth_table_ns"].as_f64().unwrap() > 0.0);
     assert_eq!(v["batch_assessments"], 256, "bench_batch.py's batch");
     assert!(v["batch_seconds"].as_f64().unwrap() > 0.0);
+    // the generated-world evolution with and without leg reuse (bench checks the bits are the
+    // same): a rate per generation, some legs reused after generation 0
+    let generated = &v["generated"];
+    assert!(generated["without_reuse_seconds"].as_f64().unwrap() > 0.0);
+    assert!(generated["speedup"].as_f64().unwrap() > 0.0);
+    assert!(generated["reused"]["legs"].as_u64().unwrap() > 0);
+    let rates = generated["reuse_by_generation"].as_array().unwrap();
+    assert_eq!(rates.len(), 12);
+    assert!(rates[1]["legs"].as_f64().unwrap() > rates[0]["legs"].as_f64().unwrap());
     let rows = v["scaling"].as_array().unwrap();
     let sweep = |name: &str| -> Vec<(u64, f64)> {
         rows.iter()
