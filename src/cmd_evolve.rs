@@ -111,7 +111,9 @@ pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
     } else {
         let threads = pool.current_num_threads();
         let out = run.out.display().to_string();
-        let line = text::evolve_line(&spec, &run.name, &final_state, elapsed, threads, &out);
+        let reused = evolution.reuse_stats();
+        let timing = (elapsed, threads);
+        let line = text::evolve_line(&spec, &run.name, &final_state, timing, reused, &out);
         outln!("{line}")?;
     }
     Ok(())

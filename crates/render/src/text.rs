@@ -10,6 +10,7 @@ use gatebot_core::experiments::reproduce::target_percent;
 use gatebot_core::experiments::transfer::{self, Transfer};
 use gatebot_core::learn::evolve::State;
 use gatebot_core::learn::run::{CHECKPOINT, GENERATED_DIR, RunSpec, Training};
+use gatebot_core::sim::memo::ReuseStats;
 use gatebot_core::sim::rules::Broken;
 use gatebot_core::sim::world::{self, Group, RESTARTS, World};
 use serde_json::{Value, json};
@@ -252,13 +253,14 @@ pub fn world_json(w: &World, source: &str, broken: &[Broken]) -> Value {
 }
 
 /// The line `gatebot evolve` ends with: where the run evolved, what its kept controller does,
-/// what it cost, and what it wrote into `out`.
+/// what it cost (`seconds` on `threads`, and the share of steps `reused` saved), and what it
+/// wrote into `out`.
 pub fn evolve_line(
     spec: &RunSpec,
     name: &str,
     state: &State,
-    seconds: f64,
-    threads: usize,
+    (seconds, threads): (f64, usize),
+    reused: ReuseStats,
     out: &str,
 ) -> String {
     let (_, scored, generation) = &state.best;
@@ -312,6 +314,15 @@ pub fn evolve_line(
             spec.config.train.worlds, spec.config.train.redraw_every
         ),
     };
+    // what leg reuse saved in this process (a resumed run's earlier part is not counted)
+    let reuse = if reused.steps_reused > 0 {
+        format!(
+            "; {:.0}% of the legs' steps taken from earlier legs, not simulated",
+            100.0 * reused.step_rate()
+        )
+    } else {
+        String::new()
+    };
     let worlds_dir = if spec.is_generated() {
         format!(", the training worlds ({GENERATED_DIR}/)")
     } else {
@@ -319,7 +330,8 @@ pub fn evolve_line(
     };
     format!(
         "Evolved {place} (seed {}): the best controller {result} (fitness {:.4}{legs}). \
-         {evaluations} episodes, {robot_steps} robot steps, {seconds:.1} s on {threads} thread{}. \
+         {evaluations} episodes, {robot_steps} robot steps, {seconds:.1} s on {threads} \
+         thread{}{reuse}. \
          Wrote {out}/: run.json, best.json, generations.csv, {CHECKPOINT}, the pictures \
          (trajectory, fitness, map){worlds_dir} and report.html.",
         spec.seed,
