@@ -76,7 +76,8 @@ pub struct EvolveArgs {
     /// Seed of every random draw of the run.
     #[arg(long, default_value_t = 1, conflicts_with = "resume")]
     pub seed: u64,
-    /// Most generations (overrides the config's `ga.generations`; default 500). With
+    /// Most generations (overrides the config's `ga.generations`; default 500, 1000 with
+    /// --worlds generated). With
     /// --resume, a new limit for the run: it ends as a run started with that limit would.
     #[arg(long)]
     pub generations: Option<u32>,

@@ -439,7 +439,7 @@ fn generated_runs(
     with_reuse: bool,
 ) -> anyhow::Result<ReuseRuns> {
     let draws = Draws {
-        recipe: Recipe::default(),
+        recipe: Recipe::mixture(),
         count: 8,
         every: 10,
     };

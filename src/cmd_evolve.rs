@@ -20,8 +20,8 @@ use crate::args::EvolveArgs;
 use crate::figures;
 use crate::files::{OutDir, create_dir, write_atomic};
 use crate::input::{
-    BadInput, bad, load_config, load_recipe, load_world, load_world_list, parse_legs, read_json,
-    validate_config,
+    BadInput, bad, load_config, load_generated_config, load_recipe, load_world, load_world_list,
+    parse_legs, read_json, validate_config,
 };
 
 pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
@@ -35,7 +35,11 @@ pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
             (file.run, Some(file.state))
         }
         None => {
-            let mut config = load_config(args.config.as_ref())?;
+            let mut config = if args.worlds.as_deref() == Some("generated") {
+                load_generated_config(args.config.as_ref())?
+            } else {
+                load_config(args.config.as_ref())?
+            };
             if let Some(g) = args.generations {
                 config.ga.generations = g;
             }

@@ -145,6 +145,18 @@ pub fn load_config(path: Option<&PathBuf>) -> anyhow::Result<RunConfig> {
     }
 }
 
+/// The run configuration of `evolve --worlds generated`: as [`load_config`], with
+/// [`gatebot_core::learn::params::GENERATED_GENERATIONS`] where the file's `[ga]` table gives no `generations`.
+pub fn load_generated_config(path: Option<&PathBuf>) -> anyhow::Result<RunConfig> {
+    let Some(path) = path else {
+        return Ok(RunConfig::for_generated_worlds(None)?);
+    };
+    match RunConfig::for_generated_worlds(Some(&read_text(path)?)) {
+        Ok(config) => Ok(config),
+        Err(e) => bad(path.display(), e),
+    }
+}
+
 /// The `[reality]` table of the configuration file, or reality's defaults without one.
 pub fn load_reality(path: Option<&PathBuf>) -> anyhow::Result<RealityParams> {
     let Some(path) = path else {
@@ -200,10 +212,11 @@ pub fn load_world_list(list: &str) -> anyhow::Result<Vec<WorldSource>> {
     Ok(worlds)
 }
 
-/// The world generator's recipe: the defaults, or the file's values over them; validated.
+/// The world generator's recipe: the built-in mixture ([`Recipe::mixture`]), or the file's
+/// values over the defaults; validated.
 pub fn load_recipe(path: Option<&PathBuf>) -> anyhow::Result<Recipe> {
     let Some(path) = path else {
-        return Ok(Recipe::default());
+        return Ok(Recipe::mixture());
     };
     match Recipe::from_toml(&read_text(path)?) {
         Ok(recipe) => Ok(recipe),

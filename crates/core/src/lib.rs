@@ -51,5 +51,7 @@ pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 
 /// The version of the numeric model: raised with every change that changes results (the
 /// simulator's arithmetic, the GA, the defaults, the built-in worlds). The golden test pins it
-/// with its digest, and `docs/reproduction.md` names the version it was made with.
-pub const MODEL_VERSION: u32 = 4;
+/// with its digest, and `docs/reproduction.md` names the version it was made with. Version 5:
+/// training in generated worlds draws from the mixture of five families
+/// ([`sim::worldgen::Recipe::mixture`]) for 1000 generations.
+pub const MODEL_VERSION: u32 = 5;

@@ -234,8 +234,8 @@ fn shipped(name: &str) -> Recipe {
 }
 
 /// Every family shipped in `recipes/` makes worlds that keep every rule, within its ranges;
-/// `sparse` is the default recipe; the mixture draws seed `s` from family `s mod 5`, the world
-/// the family alone makes of that seed.
+/// `sparse` is the default recipe's keys and `mixture` the built-in mixture; the mixture draws
+/// seed `s` from family `s mod 5`, the world the family alone makes of that seed.
 #[test]
 fn the_shipped_families_keep_every_rule_and_mix_by_seed() {
     let m = model();
@@ -243,6 +243,7 @@ fn the_shipped_families_keep_every_rule_and_mix_by_seed() {
     let families = ["sparse", "clutter", "corridors", "packed", "large"].map(shipped);
     let mixture = shipped("mixture");
     assert_eq!(mixture.families, families);
+    assert_eq!(mixture, Recipe::mixture());
     for seed in worldgen::HELD_OUT..worldgen::HELD_OUT + 30 {
         let w = worldgen::generate(&mixture, seed, &m).unwrap_or_else(|e| panic!("{seed}: {e}"));
         let family = &families[(seed % 5) as usize];

@@ -3,11 +3,14 @@
 //! own commit with the new digest and a note of why (issue: performance without changing a
 //! single result). Parameters are spelled out so that changing a default does not move it.
 
-use gatebot_core::learn::evolve::Evolution;
-use gatebot_core::learn::params::{GaParams, MutationReading, MutationWeights, Selection};
+use gatebot_core::learn::evolve::{Draws, Evolution};
+use gatebot_core::learn::params::{
+    GENERATED_GENERATIONS, GaParams, MutationReading, MutationWeights, RunConfig, Selection,
+};
 use gatebot_core::sim::params::ModelParams;
 use gatebot_core::sim::task::Task;
 use gatebot_core::sim::world::World;
+use gatebot_core::sim::worldgen::Recipe;
 
 const WORLD: &str = include_str!("good-worlds/golden.toml");
 
@@ -80,13 +83,42 @@ fn concave_evolution_digest_is_unchanged() {
     );
 }
 
+/// The default training in generated worlds (`evolve --worlds generated`: the built-in
+/// mixture of families, its draws, the champion in the validation worlds), cut to the first
+/// 12 generations: unlike the runs above it follows the defaults, so a change of the default
+/// recipe or training moves it.
+#[test]
+fn default_generated_evolution_digest_is_unchanged() {
+    let config = RunConfig::for_generated_worlds(None).unwrap();
+    assert_eq!(config.ga.generations, GENERATED_GENERATIONS);
+    let draws = Draws {
+        recipe: Recipe::mixture(),
+        count: config.train.worlds,
+        every: config.train.redraw_every,
+    };
+    let ga = GaParams {
+        generations: 12,
+        ..config.ga
+    };
+    let evolution = Evolution::in_drawn_worlds(draws, config.model, ga, 2).unwrap();
+    let state = evolution.run(|_| {});
+    let mut record = state.generations_csv();
+    record.push_str(&evolution.champion(&state).unwrap().0.to_bit_string());
+    let digest = fnv1a(record.as_bytes());
+    assert_eq!(
+        digest, GOLDEN_GENERATED,
+        "the default generated-world training changed: digest {digest:#018x}"
+    );
+}
+
 /// The digests of the runs above.
 const GOLDEN: u64 = 0xaea8_9acf_948e_c8d6;
 const GOLDEN_CONCAVE: u64 = 0x74e5_9b3a_6920_6099;
+const GOLDEN_GENERATED: u64 = 0x23d0_fd32_5a80_de57;
 
 /// The model version the digest belongs to: a new digest comes with a new
 /// [`gatebot_core::MODEL_VERSION`] (and a new `docs/reproduction.md`).
-const GOLDEN_MODEL_VERSION: u32 = 4;
+const GOLDEN_MODEL_VERSION: u32 = 5;
 
 #[test]
 fn the_digest_belongs_to_this_model_version() {

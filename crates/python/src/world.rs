@@ -107,7 +107,7 @@ impl World {
 #[pyo3(signature = (seed, recipe = None))]
 pub fn generate_world(seed: u64, recipe: Option<&str>) -> PyResult<World> {
     let recipe = match recipe {
-        None => Recipe::default(),
+        None => Recipe::mixture(),
         Some(r) => {
             let (spec, text) = toml_or_file(r)?;
             Recipe::from_toml(&text).map_err(|e| bad(spec, e))?

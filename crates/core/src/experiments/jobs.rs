@@ -47,7 +47,7 @@ impl EvolutionDef {
             Some(text) => text.into(),
             None => format!(
                 "recipe {}",
-                serde_json::to_string(&Recipe::default()).expect("a recipe prints as JSON")
+                serde_json::to_string(&Recipe::mixture()).expect("a recipe prints as JSON")
             ),
         };
         Self {

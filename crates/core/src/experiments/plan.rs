@@ -12,7 +12,7 @@ use crate::error::FieldError;
 use crate::experiments::online::{FAULTS, OnlineDef, QUICK_FAULTS};
 use crate::experiments::reproduce::{self, Experiment, RandomSearch, SeedRun, Spread};
 use crate::learn::online::{Mode, OnlineParams, Record};
-use crate::learn::params::GaParams;
+use crate::learn::params::{GENERATED_GENERATIONS, GaParams};
 use crate::sim::task::{Controller, Task};
 use crate::sim::world;
 
@@ -32,14 +32,23 @@ pub struct Plan {
     pub version: u32,
     /// Seeds of every experiment.
     pub seeds: Vec<u64>,
-    /// Most generations of each evolution.
+    /// Most generations of each evolution in given worlds, and with training noise.
     pub generations: u32,
+    /// Most generations of each evolution in generated worlds without training noise (the
+    /// generalisation curve).
+    #[serde(default = "generated_default")]
+    pub generated_generations: u32,
     /// Whether this is the `--quick` smoke test.
     pub quick: bool,
     /// How many of the seeds, from the first, the on-line section runs with
     /// ([`Plan::online`]); 0 (as in a plan written before it): no on-line section.
     #[serde(default)]
     pub online_seeds: u64,
+}
+
+/// The generalisation curve's generations in a plan written before they were its own.
+fn generated_default() -> u32 {
+    GENERATED_GENERATIONS
 }
 
 impl Plan {
@@ -61,8 +70,9 @@ impl Plan {
     }
 
     /// The plan of seeds 1 to `seeds` (the quick test's two when `quick`) with at most
-    /// `generations` generations (by default [`Plan::default_generations`]), its on-line
-    /// section over every seed (the quick test: over its first).
+    /// `generations` generations (by default [`Plan::default_generations`], and
+    /// [`GENERATED_GENERATIONS`] for the generalisation curve), its on-line section over every
+    /// seed (the quick test: over its first).
     pub fn new(seeds: u64, generations: Option<u32>, quick: bool) -> Self {
         let seeds = if quick { Self::QUICK.0 } else { seeds };
         Self {
@@ -70,6 +80,11 @@ impl Plan {
             version: 1,
             seeds: (1..=seeds).collect(),
             generations: generations.unwrap_or(Self::default_generations(quick)),
+            generated_generations: generations.unwrap_or(if quick {
+                Self::QUICK.1
+            } else {
+                GENERATED_GENERATIONS
+            }),
             quick,
             online_seeds: if quick { 1 } else { seeds },
         }
@@ -92,7 +107,10 @@ impl Plan {
             &reproduce::CURVE_FIXED
         };
         let mut all = reproduce::experiments(self.generations);
-        all.extend(reproduce::curve_experiments(self.generations, fixed));
+        all.extend(reproduce::curve_experiments(
+            self.generated_generations,
+            fixed,
+        ));
         all.extend(reproduce::noise_experiments(self.generations, !self.quick));
         all
     }
@@ -135,7 +153,15 @@ impl Plan {
         if distinct.len() != self.seeds.len() {
             return Err(FieldError::new("seeds", "must all differ"));
         }
-        self.experiments()[0].ga.validate()
+        let experiments = self.experiments();
+        experiments[0].ga.validate()?;
+        match experiments.iter().find(|e| e.generated.is_some()) {
+            Some(e) => e.ga.validate().map_err(|e| FieldError {
+                field: e.field.replace("ga.generations", "generated_generations"),
+                ..e
+            }),
+            None => Ok(()),
+        }
     }
 }
 

@@ -338,7 +338,7 @@ pub fn evolve_generated(
 ) -> Result<SeedRun, ParamError> {
     let train = experiment.generated.unwrap_or_default();
     let draws = Draws {
-        recipe: Recipe::default(),
+        recipe: Recipe::mixture(),
         count: train.worlds,
         every: train.redraw_every,
     };

@@ -277,12 +277,36 @@ impl TrainParams {
     }
 }
 
+/// Generations of a run in generated worlds when neither its configuration's `[ga]` table
+/// nor `--generations` gives them: in the mixture of world families the GA is far from
+/// converged at the paper's 500 and close to it at 1000 (`docs/experiments.md`).
+pub const GENERATED_GENERATIONS: u32 = 1000;
+
 impl RunConfig {
     /// Parses a run configuration's TOML text and validates it. A TOML error gives the line
     /// and column of `text` where it was found; a range error names the field.
     pub fn from_toml(text: &str) -> Result<Self, ConfigError> {
         let config: Self = toml::from_str(text).map_err(|e| config_toml_error(text, &e))?;
         config.validate()?;
+        Ok(config)
+    }
+
+    /// The configuration of a run in generated worlds: the defaults, or [`RunConfig::from_toml`]
+    /// of `text`, with [`GENERATED_GENERATIONS`] unless its `[ga]` table gives `generations`.
+    pub fn for_generated_worlds(text: Option<&str>) -> Result<Self, ConfigError> {
+        let Some(text) = text else {
+            let mut config = Self::default();
+            config.ga.generations = GENERATED_GENERATIONS;
+            return Ok(config);
+        };
+        let mut config = Self::from_toml(text)?;
+        let given = toml::from_str::<toml::Table>(text)
+            .ok()
+            .and_then(|t| t.get("ga")?.as_table()?.get("generations").cloned())
+            .is_some();
+        if !given {
+            config.ga.generations = GENERATED_GENERATIONS;
+        }
         Ok(config)
     }
 
@@ -350,6 +374,27 @@ mod tests {
     #[test]
     fn defaults_are_valid() {
         GaParams::default().validate().unwrap();
+    }
+
+    /// Generated-world runs take 1000 generations unless `[ga]` gives them; the rest of a
+    /// file is read as ever.
+    #[test]
+    fn generated_worlds_take_their_generations_unless_given() {
+        let generations = |text: Option<&str>| {
+            RunConfig::for_generated_worlds(text)
+                .unwrap()
+                .ga
+                .generations
+        };
+        assert_eq!(generations(None), GENERATED_GENERATIONS);
+        assert_eq!(
+            generations(Some("[ga]\npopulation = 30")),
+            GENERATED_GENERATIONS
+        );
+        assert_eq!(generations(Some("[ga]\ngenerations = 70")), 70);
+        assert_eq!(RunConfig::from_toml("").unwrap().ga.generations, 500);
+        let bad = RunConfig::for_generated_worlds(Some("[ga]\ngenerations = 0"));
+        assert!(bad.unwrap_err().to_string().contains("ga.generations"));
     }
 
     #[test]

@@ -129,6 +129,65 @@ impl Default for Recipe {
     }
 }
 
+impl Recipe {
+    /// The built-in mixture, the default recipe of training in generated worlds and of
+    /// `worlds --generate`: five families drawn in turn (seed `s` from family `s mod 5`),
+    /// written out as `recipes/mixture.toml`, each family also a file of its own there.
+    /// - sparse: [`Recipe::default`], 1–12 obstacles of seven shapes, gaps from 0.6 m;
+    /// - clutter: 8–30 small polygons, triangles and bars, gaps from 0.35 m;
+    /// - corridors: 4–10 × 3–8 m arenas, 2–8 walls up to 7 m long, mostly along the axes;
+    /// - packed: 2.5–7 × 2.5–6 m arenas, 3–14 L, T, U and bars, gaps from 0.4 m;
+    /// - large: 6–10 × 5–8 m arenas, 8–28 obstacles of seven shapes.
+    pub fn mixture() -> Self {
+        use Shape::{Bar, L, Polygon, T, Triangle, U, Wall};
+        let sparse = Self::default();
+        let clutter = Self {
+            obstacles: [8, 30],
+            shapes: vec![Polygon, Triangle, Bar, Polygon],
+            size: [0.25, 0.6],
+            thickness: [0.15, 0.2],
+            min_gap: 0.35,
+            aligned: 0.3,
+            ..Self::default()
+        };
+        let corridors = Self {
+            arena_width: [4.0, 10.0],
+            arena_height: [3.0, 8.0],
+            obstacles: [2, 8],
+            shapes: vec![Wall, Wall, Wall, Bar],
+            size: [0.4, 1.0],
+            wall_length: [1.5, 7.0],
+            min_gap: 0.4,
+            aligned: 0.8,
+            ..Self::default()
+        };
+        let packed = Self {
+            arena_width: [2.5, 7.0],
+            arena_height: [2.5, 6.0],
+            obstacles: [3, 14],
+            shapes: vec![L, T, U, L, T, Bar],
+            size: [0.5, 1.2],
+            min_gap: 0.4,
+            aligned: 0.5,
+            ..Self::default()
+        };
+        let large = Self {
+            arena_width: [6.0, 10.0],
+            arena_height: [5.0, 8.0],
+            obstacles: [8, 28],
+            shapes: vec![Polygon, Triangle, Bar, Wall, L, T, U],
+            wall_length: [1.5, 5.0],
+            min_gap: 0.4,
+            aligned: 0.4,
+            ..Self::default()
+        };
+        Self {
+            families: vec![sparse, clutter, corridors, packed, large],
+            ..Self::default()
+        }
+    }
+}
+
 /// The target keeps at least this from every obstacle, metres.
 const TARGET_CLEARANCE: f64 = 0.45;
 /// Tries to place one obstacle before giving up on it.

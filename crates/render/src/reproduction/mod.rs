@@ -270,7 +270,7 @@ fn header(doc: &mut Vec<Block>, findings: &Findings) {
     ));
     doc.push(Block::Para(format!(
         "Made by `{}` with gatebot {} (model version {}) on {}, {} threads, in {}{}. \
-         {}, at most {} generations per evolution{}.",
+         {}, at most {} generations per evolution{}{}.",
         command(plan),
         gatebot_core::VERSION,
         gatebot_core::MODEL_VERSION,
@@ -284,6 +284,14 @@ fn header(doc: &mut Vec<Block>, findings: &Findings) {
         },
         seeds_text(findings),
         plan.generations,
+        if plan.generated_generations == plan.generations {
+            String::new()
+        } else {
+            format!(
+                " ({} in the generalisation curve's generated worlds)",
+                plan.generated_generations
+            )
+        },
         if plan.quick {
             " (the --quick smoke test: too few seeds and generations to judge the claims)"
         } else {
