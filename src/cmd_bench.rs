@@ -442,6 +442,7 @@ fn generated_runs(
         recipe: Recipe::mixture(),
         count: 8,
         every: 10,
+        replay: 0.0,
     };
     let evolution = Evolution::in_drawn_worlds(draws, *model, ga, 1)?;
     let pool = crate::worker_pool(Some(threads))?;

@@ -120,6 +120,7 @@ fn checkpoint_json_keeps_fitness_exactly() {
         best: String::new(),
         best_generation: 0,
         champion: None,
+        replay: None,
     };
     let text = serde_json::to_string(&checkpoint).unwrap();
     let back: Checkpoint = serde_json::from_str(&text).unwrap();

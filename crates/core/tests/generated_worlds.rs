@@ -155,13 +155,18 @@ fn impossible_recipes_name_their_field() {
 }
 
 fn drawn(every: u32) -> Evolution {
+    drawn_with(every, 0.0, 7)
+}
+
+fn drawn_with(every: u32, replay: f64, generations: u32) -> Evolution {
     let draws = Draws {
         recipe: Recipe::default(),
         count: 3,
         every,
+        replay,
     };
     let ga = GaParams {
-        generations: 7,
+        generations,
         stop_when_solved: false,
         ..GaParams::default()
     };
@@ -210,6 +215,77 @@ fn evolution_in_generated_worlds_is_deterministic_and_redraws() {
     );
     // the best is scored in its own draw's worlds: 64 legs a world at most
     assert!(one.best.1.legs.unwrap() as usize <= 3 * RESTARTS);
+}
+
+/// With replay, each later draw takes two of its three worlds from the buffer of worlds its
+/// champions failed, by training index, and draws the third afresh from the draw's own range;
+/// the buffer holds every world scored so far; the run is the same on 1 and 2 threads and
+/// through a checkpoint's JSON.
+#[test]
+fn replay_draws_again_the_worlds_the_champion_failed() {
+    let ev = drawn_with(2, 0.6, 9);
+    let mut replays = Vec::new();
+    let mut checkpoint = None;
+    let one = run_on(1, &ev, |s| {
+        replays.push(s.replay.clone().unwrap());
+        if s.generation == 5 {
+            checkpoint = Some(serde_json::to_string(&s.checkpoint(5)).unwrap());
+        }
+    });
+    // draw d's fresh worlds come from training indices d·12 to d·12 + 11
+    let fresh_range = |d: u64| d * 12..(d + 1) * 12;
+    assert!(replays[0].levels.is_empty());
+    assert!(
+        replays[0]
+            .current
+            .iter()
+            .all(|i| fresh_range(0).contains(i))
+    );
+    let mut replayed_in_all = 0;
+    for g in [2, 4, 6, 8] {
+        let (before, now) = (&replays[g - 1], &replays[g]);
+        let d = g as u64 / 2;
+        let failed: Vec<u64> = now
+            .levels
+            .iter()
+            .filter(|l| l.failure > 0.0)
+            .map(|l| l.index)
+            .collect();
+        let replayed: Vec<u64> = now
+            .current
+            .iter()
+            .copied()
+            .filter(|i| !fresh_range(d).contains(i))
+            .collect();
+        assert_eq!(replayed.len(), 2.min(failed.len()), "generation {g}");
+        assert!(
+            replayed.iter().all(|i| failed.contains(i)),
+            "generation {g}"
+        );
+        assert!(
+            before
+                .current
+                .iter()
+                .all(|i| now.levels.iter().any(|l| l.index == *i))
+        );
+        assert_eq!(now.current.len(), 3);
+        replayed_in_all += replayed.len();
+    }
+    assert!(
+        replayed_in_all >= 4,
+        "a young run fails most worlds: {replayed_in_all}"
+    );
+    let two = run_on(2, &ev, |_| {});
+    assert_eq!(two.generations_csv(), one.generations_csv());
+    assert_eq!(two.replay, one.replay);
+    let checkpoint = serde_json::from_str(&checkpoint.unwrap()).unwrap();
+    let end = ev.run_from(ev.resume(&checkpoint).unwrap(), |_| {});
+    assert_eq!(end.generations_csv(), one.generations_csv());
+    assert_eq!(end.replay, one.replay);
+    assert_eq!(ev.champion(&end).unwrap().0, ev.champion(&one).unwrap().0);
+    // a checkpoint without the buffer does not resume a run that replays
+    let plain = drawn(2).initial().checkpoint(5);
+    assert_eq!(ev.resume(&plain).unwrap_err().field, "replay");
 }
 
 /// Never re-drawn (`every` 0), every generation is scored in the first draw's worlds.

@@ -95,6 +95,7 @@ fn default_generated_evolution_digest_is_unchanged() {
         recipe: Recipe::mixture(),
         count: config.train.worlds,
         every: config.train.redraw_every,
+        replay: 0.0,
     };
     let ga = GaParams {
         generations: 12,

@@ -98,6 +98,7 @@ fn generated_worlds_are_the_same_with_and_without_reuse() {
         recipe: Recipe::default(),
         count: 3,
         every: 4,
+        replay: 0.0,
     };
     let ev = Evolution::in_drawn_worlds(draws, ModelParams::default(), ga(10), SEED).unwrap();
     assert!(same_with_and_without(&ev) > 0.2);

@@ -341,6 +341,7 @@ pub fn evolve_generated(
         recipe: Recipe::mixture(),
         count: train.worlds,
         every: train.redraw_every,
+        replay: train.replay,
     };
     let evolution =
         Evolution::in_drawn_worlds(draws, *model, experiment.ga, seed)?.with_leg_reuse(leg_reuse);

@@ -24,6 +24,7 @@ use crate::ehw::pla::Pla;
 use crate::error::FieldError;
 use crate::learn::ga::{self, Purpose};
 use crate::learn::params::{GaParams, Selection};
+use crate::learn::replay::Replay;
 use crate::sim::memo::{ReuseCounter, ReuseStats};
 use crate::sim::noisy::{NoiseParams, Noisy};
 use crate::sim::params::{ModelParams, ParamError};
@@ -155,6 +156,9 @@ pub struct Draws {
     pub count: u32,
     /// Generations between two draws; 0 keeps the first draw for the whole run.
     pub every: u32,
+    /// The share of each later draw's worlds replayed from the worlds the run failed
+    /// ([`crate::learn::replay`]); 0, the default, draws every world afresh.
+    pub replay: f64,
 }
 
 /// Where an evolution trains.
@@ -206,6 +210,8 @@ pub struct State {
     /// In drawn worlds, the best of the draws that ended so far as the validation worlds
     /// score them ([`Evolution::champion`]): its bits, score there and generation.
     pub champion: Option<(Pla, Scored, u32)>,
+    /// With replay, the worlds kept to replay and the current draw's, by training index.
+    pub replay: Option<Replay>,
 }
 
 /// A [`State`] as plain data, for a checkpoint file. Evaluations are not stored: they are
@@ -228,6 +234,9 @@ pub struct Checkpoint {
     /// In drawn worlds, the architecture bits and generation of the champion so far.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub champion: Option<(String, u32)>,
+    /// With replay, the worlds kept to replay and the current draw's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub replay: Option<Replay>,
 }
 
 impl Evolution {
@@ -277,12 +286,15 @@ impl Evolution {
         if !(1..=10_000).contains(&draws.count) {
             return Err(ParamError::new("train.worlds", "must be in 1..=10000"));
         }
+        if !(0.0..=1.0).contains(&draws.replay) {
+            return Err(ParamError::new("train.replay", "must be a share in 0..=1"));
+        }
         draws
             .recipe
             .validate()
             .map_err(|e| ParamError::new("recipe", e.to_string()))?;
-        let first = draw(&draws, &model, seed, 0);
-        let Some(task) = first.first().cloned() else {
+        let first = draw(&draws, &model, seed, 0, draws.count);
+        let Some((_, task)) = first.first().cloned() else {
             return Err(ParamError::new(
                 "recipe",
                 "the generator cannot make a single world of it",
@@ -420,21 +432,88 @@ impl Evolution {
         match &self.training {
             Training::One => Arc::from(vec![self.task.clone()]),
             Training::Several(tasks) => tasks.clone(),
-            Training::Drawn(draws) => draw(draws, self.task.model(), self.seed, d)
+            Training::Drawn(draws) => draw(draws, self.task.model(), self.seed, d, draws.count)
                 .into_iter()
-                .map(|t| self.prepared(t))
+                .map(|(_, t)| self.prepared(t))
                 .collect(),
         }
     }
 
-    /// The worlds of the generation after `state`: `state`'s own unless a new draw is due.
-    fn sample_after(&self, state: &State) -> Arc<[Task]> {
+    /// The drawn worlds' replay share: above 0 only in drawn worlds with replay.
+    fn replays(&self) -> Option<&Draws> {
+        match &self.training {
+            Training::Drawn(draws) if draws.replay > 0.0 => Some(draws),
+            _ => None,
+        }
+    }
+
+    /// The worlds of the training indices `indices`, in their order, ready to score; `None`
+    /// where the recipe makes no world.
+    fn worlds_at(&self, draws: &Draws, indices: &[u64]) -> Option<Arc<[Task]>> {
+        indices
+            .par_iter()
+            .map(|&i| world_at(&draws.recipe, self.task.model(), self.seed, i))
+            .collect::<Option<Vec<Task>>>()
+            .map(|tasks| tasks.into_iter().map(|t| self.prepared(t)).collect())
+    }
+
+    /// The worlds of generation 0, and with replay the buffer (empty) and their indices.
+    fn first_sample(&self) -> (Arc<[Task]>, Option<Replay>) {
+        let Some(draws) = self.replays() else {
+            return (self.worlds_of_draw(0), None);
+        };
+        let worlds = draw(draws, self.task.model(), self.seed, 0, draws.count);
+        let replay = Replay {
+            levels: Vec::new(),
+            current: worlds.iter().map(|(i, _)| *i).collect(),
+        };
+        let sample = worlds.into_iter().map(|(_, t)| self.prepared(t)).collect();
+        (sample, Some(replay))
+    }
+
+    /// The worlds of the generation after `state`, and its replay: `state`'s own unless a new
+    /// draw is due.
+    fn sample_after(&self, state: &State) -> (Arc<[Task]>, Option<Replay>) {
         let d = self.draw_of(state.generation + 1);
         if d == self.draw_of(state.generation) {
-            state.sample.clone()
-        } else {
-            self.worlds_of_draw(d)
+            return (state.sample.clone(), state.replay.clone());
         }
+        match (self.replays(), &state.replay) {
+            (Some(draws), Some(replay)) => self.replayed_draw(draws, state, replay, d),
+            _ => (self.worlds_of_draw(d), None),
+        }
+    }
+
+    /// Draw `d` with replay: the worlds of the draw that ends scored by its best and kept in
+    /// the buffer, then the draw's share of replayed worlds picked from it (a stream keyed by
+    /// the draw), the rest drawn afresh.
+    fn replayed_draw(
+        &self,
+        draws: &Draws,
+        state: &State,
+        replay: &Replay,
+        d: u32,
+    ) -> (Arc<[Task]>, Option<Replay>) {
+        let controller = Controller::from_pla(&state.best.0).expect("individuals are robot-sized");
+        let failures: Vec<(u64, f64)> = state
+            .sample
+            .par_iter()
+            .zip(replay.current.par_iter())
+            .map(|(task, &i)| (i, failure(self.ga.selection.score(task, &controller))))
+            .collect();
+        let levels = replay.scored(&failures, self.draw_of(state.generation));
+        let wanted = (draws.replay * f64::from(draws.count)).round() as usize;
+        let mut rng = ga::stream(self.seed, d, 0, Purpose::Replay);
+        let (model, seed) = (self.task.model(), self.seed);
+        let mut worlds: Vec<(u64, Task)> = Replay::pick(&levels, wanted, d, &mut rng)
+            .into_iter()
+            .filter_map(|i| world_at(&draws.recipe, model, seed, i).map(|t| (i, t)))
+            .collect();
+        let fresh = draws.count - worlds.len() as u32;
+        worlds.extend(draw(draws, model, seed, d, fresh));
+        let current = worlds.iter().map(|(i, _)| *i).collect();
+        let sample = worlds.into_iter().map(|(_, t)| self.prepared(t)).collect();
+        (sample, Some(Replay { levels, current }))
     }
 
     /// Generation 0: random individuals, evaluated.
@@ -449,10 +528,13 @@ impl Evolution {
                     .expect("GaParams validated by Evolution::new draw robot-sized individuals")
             })
             .collect();
-        let sample = self.worlds_of_draw(0);
+        let (sample, replay) = self.first_sample();
         let evaluations = self.evaluate_all(&population, &sample, 0);
         let fresh = vec![true; population.len()];
-        State::first(population, evaluations, &fresh, sample)
+        State {
+            replay,
+            ..State::first(population, evaluations, &fresh, sample)
+        }
     }
 
     /// Whether the run stops after `state`: the last generation is done, or the best reached
@@ -471,7 +553,7 @@ impl Evolution {
     /// new worlds were drawn), the rest bred from `state` and evaluated.
     pub fn next(&self, state: &State) -> State {
         let generation = state.generation + 1;
-        let sample = self.sample_after(state);
+        let (sample, replay) = self.sample_after(state);
         let redrawn = !Arc::ptr_eq(&sample, &state.sample);
         let rescore = redrawn || self.noise.is_some();
         let scores = scores_of(&state.evaluations);
@@ -504,7 +586,7 @@ impl Evolution {
         } else {
             state.champion.clone()
         };
-        state.successor(
+        let next = state.successor(
             generation,
             population,
             evaluations,
@@ -512,7 +594,8 @@ impl Evolution {
             sample,
             rescore,
             champion,
-        )
+        );
+        State { replay, ..next }
     }
 
     /// Runs from `state` until [`Evolution::is_finished`], calling `after` with each new state.
@@ -589,7 +672,36 @@ impl Evolution {
             .enumerate()
             .map(|(i, b)| decode(&format!("population[{i}]"), b))
             .collect::<Result<Vec<_>, _>>()?;
-        let sample = self.worlds_of_draw(self.draw_of(checkpoint.generation));
+        let (sample, replay) = match (self.replays(), &checkpoint.replay) {
+            (None, None) => (
+                self.worlds_of_draw(self.draw_of(checkpoint.generation)),
+                None,
+            ),
+            (Some(draws), Some(replay)) => {
+                let sample = self
+                    .worlds_at(draws, &replay.current)
+                    .filter(|s| s.len() == replay.current.len() && !s.is_empty())
+                    .ok_or_else(|| {
+                        CheckpointError::new(
+                            "replay.current",
+                            "names worlds the recipe does not make",
+                        )
+                    })?;
+                (sample, Some(replay.clone()))
+            }
+            (Some(_), None) => {
+                return Err(CheckpointError::new(
+                    "replay",
+                    "is missing: the run replays worlds",
+                ));
+            }
+            (None, Some(_)) => {
+                return Err(CheckpointError::new(
+                    "replay",
+                    "is given: the run replays no worlds",
+                ));
+            }
+        };
         let evaluations = self.evaluate_all(&population, &sample, checkpoint.generation);
         let best = decode("best", &checkpoint.best)?;
         let best_eval = self.evaluate_one(&best, &sample, checkpoint.best_generation);
@@ -609,6 +721,7 @@ impl Evolution {
             best: (best, best_eval, checkpoint.best_generation),
             sample,
             champion,
+            replay,
         })
     }
 
@@ -683,31 +796,42 @@ pub const VALIDATION_WORLDS: u32 = 32;
 /// 2^20 − 128 + j)`), which no draw reaches before its 2^20 / (4 · count)-th.
 fn validation_worlds(draws: &Draws, model: &ModelParams, seed: u64) -> Vec<Task> {
     let base = (1 << 20) - 4 * u64::from(VALIDATION_WORLDS);
-    worlds_from(&draws.recipe, model, seed, base, VALIDATION_WORLDS)
+    let worlds = worlds_from(&draws.recipe, model, seed, base, VALIDATION_WORLDS);
+    worlds.into_iter().map(|(_, task)| task).collect()
 }
 
-/// The worlds of draw `d` of `draws` for a run of `seed` (see [`Evolution::in_drawn_worlds`]).
-fn draw(draws: &Draws, model: &ModelParams, seed: u64, d: u32) -> Vec<Task> {
+/// The worlds of draw `d` of `draws` for a run of `seed` (see [`Evolution::in_drawn_worlds`]),
+/// each with its training index; the first `count` of them when some are replayed.
+fn draw(draws: &Draws, model: &ModelParams, seed: u64, d: u32, count: u32) -> Vec<(u64, Task)> {
     let base = u64::from(d) * 4 * u64::from(draws.count);
-    worlds_from(&draws.recipe, model, seed, base, draws.count)
+    worlds_from(&draws.recipe, model, seed, base, count)
+}
+
+/// The world of training index `index` of a run of `seed`, if the recipe makes one there.
+fn world_at(recipe: &Recipe, model: &ModelParams, seed: u64, index: u64) -> Option<Task> {
+    let world = worldgen::generate(recipe, worldgen::training_seed(seed, index), model).ok()?;
+    Task::new(world, *model).ok()
+}
+
+/// The share of the 64 legs and of the 64 targets of the episode that `scored` did not
+/// complete, 0 to 1 (the legs are the episode's reaches under the paper's selection).
+fn failure(scored: Scored) -> f64 {
+    let legs = scored.legs.unwrap_or(scored.episode.reaches);
+    1.0 - f64::from(legs + scored.episode.reaches) / (2 * RESTARTS) as f64
 }
 
 /// The first `count` worlds the recipe makes from training indices `base + j`, `j` below
-/// `4 · count`; made in parallel, in order.
+/// `4 · count`, each with its index; made in parallel, in order.
 fn worlds_from(
     recipe: &Recipe,
     model: &ModelParams,
     seed: u64,
     base: u64,
     count: u32,
-) -> Vec<Task> {
+) -> Vec<(u64, Task)> {
     let count = u64::from(count);
-    let make = |j: u64| {
-        let world =
-            worldgen::generate(recipe, worldgen::training_seed(seed, base + j), model).ok()?;
-        Task::new(world, *model).ok()
-    };
-    let mut tasks: Vec<Task> = (0..count).into_par_iter().filter_map(make).collect();
+    let make = |j: u64| world_at(recipe, model, seed, base + j).map(|t| (base + j, t));
+    let mut tasks: Vec<(u64, Task)> = (0..count).into_par_iter().filter_map(make).collect();
     let mut j = count;
     while tasks.len() < count as usize && j < 4 * count {
         tasks.extend(make(j));
@@ -733,6 +857,7 @@ impl State {
             best,
             sample,
             champion: None,
+            replay: None,
         };
         state.record(fresh);
         state
@@ -767,6 +892,7 @@ impl State {
             best,
             sample,
             champion,
+            replay: None,
         };
         state.record(fresh);
         state
@@ -807,6 +933,7 @@ impl State {
                 .champion
                 .as_ref()
                 .map(|(pla, _, generation)| (pla.to_bit_string(), *generation)),
+            replay: self.replay.clone(),
         }
     }
 

@@ -26,6 +26,8 @@ pub enum Purpose {
     Sample = 3,
     /// Training noise (with the individual's bits: `learn::evolve`).
     Noise = 4,
+    /// The worlds a draw replays (`learn::replay`; the draw in place of the generation).
+    Replay = 5,
 }
 
 /// The generator keyed by (seed, generation, individual, purpose): a ChaCha8 stream, so results

@@ -237,6 +237,10 @@ pub struct TrainParams {
     pub worlds: u32,
     /// Generations between two draws of fresh worlds; 0 keeps the first draw (default 10).
     pub redraw_every: u32,
+    /// The share of each new draw replayed from the worlds the run's champions failed most
+    /// (prioritised level replay, `learn::replay`), 0 to 1; 0, the default, replays none.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub replay: f64,
     /// Training noise: the level of `sim::noisy`'s envelope every evaluation runs in, 0 (the
     /// default, the paper's exact simulator) to 4; 1 is about reality's default noise.
     #[serde(skip_serializing_if = "is_zero")]
@@ -253,6 +257,7 @@ impl Default for TrainParams {
         Self {
             worlds: 8,
             redraw_every: 10,
+            replay: 0.0,
             noise: 0.0,
         }
     }
@@ -269,6 +274,9 @@ impl TrainParams {
                 "train.redraw_every",
                 "must be in 0..=1000000",
             ));
+        }
+        if !(0.0..=1.0).contains(&self.replay) {
+            return Err(ParamError::new("train.replay", "must be a share in 0..=1"));
         }
         if !(0.0..=4.0).contains(&self.noise) {
             return Err(ParamError::new("train.noise", "must be a number in 0..=4"));

@@ -125,6 +125,7 @@ impl RunSpec {
                     recipe: recipe.clone(),
                     count: self.config.train.worlds,
                     every: self.config.train.redraw_every,
+                    replay: self.config.train.replay,
                 };
                 Evolution::in_drawn_worlds(draws, model, ga, seed)
             }
@@ -540,6 +541,7 @@ mod tests {
             best: "0".into(),
             best_generation: 0,
             champion: None,
+            replay: None,
         };
         CheckpointFile::new(in_listed(&["convex", "tall"]), state)
     }

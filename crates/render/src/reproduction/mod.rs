@@ -794,6 +794,14 @@ fn command(plan: &Plan) -> String {
     if plan.generations != Plan::default_generations(plan.quick) {
         c.push_str(&format!(" --generations {}", plan.generations));
     }
+    let every = if plan.quick {
+        1
+    } else {
+        plan.seeds.len() as u64
+    };
+    if plan.online_seeds != every {
+        c.push_str(&format!(" --online-seeds {}", plan.online_seeds));
+    }
     c
 }
 
