@@ -65,7 +65,8 @@ pub struct EvolveArgs {
     /// built-in names and TOML files, or a directory of them.
     #[arg(long, value_name = "generated|LIST|DIR", conflicts_with_all = ["world", "resume"])]
     pub worlds: Option<String>,
-    /// The generator's recipe (TOML) for --worlds generated (default: the built-in recipe).
+    /// The generator's recipe (TOML) for --worlds generated (default: the built-in mixture of
+    /// five families, recipes/mixture.toml).
     #[arg(
         long,
         value_name = "FILE",
@@ -200,7 +201,8 @@ pub struct WorldsArgs {
     /// training never draws from).
     #[arg(long, requires = "generate")]
     pub seed: Option<u64>,
-    /// The generator's recipe (TOML; default: the built-in recipe).
+    /// The generator's recipe (TOML; default: the built-in mixture of five families,
+    /// recipes/mixture.toml).
     #[arg(long, value_name = "FILE", requires = "generate")]
     pub recipe: Option<PathBuf>,
     /// Directory to write the generated worlds into (gen-SEED.toml).

@@ -102,7 +102,7 @@ impl World {
 }
 
 /// The world the generator makes of `seed` (named `gen-SEED`), from `recipe` (TOML text or a
-/// file; the default recipe without one), as `gatebot worlds generate` writes it.
+/// file; the built-in mixture of families without one), as `gatebot worlds generate` writes it.
 #[pyfunction]
 #[pyo3(signature = (seed, recipe = None))]
 pub fn generate_world(seed: u64, recipe: Option<&str>) -> PyResult<World> {
