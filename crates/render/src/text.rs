@@ -310,8 +310,16 @@ pub fn evolve_line(
         None => format!("on {name}"),
         Some(Training::Worlds(list)) => format!("in {} worlds at once", list.len()),
         Some(Training::Generated(_)) => format!(
-            "in generated worlds, {} at a time, drawn afresh every {} generations",
-            spec.config.train.worlds, spec.config.train.redraw_every
+            "in generated worlds, {} at a time, drawn afresh every {} generations{}",
+            spec.config.train.worlds,
+            spec.config.train.redraw_every,
+            match spec.config.train.replay {
+                0.0 => String::new(),
+                share => format!(
+                    " ({:.0}% of each later draw replayed from the worlds its best failed)",
+                    100.0 * share
+                ),
+            }
         ),
     };
     // what leg reuse saved in this process (a resumed run's earlier part is not counted)

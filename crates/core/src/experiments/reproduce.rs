@@ -53,7 +53,7 @@ pub const GENERATED: &str = "generated";
 
 /// The fixed numbers of generated worlds of the generalisation curve (besides worlds drawn
 /// afresh, the default of `gatebot evolve --worlds generated`). 64 fixed worlds would cost
-/// 8 times the default run, about 13 minutes a seed on 2 cores.
+/// 8 times the default run.
 pub const CURVE_FIXED: [u32; 3] = [1, 4, 16];
 
 /// The generalisation curve with at most `generations` generations: evolution in each of

@@ -87,14 +87,14 @@ pub fn section(curve: &Curve, doc: &mut Vec<Block>, figure: Option<Block>) {
     ));
     doc.push(Block::Para(format!(
         "`gatebot evolve --worlds generated` evolves in worlds drawn by the world generator \
-             (3–8 × 3–6 m arenas, 1–12 obstacles of seven shapes, the target in a corner, along \
-             a wall or in the open), and keeps the best of its draws in 32 validation worlds. \
-             Here it runs with each of the settings below on {}, and every controller is \
-             replayed in the {} worlds none of them trained in: the built-in worlds, the test \
-             worlds and eight worlds made by hand by someone who never saw the generator \
-             (`worlds/holdout/`). The run takes 1, 4 and 16 times a one-world run for 1, 4 and \
-             16 worlds, and 8 times for the drawn ones; 64 fixed worlds (about 13 minutes a \
-             seed on 2 cores) are left out.",
+             from its built-in mixture of five families (sparse, clutter, corridors, packed \
+             shapes, large arenas: `recipes/mixture.toml`), and keeps the best of its draws in \
+             32 validation worlds. Here it runs with each of the settings below on {}, and \
+             every controller is replayed in the {} worlds none of them trained in: the \
+             built-in worlds, the test worlds and eight worlds made by hand by someone who \
+             never saw the generator (`worlds/holdout/`). The run takes 1, 4 and 16 times a \
+             one-world run for 1, 4 and 16 worlds, and 8 times for the drawn ones; 64 fixed \
+             worlds are left out.",
         curve
             .points
             .first()
