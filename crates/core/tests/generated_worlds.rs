@@ -218,7 +218,7 @@ fn evolution_in_generated_worlds_is_deterministic_and_redraws() {
 }
 
 /// With replay, each later draw takes two of its three worlds from the buffer of worlds its
-/// champions failed, by training index, and draws the third afresh from the draw's own range;
+/// champions half failed (neither solved nor wholly failed), by training index, and draws the third afresh from the draw's own range;
 /// the buffer holds every world scored so far; the run is the same on 1 and 2 threads and
 /// through a checkpoint's JSON.
 #[test]
@@ -245,10 +245,10 @@ fn replay_draws_again_the_worlds_the_champion_failed() {
     for g in [2, 4, 6, 8] {
         let (before, now) = (&replays[g - 1], &replays[g]);
         let d = g as u64 / 2;
-        let failed: Vec<u64> = now
+        let learnable: Vec<u64> = now
             .levels
             .iter()
-            .filter(|l| l.failure > 0.0)
+            .filter(|l| l.failure > 0.0 && l.failure < 1.0)
             .map(|l| l.index)
             .collect();
         let replayed: Vec<u64> = now

@@ -2,14 +2,15 @@
 //! training in generated worlds that goes back to the worlds its champion fails.
 //!
 //! A run in drawn worlds keeps a buffer of the worlds it has trained in, each with how badly
-//! the best individual of its draw did there: its *failure*, the share of the 64 legs and of
-//! the 64 targets of the episode it did not complete. When new worlds are drawn, a share of
-//! them is taken again from the buffer, the rest fresh from the generator. Which are taken is
-//! drawn at random (a keyed stream: the same run, the same worlds) with the probability
-//! PLR gives a level: a mixture of a rank-based priority of its failure (temperature
+//! the best individual of its draw did there: its *failure* `f`, the share of the 64 legs and
+//! of the 64 targets of the episode it did not complete. A world's priority is its
+//! *learnability* `f (1 − f)` (Rutherford et al., 2024: a success rate `p` scored `p (1 − p)`),
+//! highest where the champion half succeeds: neither solved nor hopeless. When new worlds are
+//! drawn, a share of them is taken again from the buffer, the rest fresh from the generator.
+//! Which are taken is drawn at random (a keyed stream: the same run, the same worlds) with the
+//! probability PLR gives a level: a mixture of a rank-based priority (temperature
 //! [`TEMPERATURE`]) and of its staleness, the draws since it was last scored (weight
-//! [`STALENESS`]), so that a world stays in play until it is solved and old scores are
-//! checked again. Worlds are named by their training index ([`crate::sim::worldgen::training_seed`]),
+//! [`STALENESS`]), so that old scores are checked again. Worlds are named by their training index ([`crate::sim::worldgen::training_seed`]),
 //! so the buffer is plain data that a checkpoint keeps.
 
 use rand::RngExt;
@@ -17,7 +18,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::rng::Prng;
 
-/// Most worlds in the buffer; past it the least failed (then the longest unscored) leave.
+/// Most worlds in the buffer; past it the least learnable (then the longest unscored) leave.
 pub const CAPACITY: usize = 64;
 /// The temperature β of the rank-based priority `(1 / rank)^(1 / β)`.
 pub const TEMPERATURE: f64 = 0.3;
@@ -48,7 +49,7 @@ pub struct Replay {
 
 impl Replay {
     /// The buffer after draw `draw` ended, its worlds scored: each `(index, failure)` is
-    /// updated or enters; then, past [`CAPACITY`], the least failed leave (the longest
+    /// updated or enters; then, past [`CAPACITY`], the least learnable leave (the longest
     /// unscored first among equals).
     pub fn scored(&self, scores: &[(u64, f64)], draw: u32) -> Vec<Level> {
         let mut levels = self.levels.clone();
@@ -67,8 +68,8 @@ impl Replay {
             let out = (0..levels.len())
                 .min_by(|&a, &b| {
                     let (a, b) = (&levels[a], &levels[b]);
-                    a.failure
-                        .total_cmp(&b.failure)
+                    learnability(a.failure)
+                        .total_cmp(&learnability(b.failure))
                         .then(a.scored_in.cmp(&b.scored_in))
                 })
                 .expect("the buffer is not empty");
@@ -78,9 +79,13 @@ impl Replay {
     }
 
     /// `count` distinct training indices to replay in draw `draw`, drawn from `rng` among the
-    /// levels still failed (fewer when fewer are), by PLR's probability.
+    /// levels neither solved nor wholly failed (fewer when fewer are), by PLR's probability.
     pub fn pick(levels: &[Level], count: usize, draw: u32, rng: &mut Prng) -> Vec<u64> {
-        let mut open: Vec<Level> = levels.iter().copied().filter(|l| l.failure > 0.0).collect();
+        let mut open: Vec<Level> = levels
+            .iter()
+            .copied()
+            .filter(|l| learnability(l.failure) > 0.0)
+            .collect();
         let mut picked = Vec::with_capacity(count.min(open.len()));
         while picked.len() < count && !open.is_empty() {
             let weights = probabilities(&open, draw);
@@ -99,12 +104,19 @@ impl Replay {
     }
 }
 
+/// A world's priority: `f (1 − f)` of its failure `f`, 0 when solved or wholly failed.
+fn learnability(failure: f64) -> f64 {
+    failure * (1.0 - failure)
+}
+
 /// PLR's probability of each level in draw `draw`: `(1 − ρ) P_S + ρ P_C`, `P_S` by the rank
-/// of its failure (the highest first, the earlier among equals), `P_C` by the draws since it
-/// was scored (uniform when none is stale).
+/// of its learnability (the highest first, the earlier among equals), `P_C` by the draws since
+/// it was scored (uniform when none is stale).
 fn probabilities(levels: &[Level], draw: u32) -> Vec<f64> {
     let mut order: Vec<usize> = (0..levels.len()).collect();
-    order.sort_by(|&a, &b| levels[b].failure.total_cmp(&levels[a].failure));
+    order.sort_by(|&a, &b| {
+        learnability(levels[b].failure).total_cmp(&learnability(levels[a].failure))
+    });
     let mut by_rank = vec![0.0; levels.len()];
     for (rank, &i) in order.iter().enumerate() {
         by_rank[i] = (1.0 / (rank + 1) as f64).powf(1.0 / TEMPERATURE);
@@ -140,17 +152,18 @@ mod tests {
         }
     }
 
-    /// A world scored again is updated in place; past the capacity the least failed leave.
+    /// A world scored again is updated in place; past the capacity the least learnable
+    /// leave: the solved and the wholly failed first.
     #[test]
-    fn the_buffer_keeps_the_most_failed_worlds() {
+    fn the_buffer_keeps_the_most_learnable_worlds() {
         let replay = Replay {
-            levels: (0..CAPACITY as u64).map(|i| level(i, 0.5, 0)).collect(),
+            levels: (0..CAPACITY as u64).map(|i| level(i, 0.3, 0)).collect(),
             current: Vec::new(),
         };
-        let levels = replay.scored(&[(3, 0.0), (100, 0.9), (101, 0.1)], 1);
+        let levels = replay.scored(&[(3, 0.0), (100, 0.5), (101, 1.0)], 1);
         assert_eq!(levels.len(), CAPACITY);
         assert!(levels.iter().all(|l| l.index != 3 && l.index != 101));
-        assert!(levels.contains(&level(100, 0.9, 1)));
+        assert!(levels.contains(&level(100, 0.5, 1)));
         let again = Replay {
             levels,
             current: Vec::new(),
@@ -160,26 +173,27 @@ mod tests {
         assert!(again.contains(&level(100, 0.2, 2)));
     }
 
-    /// Solved worlds are never replayed; the picks are distinct, as many as asked for, the
-    /// same from the same stream, and lean to the most failed.
+    /// Solved and wholly failed worlds are never replayed; the picks are distinct, as many as
+    /// asked for, the same from the same stream, and lean to the half-failed.
     #[test]
-    fn picks_are_distinct_unsolved_and_lean_to_failure() {
-        let levels: Vec<Level> = (0..20).map(|i| level(i, i as f64 / 20.0, 3)).collect();
+    fn picks_are_distinct_learnable_and_lean_to_half_failed() {
+        let mut levels: Vec<Level> = (0..20).map(|i| level(i, i as f64 / 40.0, 3)).collect();
+        levels.push(level(20, 1.0, 3));
         let stream = || Prng::seed_from_u64(7);
         let picked = Replay::pick(&levels, 4, 4, &mut stream());
         assert_eq!(picked, Replay::pick(&levels, 4, 4, &mut stream()));
         assert_eq!(picked.len(), 4);
-        assert!(!picked.contains(&0));
+        assert!(!picked.contains(&0) && !picked.contains(&20));
         let mut distinct = picked.clone();
         distinct.sort_unstable();
         distinct.dedup();
         assert_eq!(distinct.len(), 4);
         assert_eq!(Replay::pick(&levels[..3], 5, 4, &mut stream()).len(), 2);
         let mut rng = stream();
-        let hardest = (0..1000)
+        let half = (0..1000)
             .filter(|_| Replay::pick(&levels, 1, 4, &mut rng) == [19])
             .count();
-        assert!(hardest > 500, "{hardest}");
+        assert!(half > 500, "{half}");
     }
 
     /// The probabilities sum to one; staleness lifts a level left unscored.
