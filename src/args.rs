@@ -153,6 +153,10 @@ pub struct RunArgs {
     /// Seed of reality's random differences (obstacles moved, sensor and motor noise).
     #[arg(long, default_value_t = 1, requires = "reality")]
     pub seed: u64,
+    /// Take every motion from this circuit, the controller loaded into it through its
+    /// configuration chain (hardware in the loop).
+    #[arg(long, value_enum, conflicts_with = "reality")]
+    pub hardware: Option<Hardware>,
 }
 
 #[derive(Debug, Args)]
@@ -181,6 +185,10 @@ pub struct AssessArgs {
     /// Seeds of reality's random differences: 1 to N.
     #[arg(long, value_name = "N", default_value_t = 5, value_parser = clap::value_parser!(u64).range(1..=1000), requires = "reality")]
     pub seeds: u64,
+    /// Take every motion from this circuit, the controller loaded into it through its
+    /// configuration chain (hardware in the loop).
+    #[arg(long, value_enum, conflicts_with = "reality")]
+    pub hardware: Option<Hardware>,
 }
 
 #[derive(Debug, Args)]
@@ -269,6 +277,18 @@ pub enum ExportFormat {
     Bitstream,
     /// A Berkeley (espresso) PLA: one cube per row that drives an output.
     Pla,
+    /// A buildable FPGA project in --out DIR: the 50-row fabric with a configuration port,
+    /// booting as the controller; built into gatebot.bin and report.json when Yosys,
+    /// nextpnr-ice40 and icepack are on PATH.
+    Fpga,
+}
+
+/// What drives the robot's motions instead of the software truth table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Hardware {
+    /// A Verilator model of the FPGA's fabric, the controller clocked in through its
+    /// configuration chain.
+    Verilator,
 }
 
 #[derive(Debug, Args)]
@@ -279,12 +299,16 @@ pub struct ExportArgs {
     /// What to write.
     #[arg(long, value_enum)]
     pub format: ExportFormat,
-    /// Write to FILE (atomically) instead of stdout.
+    /// Write to FILE (atomically) instead of stdout; with --format fpga, the project's
+    /// directory.
     #[arg(short, long, value_name = "FILE", alias = "out")]
     pub output: Option<PathBuf>,
-    /// Replace FILE when it exists.
+    /// Replace FILE (with --format fpga, the project's files) when it exists.
     #[arg(long, requires = "output")]
     pub force: bool,
+    /// The board of --format fpga (default icebreaker, the iCE40 UP5K's iCEBreaker).
+    #[arg(long, value_name = "NAME")]
+    pub board: Option<String>,
 }
 
 /// Which input states `gatebot minimize` may treat as don't-cares.

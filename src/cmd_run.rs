@@ -3,27 +3,55 @@
 //! With `--reality` the episode and legs run in the physics stand-in for the real world, and
 //! `--out` adds the episode beside the exact simulator's (`transfer.svg`/`.png`, and in the
 //! report); the pictures draw the world as its file has it, not as reality moved it each leg.
+//! With `--hardware verilator` every motion comes from a Verilator model of the FPGA's fabric,
+//! the controller clocked into it through its configuration chain (hardware in the loop): the
+//! episode, legs and trajectory are the software's, and the summary says what the circuit took.
 
 use std::fmt::Write as _;
 use std::path::Path;
 
+use gatebot_core::ehw::fpga;
 use gatebot_core::experiments::assess::WorldAssessment;
+use gatebot_core::sim::circuit::InTheLoop;
 use gatebot_core::sim::task::Trajectory;
 use gatebot_reality::Reality;
+use gatebot_render::hardware::{self as render_hw, CircuitUse};
 use gatebot_render::{TransferFigure, text};
 
-use crate::args::RunArgs;
+use crate::args::{Hardware, RunArgs};
 use crate::figures;
 use crate::files::{OutDir, write_atomic};
-use crate::input::{load_config, load_reality, load_robot_controller, load_task, parse_legs};
+use crate::hardware::Verilated;
+use crate::input::{bad, load_config, load_reality, load_robot_controller, load_task, parse_legs};
 
 pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     let legs = parse_legs(args.legs.as_deref())?;
     let config = load_config(args.config.as_ref())?;
     let task = load_task(&args.world, config.model)?;
-    let (_, _, controller) = load_robot_controller(&args.controller)?;
+    let (_, pla, controller) = load_robot_controller(&args.controller)?;
     let mut trajectory = Trajectory::default();
-    let (assessment, summary) = if args.reality {
+    let mut circuit_use = None;
+    let (assessment, summary) = if let Some(Hardware::Verilator) = args.hardware {
+        let bits = match fpga::fabric_bits(&pla) {
+            Ok(b) => b,
+            Err(e) => return bad(&args.controller, e),
+        };
+        let circuit = Verilated::start()?;
+        circuit.load(&bits)?;
+        let wired = InTheLoop::new(task.scene().clone(), &circuit);
+        let hil = task.in_simulator(task.world().clone(), wired);
+        let episode = hil.run(&controller, &mut trajectory);
+        let a = WorldAssessment::with_episode(&hil, &controller, episode);
+        let (clock_cycles, motions) = circuit.finish()?;
+        let used = CircuitUse {
+            hardware: "verilator",
+            clock_cycles,
+            motions,
+        };
+        circuit_use = Some(used);
+        let summary = render_hw::with_circuit(text::run_json(&args.controller, &a), &used);
+        (a, summary)
+    } else if args.reality {
         let params = load_reality(args.config.as_ref())?;
         let real = Reality::task(&task, params, f64::from(args.noise), args.seed);
         let episode = real.run(&controller, &mut trajectory);
@@ -65,7 +93,11 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     if args.json {
         outln!("{}", serde_json::to_string_pretty(&summary)?)
     } else {
-        outln!("{}", text::run_line(&args.controller, &assessment))
+        outln!("{}", text::run_line(&args.controller, &assessment))?;
+        match &circuit_use {
+            Some(used) => outln!("{}", render_hw::circuit_line(used)),
+            None => Ok(()),
+        }
     }
 }
 

@@ -27,6 +27,7 @@ mod cmd_sweep;
 mod cmd_worlds;
 mod figures;
 mod files;
+mod hardware;
 mod input;
 mod kinds;
 

@@ -3,6 +3,7 @@
 //! (The EDA tools check the same files in the CLI's tests; these need no tool.)
 
 use gatebot_core::ehw::export::{self, PlaType, Provenance};
+use gatebot_core::ehw::fabric;
 use gatebot_core::ehw::handcoded;
 use gatebot_core::ehw::pla::{ControllerFile, Pla, Row};
 use proptest::prelude::*;
@@ -112,7 +113,7 @@ proptest! {
     /// The bitstream is the bit string, one bit per line, bit 0 first.
     #[test]
     fn bitstream_is_the_bit_string(pla in any_pla()) {
-        let b = export::bitstream(&pla);
+        let b = fabric::bitstream(&pla);
         prop_assert_eq!(b.lines().count(), pla.bit_len());
         prop_assert_eq!(b.lines().collect::<String>(), pla.to_bit_string());
     }
@@ -125,7 +126,7 @@ fn evolved_header_has_provenance() {
     let p = Provenance::from_file("evolved-convex.json", &file);
     for text in [
         export::verilog(&pla, &p),
-        export::fabric(&pla, &p),
+        fabric::fabric(&pla, &p),
         export::berkeley_pla(&pla, &p),
     ] {
         assert!(text.contains("controller: evolved-convex.json"), "{text}");
@@ -134,7 +135,7 @@ fn evolved_header_has_provenance() {
         assert!(text.contains("generation: "));
         assert!(text.contains(&format!("gatebot {}", gatebot_core::VERSION)));
     }
-    assert!(export::fabric(&pla, &p).contains("= 950 architecture bits"));
+    assert!(fabric::fabric(&pla, &p).contains("= 950 architecture bits"));
 }
 
 /// Keane's table reads as 256 full minterms of 8 inputs and 3 outputs, named in the file.

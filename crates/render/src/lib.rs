@@ -48,6 +48,7 @@ pub mod curve;
 pub mod document;
 pub mod evolution;
 pub mod font;
+pub mod hardware;
 pub mod map;
 pub mod online;
 pub mod raster;

@@ -6,6 +6,8 @@
 //! `experiments`). A circuit knows inputs and outputs, not what they mean to the robot.
 
 pub mod export;
+pub mod fabric;
+pub mod fpga;
 pub mod handcoded;
 pub mod minimize;
 pub mod pla;

@@ -5,6 +5,7 @@
 //! It uses the EHW (`ehw`: a controller is a PLA's truth table) and must not use learning or
 //! the experiments (`learn`, `experiments`).
 
+pub mod circuit;
 pub mod fault;
 pub mod geom;
 pub mod lattice;
