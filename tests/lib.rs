@@ -8,6 +8,7 @@ mod cluster;
 mod common;
 mod evolve;
 mod export_cli;
+mod fpga;
 mod hardware;
 mod help;
 mod online;

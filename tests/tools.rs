@@ -1,7 +1,8 @@
-//! The EDA tools the hardware tests drive — Icarus Verilog, Yosys, ABC and Verilator — found in
-//! one place. A missing tool skips its test with a visible `SKIPPED: … not found` line, except
-//! under CI (`CI=true`), where `.ci/run` installs them and a missing tool is a failure. The
-//! message goes straight to stderr, so it shows without `--nocapture`.
+//! The EDA tools the hardware tests drive — Icarus Verilog, Yosys, ABC, Verilator and the iCE40
+//! toolchain (nextpnr-ice40, icestorm) — found in one place. A missing tool skips its test with
+//! a visible `SKIPPED: … not found` line, except under CI (`CI=true`), where `.ci/run` installs
+//! them and a missing tool is a failure. The message goes straight to stderr, so it shows
+//! without `--nocapture`.
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -68,6 +69,24 @@ pub fn abc() -> Option<PathBuf> {
 /// Verilator.
 pub fn verilator() -> Option<PathBuf> {
     find("verilator", &["verilator"])
+}
+
+/// The iCE40 toolchain of the FPGA build: nextpnr-ice40 and icestorm's icepack (Yosys is
+/// [`yosys`]).
+pub fn ice40() -> Option<(PathBuf, PathBuf)> {
+    Some((
+        find("nextpnr-ice40", &["nextpnr-ice40"])?,
+        find("icepack", &["icepack"])?,
+    ))
+}
+
+/// icestorm's iceunpack and icebox_vlog: a bitstream back to the FPGA's configuration, and
+/// that as Verilog, to simulate what the bitstream holds.
+pub fn icestorm_readers() -> Option<(PathBuf, PathBuf)> {
+    Some((
+        find("iceunpack", &["iceunpack"])?,
+        find("icebox_vlog", &["icebox_vlog"])?,
+    ))
 }
 
 /// Runs `program ARGS` in `dir` to completion.

@@ -28,10 +28,14 @@ pub fn with_circuit(mut summary: Value, used: &CircuitUse) -> Value {
 
 /// The line after a replay's or an assessment's own: who drove and what it took.
 pub fn circuit_line(used: &CircuitUse) -> String {
+    let model = match used.hardware {
+        "verilator" => "Verilator",
+        other => other,
+    };
     format!(
-        "Every motion from the {} model of the fabric: {} motions; the controller clocked in \
-         through the configuration chain in {} clock cycles.",
-        used.hardware, used.motions, used.clock_cycles
+        "Every motion from the {model} model of the fabric: {} motions; the controller clocked \
+         in through the configuration chain in {} clock cycles.",
+        used.motions, used.clock_cycles
     )
 }
 
