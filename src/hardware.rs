@@ -5,7 +5,7 @@
 //!   into a cache directory with a small C++ harness and driven over pipes. A controller is
 //!   loaded by clocking its bits through the configuration chain and latching them; each
 //!   motion is one evaluation of the circuit. It is the core's
-//!   [`Circuit`](gatebot_core::sim::circuit::Circuit), for hardware in the loop.
+//!   [`Circuit`], for hardware in the loop.
 //! - [`build_fpga`]: the FPGA project's synthesis, place and route and packing (Yosys,
 //!   nextpnr-ice40, icepack), in a scratch directory, its results moved into the project only
 //!   when every step succeeded.
