@@ -72,6 +72,9 @@ fn fpga_project(args: &ExportArgs, pla: &Pla, provenance: &Provenance) -> anyhow
     let Some(dir) = &args.output else {
         return bad("--format fpga", "needs --out DIR, the project's directory");
     };
+    if dir.exists() && !dir.is_dir() {
+        return bad(dir.display(), "is a file; --format fpga writes a directory");
+    }
     if let Some(other) = OTHER_RUNS.iter().find(|f| dir.join(f).exists()) {
         return bad(
             dir.display(),

@@ -381,6 +381,10 @@ mod tests {
     use gatebot_core::ehw::pla::Pla;
     use gatebot_core::learn::ga::{self, Purpose};
     use gatebot_core::learn::params::GaParams;
+    use gatebot_core::sim::circuit::InTheLoop;
+    use gatebot_core::sim::params::ModelParams;
+    use gatebot_core::sim::task::{Controller, Task, Trajectory};
+    use gatebot_core::sim::world::World;
 
     use super::*;
 
@@ -395,6 +399,70 @@ mod tests {
             return None;
         }
         Some(Verilated::start().unwrap())
+    }
+
+    /// The model, with a second controller shifted in at motion `shift_at` and latched at
+    /// motion `latch_at`, as a board being downloaded into while the robot drives.
+    struct Downloading<'a> {
+        model: &'a Verilated,
+        second: Vec<bool>,
+        shift_at: u64,
+        latch_at: u64,
+        asked: Cell<u64>,
+    }
+
+    impl Circuit for Downloading<'_> {
+        fn outputs(&self, x: u8) -> u8 {
+            let k = self.asked.get();
+            self.asked.set(k + 1);
+            if k == self.shift_at {
+                self.model.shift(&self.second).unwrap();
+            }
+            if k == self.latch_at {
+                self.model.latch().unwrap();
+            }
+            self.model.outputs(x)
+        }
+    }
+
+    /// An episode in `concave` on the model, the hand-coded controller loaded first and a
+    /// random one shifted in at motion 30 and latched at 60: every motion before the latch is
+    /// the first controller's, every one after it the second's.
+    #[test]
+    fn a_download_mid_episode_changes_the_motions_from_the_latch_on() {
+        let Some(v) = model() else {
+            return;
+        };
+        let first = Controller::from_pla(&handcoded::pla()).unwrap();
+        let mut rng = ga::stream(3, 0, 0, Purpose::Init);
+        let pla = ga::random_individual(&mut rng, &GaParams::default(), 8, 3).unwrap();
+        let second = Controller::from_pla(&pla).unwrap();
+        v.load(&fabric_bits(&handcoded::pla()).unwrap()).unwrap();
+        let circuit = Downloading {
+            model: &v,
+            second: fabric_bits(&pla).unwrap(),
+            shift_at: 30,
+            latch_at: 60,
+            asked: Cell::new(0),
+        };
+        let params = ModelParams::default();
+        let world = World::builtin("concave", &params).unwrap().unwrap();
+        let task = Task::new(world, params).unwrap();
+        let wired = InTheLoop::new(task.scene().clone(), &circuit);
+        let hil = task.in_simulator(task.world().clone(), wired);
+        let mut t = Trajectory::default();
+        hil.run(&first, &mut t);
+        assert!(t.steps.len() > 60, "{} steps", t.steps.len());
+        for (k, s) in t.steps.iter().enumerate() {
+            let by = if k < 60 { &first } else { &second };
+            assert_eq!(s.motion, by.motion(s.inputs), "step {k}");
+        }
+        let differ = t.steps[60..]
+            .iter()
+            .filter(|s| first.motion(s.inputs) != s.motion)
+            .count();
+        assert!(differ > 0, "the second controller drove differently");
+        assert_eq!(v.finish().unwrap().0, 2 * fpga::SHIFT_CYCLES as u64);
     }
 
     fn outputs_of(v: &Verilated) -> Vec<u8> {

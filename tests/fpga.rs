@@ -352,6 +352,20 @@ fn fpga_export_refuses_bad_input_before_writing() {
     assert_one_line_error(&o, 2, &["run.json", "another gatebot run"]);
     assert_eq!(listing(&run), ["run.json"]);
 
+    let file = dir.join("small.json");
+    let o = without_tools(
+        dir,
+        &[
+            "export",
+            "--controller",
+            "handcoded",
+            "--format",
+            "fpga",
+            "-o",
+            file.to_str().unwrap(),
+        ],
+    );
+    assert_one_line_error(&o, 2, &["small.json", "is a file"]);
     let o = gatebot(
         dir,
         &[
