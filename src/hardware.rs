@@ -307,6 +307,10 @@ fn build_harness(verilator: &Path) -> anyhow::Result<PathBuf> {
         );
     }
     let built = scratch.keep();
+    if cache.exists() && !is_executable(&binary) {
+        // a cache left without its binary (a build removed half-way) would never be replaced
+        let _ = std::fs::remove_dir_all(&cache);
+    }
     if std::fs::rename(&built, &cache).is_err() {
         // another gatebot built it first; ours goes
         let _ = std::fs::remove_dir_all(&built);
