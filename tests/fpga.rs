@@ -495,3 +495,26 @@ fn hil_without_verilator_is_one_line() {
         assert_one_line_error(&o, 2, &["--hardware verilator", "not on PATH"]);
     }
 }
+
+/// The top level passes Verilator's lint with every warning on.
+#[test]
+fn verilator_lints_the_top_level() {
+    let Some(verilator) = tools::verilator() else {
+        return;
+    };
+    let tmp = tempfile::tempdir().unwrap();
+    let (spec, _) = evolved();
+    let out = tmp.path().join("project");
+    let args = [
+        "export",
+        "--controller",
+        &spec,
+        "--format",
+        "fpga",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    assert_ok(&without_tools(tmp.path(), &args));
+    let text = tools::run_ok(&out, &verilator, &["--lint-only", "-Wall", "gatebot_top.v"]);
+    assert!(!text.contains("%Warning"), "{text}");
+}
