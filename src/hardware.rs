@@ -46,8 +46,8 @@ fn is_executable(p: &Path) -> bool {
 }
 
 /// The C++ harness around the Verilated `gatebot_top`. One command a line on stdin, one
-/// answer a line on stdout: `shift BITS` (one rising edge of `cfg_clk` a bit, `cfg_latch`
-/// low) → `ok`; `latch` (one edge with `cfg_latch` high) → `ok`; `eval X` (the inputs, no
+/// answer a line on stdout: `shift BITS` (one rising edge of `cfg_clk` a bit, `cfg_latch_n`
+/// high) → `ok`; `latch` (one edge with `cfg_latch_n` low) → `ok`; `eval X` (the inputs, no
 /// clock) → the outputs `y`; `cycles` → the clock edges given so far.
 const HARNESS: &str = r#"// gatebot's hardware-in-the-loop harness around the Verilated gatebot_top
 #include <cstdio>
@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
   unsigned long long cycles = 0;
   top.cfg_clk = 0;
   top.cfg_in = 0;
-  top.cfg_latch = 0;
+  top.cfg_latch_n = 1;
   top.x = 0;
   top.eval();
   auto edge = [&]() {
@@ -78,16 +78,16 @@ int main(int argc, char** argv) {
   std::string line;
   while (std::getline(std::cin, line)) {
     if (line.rfind("shift ", 0) == 0) {
-      top.cfg_latch = 0;
+      top.cfg_latch_n = 1;
       for (size_t k = 6; k < line.size(); ++k) {
         top.cfg_in = line[k] == '1';
         edge();
       }
       std::cout << "ok\n";
     } else if (line == "latch") {
-      top.cfg_latch = 1;
+      top.cfg_latch_n = 0;
       edge();
-      top.cfg_latch = 0;
+      top.cfg_latch_n = 1;
       top.eval();
       std::cout << "ok\n";
     } else if (line.rfind("eval ", 0) == 0) {

@@ -74,7 +74,7 @@ fn testbench(instance: &str) -> String {
 module tb;
   reg cfg_clk = 1'b0;
   reg cfg_in = 1'b0;
-  reg cfg_latch = 1'b0;
+  reg cfg_latch_n = 1'b1;
   reg [7:0] x = 8'd0;
   wire [2:0] y;
   reg [2:0] boot [0:255];
@@ -103,10 +103,10 @@ module tb;
       if (k == {half}) expect_table(0);
     end
     expect_table(0);
-    cfg_latch = 1'b1;
+    cfg_latch_n = 1'b0;
     #1 cfg_clk = 1'b1;
     #1 cfg_clk = 1'b0;
-    cfg_latch = 1'b0;
+    cfg_latch_n = 1'b1;
     expect_table(1);
     $display(\"PASS boot and download\");
     $finish;
@@ -145,14 +145,14 @@ fn simulate(dir: &Path, files: &[&str]) -> (bool, String) {
 fn chip_instance() -> String {
     let mut ports: Vec<String> = (0..8).map(|i| format!(".\\x[{i}] (x[{i}])")).collect();
     ports.extend((0..3).map(|j| format!(".\\y[{j}] (y[{j}])")));
-    for p in ["cfg_clk", "cfg_in", "cfg_latch"] {
+    for p in ["cfg_clk", "cfg_in", "cfg_latch_n"] {
         ports.push(format!(".{p}({p})"));
     }
     format!("chip dut({});", ports.join(", "))
 }
 
 const TOP_INSTANCE: &str =
-    "gatebot_top dut(.cfg_clk(cfg_clk), .cfg_in(cfg_in), .cfg_latch(cfg_latch), .x(x), .y(y));";
+    "gatebot_top dut(.cfg_clk(cfg_clk), .cfg_in(cfg_in), .cfg_latch_n(cfg_latch_n), .x(x), .y(y));";
 
 /// The export builds a bitstream for the UP5K whose report is within the device, and the
 /// bitstream itself, read back and simulated, boots as the evolved controller and takes the
@@ -217,7 +217,10 @@ fn fpga_bitstream_boots_as_the_controller_and_downloads_another() {
     assert!(ok, "gatebot_top.v: {text}");
 
     tools::run_ok(&out, &iceunpack, &["gatebot.bin", "unpacked.asc"]);
-    let chip = tools::run(&out, &icebox_vlog, &["-p", "gatebot.pcf", "unpacked.asc"]);
+    // icebox_vlog reads the pins of a pcf but not its options (the pull-ups)
+    let pcf = std::fs::read_to_string(out.join("gatebot.pcf")).unwrap();
+    std::fs::write(out.join("pins.pcf"), pcf.replace("-pullup yes ", "")).unwrap();
+    let chip = tools::run(&out, &icebox_vlog, &["-p", "pins.pcf", "unpacked.asc"]);
     assert!(chip.status.success(), "{}", tools::text(&chip));
     std::fs::write(out.join("chip.v"), &chip.stdout).unwrap();
     std::fs::write(out.join("tb.v"), testbench(&chip_instance())).unwrap();
@@ -263,7 +266,8 @@ fn fpga_export_without_the_tools_writes_the_project_and_says_how() {
         "{makefile}"
     );
     let pcf = std::fs::read_to_string(out.join("gatebot.pcf")).unwrap();
-    assert!(pcf.contains("set_io x[0]        4"), "{pcf}");
+    assert!(pcf.contains("set_io x[0]"), "{pcf}");
+    assert!(pcf.contains("set_io -pullup yes cfg_latch_n"), "{pcf}");
     let bits = std::fs::read_to_string(out.join("bitstream.txt")).unwrap();
     assert_eq!(bits.lines().count(), 950);
     // a second export into the same project needs --force

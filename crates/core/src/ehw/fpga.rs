@@ -8,11 +8,11 @@
 //! architecture bits) with a double-buffered configuration port, so that a new controller is
 //! shifted in while the robot runs on the old one:
 //!
-//! - `cfg_clk`, `cfg_in`, `cfg_latch`: on each rising edge of `cfg_clk` with `cfg_latch` low,
-//!   the configuration chain shifts one bit in from `cfg_in` exactly as the fabric of
+//! - `cfg_clk`, `cfg_in`, `cfg_latch_n`: on each rising edge of `cfg_clk` with `cfg_latch_n`
+//!   high, the configuration chain shifts one bit in from `cfg_in` exactly as the fabric of
 //!   [`crate::ehw::fabric`] does (bit 0 of the [`crate::ehw::fabric::bitstream`] first); on a
-//!   rising edge with `cfg_latch` high the fuses that the arrays read take the chain's bits at
-//!   once. A download is therefore [`SHIFT_CYCLES`] clocks, and the motors never see a
+//!   rising edge with `cfg_latch_n` low the fuses that the arrays read take the chain's bits at
+//!   once. The three pins are pulled up, so an unconnected port neither clocks nor latches. A download is therefore [`SHIFT_CYCLES`] clocks, and the motors never see a
 //!   half-loaded array.
 //! - `x[7:0]` the sensor inputs, `y[2:0]` the motion code (SPEC §2), combinational from the
 //!   fuses as in [`crate::ehw::fabric::fabric`].
@@ -57,6 +57,8 @@ pub struct Pin {
     pub pin: u32,
     /// Where it is on the board (`PMOD 1A pin 1`).
     pub place: &'static str,
+    /// Whether the FPGA's pull-up is on (the configuration port's pins: idle high).
+    pub pullup: bool,
 }
 
 impl Board {
@@ -113,7 +115,22 @@ impl Board {
 
 /// A pin of a board's table.
 const fn pin(port: &'static str, pin: u32, place: &'static str) -> Pin {
-    Pin { port, pin, place }
+    Pin {
+        port,
+        pin,
+        place,
+        pullup: false,
+    }
+}
+
+/// A pin of a board's table with its pull-up on.
+const fn pulled_up(port: &'static str, pin: u32, place: &'static str) -> Pin {
+    Pin {
+        port,
+        pin,
+        place,
+        pullup: true,
+    }
 }
 
 /// The iCEBreaker's pins: inputs on PMOD 1A, outputs and the configuration port on PMOD 1B.
@@ -129,9 +146,9 @@ const ICEBREAKER_PINS: [Pin; 14] = [
     pin("y[0]", 43, "PMOD 1B pin 1"),
     pin("y[1]", 38, "PMOD 1B pin 2"),
     pin("y[2]", 34, "PMOD 1B pin 3"),
-    pin("cfg_clk", 42, "PMOD 1B pin 7"),
-    pin("cfg_in", 36, "PMOD 1B pin 8"),
-    pin("cfg_latch", 32, "PMOD 1B pin 9"),
+    pulled_up("cfg_clk", 42, "PMOD 1B pin 7"),
+    pulled_up("cfg_in", 36, "PMOD 1B pin 8"),
+    pulled_up("cfg_latch_n", 32, "PMOD 1B pin 9"),
 ];
 
 /// The fabric's 950 bits for `pla`: its own bits, then rows that drive nothing up to 50.
@@ -175,7 +192,7 @@ fn literal(bits: &[bool]) -> String {
     s
 }
 
-/// The top level: module `gatebot_top(input cfg_clk, input cfg_in, input cfg_latch,
+/// The top level: module `gatebot_top(input cfg_clk, input cfg_in, input cfg_latch_n,
 /// input [7:0] x, output [2:0] y)`, both registers starting as `initial` (950 bits from
 /// [`fabric_bits`]; all `false` for a blank fabric).
 pub fn top(initial: &[bool], provenance: &Provenance) -> String {
@@ -190,13 +207,13 @@ pub fn top(initial: &[bool], provenance: &Provenance) -> String {
     let _ = write!(
         out,
         "// Download: present architecture bit k on cfg_in at rising edge k of cfg_clk with\n\
-         // cfg_latch low (bit 0 first, the order of the bitstream file; the chain shifts as\n\
-         // gatebot_ehw's), then give one rising edge with cfg_latch high: the fuses take the chain\n\
-         // at once. {SHIFT_CYCLES} clocks in all; y follows the old fuses until the latch.\n"
+         // cfg_latch_n high (bit 0 first, the order of the bitstream file; the chain shifts as\n\
+         // gatebot_ehw's), then give one rising edge with cfg_latch_n low: the fuses take the\n\
+         // chain at once. {SHIFT_CYCLES} clocks in all; y follows the old fuses until the latch.\n"
     );
     let _ = write!(
         out,
-        "module {TOP}(input cfg_clk, input cfg_in, input cfg_latch, input [{}:0] x, output [{}:0] y);
+        "module {TOP}(input cfg_clk, input cfg_in, input cfg_latch_n, input [{}:0] x, output [{}:0] y);
   localparam integer ROWS = {ROWS};
   localparam integer N = {};
   localparam integer M = {};
@@ -206,10 +223,10 @@ pub fn top(initial: &[bool], provenance: &Provenance) -> String {
   // the configuration chain: a new bit enters at chain[BITS-1] and every bit moves down one
   // place per clock, so the first bit shifted in ends in chain[0]
   reg [BITS-1:0] chain = {init};
-  // the fuses the arrays read: the chain, copied on a clock with cfg_latch high
+  // the fuses the arrays read: the chain, copied on a clock with cfg_latch_n low
   reg [BITS-1:0] fuse = {init};
   always @(posedge cfg_clk)
-    if (cfg_latch)
+    if (!cfg_latch_n)
       fuse <= chain;
     else
       chain <= {{cfg_in, chain[BITS-1:1]}};
@@ -233,7 +250,9 @@ pub fn pcf(board: Board) -> String {
         board.name()
     );
     for p in board.pins() {
-        let _ = writeln!(out, "set_io {:<10} {:>2}  # {}", p.port, p.pin, p.place);
+        let pullup = if p.pullup { "-pullup yes " } else { "" };
+        let port = format!("{pullup}{}", p.port);
+        let _ = writeln!(out, "set_io {port:<23} {:>2}  # {}", p.pin, p.place);
     }
     out
 }
@@ -525,7 +544,8 @@ mod tests {
         assert_eq!(v.matches(&lit).count(), 2, "chain and fuses");
         // bit 0 of the vector is the last character of the literal
         assert_eq!(lit.ends_with('1'), bits[0]);
-        assert!(v.contains("module gatebot_top(input cfg_clk, input cfg_in, input cfg_latch"));
+        assert!(v.contains("module gatebot_top(input cfg_clk, input cfg_in, input cfg_latch_n"));
+        assert!(v.contains("if (!cfg_latch_n)"));
         assert!(v.contains("chain <= {cfg_in, chain[BITS-1:1]};"));
         assert!(v.contains("fuse <= chain;"));
     }
@@ -538,8 +558,14 @@ mod tests {
         numbers.dedup();
         assert_eq!(numbers.len(), pins.len());
         let pcf = pcf(Board::Icebreaker);
-        for port in ["x[7]", "y[2]", "cfg_clk", "cfg_in", "cfg_latch"] {
+        for port in ["x[7]", "y[2]"] {
             assert!(pcf.contains(&format!("set_io {port} ")), "{pcf}");
+        }
+        for port in ["cfg_clk", "cfg_in", "cfg_latch_n"] {
+            assert!(
+                pcf.contains(&format!("set_io -pullup yes {port} ")),
+                "{pcf}"
+            );
         }
     }
 
