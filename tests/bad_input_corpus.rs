@@ -1,5 +1,6 @@
 //! The corpus of malformed inputs under `tests/bad-inputs/`: one directory per format (world,
-//! controller, config, reality's table of a config, pla, checkpoint), one file per case, and beside it `NAME.expect` with
+//! controller, config, reality's table of a config, pla, checkpoint, a controller that does not
+//! fit the FPGA's fabric), one file per case, and beside it `NAME.expect` with
 //! the one line gatebot must print (after `gatebot: `; `{file}` stands for the input's path).
 //! Every case must exit 2 with exactly that line. Add a case by adding two files.
 
@@ -65,6 +66,21 @@ fn run_case(kind: &str, input: &Path, dir: &Path) -> (String, std::process::Outp
             let shown = out.join("checkpoint.json").display().to_string();
             (shown, gatebot(dir, &["evolve", "--resume", &out_s]))
         }
+        "fpga" => (
+            path.clone(),
+            gatebot(
+                dir,
+                &[
+                    "export",
+                    "--controller",
+                    &path,
+                    "--format",
+                    "fpga",
+                    "--out",
+                    &out_s,
+                ],
+            ),
+        ),
         other => panic!("unknown kind of bad input: {other}"),
     }
 }
@@ -80,6 +96,7 @@ fn every_bad_input_exits_2_with_its_expected_line() {
         "reality",
         "pla",
         "checkpoint",
+        "fpga",
     ] {
         let mut files: Vec<PathBuf> = fs::read_dir(corpus().join(kind))
             .unwrap()
