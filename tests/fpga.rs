@@ -157,7 +157,8 @@ const TOP_INSTANCE: &str =
 /// The export builds a bitstream for the UP5K whose report is within the device, and the
 /// bitstream itself, read back and simulated, boots as the evolved controller and takes the
 /// hand-coded one through the configuration port (as the project's Verilog does). Testing
-/// the test: the same simulation expecting another controller at boot fails.
+/// the test: the same simulation expecting another controller at boot fails. A second build
+/// gives the same bitstream, byte for byte.
 #[test]
 fn fpga_bitstream_boots_as_the_controller_and_downloads_another() {
     let (Some(_), Some(_), Some((iceunpack, icebox_vlog)), Some(_)) = (
@@ -231,6 +232,24 @@ fn fpga_bitstream_boots_as_the_controller_and_downloads_another() {
     write_vectors(&out, &second, &second);
     let (ok, text) = simulate(&out, &["chip.v"]);
     assert!(!ok && text.contains("mismatch at x="), "{text}");
+
+    // the same controller builds into the same bitstream
+    let again = tmp.path().join("again");
+    let o = gatebot(
+        tmp.path(),
+        &[
+            "export",
+            "--controller",
+            &spec,
+            "--format",
+            "fpga",
+            "--out",
+            again.to_str().unwrap(),
+        ],
+    );
+    assert_ok(&o);
+    let bytes = |dir: &Path| std::fs::read(dir.join("gatebot.bin")).unwrap();
+    assert!(bytes(&again) == bytes(&out), "two builds, two bitstreams");
 }
 
 /// Without the tools the project is written whole, nothing is built, and one line says how
