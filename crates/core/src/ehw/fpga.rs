@@ -12,8 +12,9 @@
 //!   high, the configuration chain shifts one bit in from `cfg_in` exactly as the fabric of
 //!   [`crate::ehw::fabric`] does (bit 0 of the [`crate::ehw::fabric::bitstream`] first); on a
 //!   rising edge with `cfg_latch_n` low the fuses that the arrays read take the chain's bits at
-//!   once. The three pins are pulled up, so an unconnected port neither clocks nor latches. A download is therefore [`SHIFT_CYCLES`] clocks, and the motors never see a
-//!   half-loaded array.
+//!   once. A download is therefore [`SHIFT_CYCLES`] clocks, and the motors never see a
+//!   half-loaded array. The three pins are pulled up, so an unconnected port neither clocks
+//!   nor latches.
 //! - `x[7:0]` the sensor inputs, `y[2:0]` the motion code (SPEC §2), combinational from the
 //!   fuses as in [`crate::ehw::fabric::fabric`].
 //! - Both registers start as the exported controller's bits, so the bitstream boots as that
