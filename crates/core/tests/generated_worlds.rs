@@ -257,9 +257,9 @@ fn replay_draws_again_the_worlds_the_champion_failed() {
             .copied()
             .filter(|i| !fresh_range(d).contains(i))
             .collect();
-        assert_eq!(replayed.len(), 2.min(failed.len()), "generation {g}");
+        assert_eq!(replayed.len(), 2.min(learnable.len()), "generation {g}");
         assert!(
-            replayed.iter().all(|i| failed.contains(i)),
+            replayed.iter().all(|i| learnable.contains(i)),
             "generation {g}"
         );
         assert!(
