@@ -261,9 +261,10 @@ impl Evolution {
 
     /// An evolution in worlds drawn by the generator (beyond the paper), scored as
     /// [`Evolution::in_worlds`] scores its worlds. World `j` of draw `d` comes from the
-    /// generator's seed [`worldgen::training_seed`]`(seed, d · 4 · count + j)`, taking the
-    /// first `count` of `j = 0, 1, …` that the recipe can make. The task is the first world
-    /// of the first draw.
+    /// generator's seed [`crate::sim::worldgen::training_seed`]`(seed, d · 4 · count + j)`,
+    /// taking the first `count` of `j = 0, 1, …` that the recipe can make (with replay, a
+    /// share of each later draw is taken again from earlier draws). The task is the first
+    /// world of the first draw.
     pub fn in_drawn_worlds(
         draws: Draws,
         model: ModelParams,
