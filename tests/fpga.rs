@@ -24,6 +24,21 @@ use crate::common::{
 };
 use crate::tools;
 
+/// The arguments of `export --controller CONTROLLER --format fpga --out OUT`, then `extra`.
+fn fpga_args<'a>(controller: &'a str, out: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
+    let mut args = vec![
+        "export",
+        "--controller",
+        controller,
+        "--format",
+        "fpga",
+        "--out",
+        out,
+    ];
+    args.extend_from_slice(extra);
+    args
+}
+
 /// The evolved `concave` controller shipped in `controllers/`.
 fn evolved() -> (String, Pla) {
     let path = repo_file("controllers/evolved/concave-seed1.json");
@@ -172,18 +187,7 @@ fn fpga_bitstream_boots_as_the_controller_and_downloads_another() {
     let tmp = tempfile::tempdir().unwrap();
     let (spec, pla) = evolved();
     let out = tmp.path().join("fpga");
-    let o = gatebot(
-        tmp.path(),
-        &[
-            "export",
-            "--controller",
-            &spec,
-            "--format",
-            "fpga",
-            "--out",
-            out.to_str().unwrap(),
-        ],
-    );
+    let o = gatebot(tmp.path(), &fpga_args(&spec, out.to_str().unwrap(), &[]));
     assert_ok(&o);
     let line = stdout(&o);
     assert!(
@@ -235,18 +239,7 @@ fn fpga_bitstream_boots_as_the_controller_and_downloads_another() {
 
     // the same controller builds into the same bitstream
     let again = tmp.path().join("again");
-    let o = gatebot(
-        tmp.path(),
-        &[
-            "export",
-            "--controller",
-            &spec,
-            "--format",
-            "fpga",
-            "--out",
-            again.to_str().unwrap(),
-        ],
-    );
+    let o = gatebot(tmp.path(), &fpga_args(&spec, again.to_str().unwrap(), &[]));
     assert_ok(&o);
     let bytes = |dir: &Path| std::fs::read(dir.join("gatebot.bin")).unwrap();
     assert!(bytes(&again) == bytes(&out), "two builds, two bitstreams");
@@ -260,17 +253,11 @@ fn fpga_export_without_the_tools_writes_the_project_and_says_how() {
     let out = tmp.path().join("project");
     let o = without_tools(
         tmp.path(),
-        &[
-            "export",
-            "--controller",
+        &fpga_args(
             "handcoded",
-            "--format",
-            "fpga",
-            "--board",
-            "icebreaker",
-            "-o",
             out.to_str().unwrap(),
-        ],
+            &["--board", "icebreaker"],
+        ),
     );
     assert_ok(&o);
     let text = stdout(&o);
@@ -292,15 +279,7 @@ fn fpga_export_without_the_tools_writes_the_project_and_says_how() {
     // a second export into the same project needs --force
     let again = without_tools(
         tmp.path(),
-        &[
-            "export",
-            "--controller",
-            "handcoded",
-            "--format",
-            "fpga",
-            "-o",
-            out.to_str().unwrap(),
-        ],
+        &fpga_args("handcoded", out.to_str().unwrap(), &[]),
     );
     assert_one_line_error(&again, 2, &["holds", "already", "--force"]);
 }
@@ -325,19 +304,8 @@ fn fpga_export_refuses_bad_input_before_writing() {
     let dir = tmp.path();
     let out = dir.join("never");
     let out_s = out.to_str().unwrap();
-    let fpga_export = |spec: &str, extra: &[&str]| {
-        let mut args = vec![
-            "export",
-            "--controller",
-            spec,
-            "--format",
-            "fpga",
-            "--out",
-            out_s,
-        ];
-        args.extend_from_slice(extra);
-        without_tools(dir, &args)
-    };
+    let fpga_export =
+        |spec: &str, extra: &[&str]| without_tools(dir, &fpga_args(spec, out_s, extra));
     let o = fpga_export("handcoded", &["--board", "ulx3s"]);
     assert_one_line_error(&o, 2, &["--board", "ulx3s", "icebreaker"]);
     let small = Pla::from_rows(5, 3, vec![Row::new(1, 0, 1)]).unwrap();
@@ -361,33 +329,13 @@ fn fpga_export_refuses_bad_input_before_writing() {
     std::fs::write(run.join("run.json"), "{}").unwrap();
     let o = without_tools(
         dir,
-        &[
-            "export",
-            "--controller",
-            "handcoded",
-            "--format",
-            "fpga",
-            "--out",
-            run.to_str().unwrap(),
-            "--force",
-        ],
+        &fpga_args("handcoded", run.to_str().unwrap(), &["--force"]),
     );
     assert_one_line_error(&o, 2, &["run.json", "another gatebot run"]);
     assert_eq!(listing(&run), ["run.json"]);
 
     let file = dir.join("small.json");
-    let o = without_tools(
-        dir,
-        &[
-            "export",
-            "--controller",
-            "handcoded",
-            "--format",
-            "fpga",
-            "-o",
-            file.to_str().unwrap(),
-        ],
-    );
+    let o = without_tools(dir, &fpga_args("handcoded", file.to_str().unwrap(), &[]));
     assert_one_line_error(&o, 2, &["small.json", "is a file"]);
     let o = gatebot(
         dir,
@@ -528,15 +476,7 @@ fn verilator_lints_the_top_level() {
     let tmp = tempfile::tempdir().unwrap();
     let (spec, _) = evolved();
     let out = tmp.path().join("project");
-    let args = [
-        "export",
-        "--controller",
-        &spec,
-        "--format",
-        "fpga",
-        "--out",
-        out.to_str().unwrap(),
-    ];
+    let args = fpga_args(&spec, out.to_str().unwrap(), &[]);
     assert_ok(&without_tools(tmp.path(), &args));
     let text = tools::run_ok(&out, &verilator, &["--lint-only", "-Wall", "gatebot_top.v"]);
     assert!(!text.contains("%Warning"), "{text}");
