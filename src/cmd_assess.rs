@@ -11,7 +11,7 @@ use gatebot_core::experiments::assess::WorldAssessment;
 use gatebot_core::experiments::transfer::Transfer;
 use gatebot_core::sim::circuit::InTheLoop;
 use gatebot_core::sim::task::{Controller, Task};
-use gatebot_reality::Reality;
+use gatebot_reality::RealityModel;
 use gatebot_render::hardware::{self as render_hw, CircuitUse};
 use gatebot_render::text;
 use rayon::prelude::*;
@@ -104,9 +104,7 @@ fn transfer(
         tasks
             .par_iter()
             .map(|task| {
-                Transfer::measure(task, controller, &seeds, |seed| {
-                    Reality::task(task, params, level, seed)
-                })
+                Transfer::measure(task, controller, &seeds, &RealityModel::new(params, level))
             })
             .collect()
     });

@@ -24,8 +24,9 @@ use gatebot_core::sim::robot::Scene;
 use gatebot_core::sim::simulator::Simulator;
 use gatebot_core::sim::task::{Controller, Task};
 use gatebot_core::sim::world::World;
+use gatebot_core::sim::world_model::WorldModel;
 use gatebot_core::sim::worldgen::Recipe;
-use gatebot_reality::{Reality, RealityParams};
+use gatebot_reality::{RealityModel, RealityParams};
 use gatebot_render::{ScalingFigure, Sweep};
 use serde_json::json;
 
@@ -58,7 +59,7 @@ pub fn bench(args: &BenchArgs) -> anyhow::Result<()> {
     say(&format!("  {exact_step_ns:.1} ns"));
 
     say("the same step in reality (rapier2d, noise 1) ...");
-    let reality = Reality::task(&task, RealityParams::default(), 1.0, 1);
+    let reality = RealityModel::new(RealityParams::default(), 1.0).task(&task, 1);
     let reality_step_ns = step_ns(&reality);
     let (reality_episode_ms, reality_episode_steps) = episode_ms(&reality);
     say(&format!(

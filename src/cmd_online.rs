@@ -8,10 +8,10 @@ use std::path::Path;
 use std::time::{Duration, Instant};
 
 use gatebot_core::ehw::pla::Pla;
-use gatebot_core::learn::online::{self, OnlineObserver, OnlineParams, OnlineRun};
+use gatebot_core::learn::online::{Mode, Online, OnlineObserver, OnlineParams, OnlineRun};
 use gatebot_core::sim::fault::{Fault, Onset};
 use gatebot_core::sim::task::Task;
-use gatebot_reality::{Reality, RealityParams};
+use gatebot_reality::RealityModel;
 use gatebot_render::online::{LearnedMapFigure, OnlineSetup, TrialsFigure};
 use gatebot_render::{self as render, online as report};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -62,26 +62,19 @@ pub fn online(args: &OnlineArgs) -> anyhow::Result<()> {
         Some(dir) => Some(OutDir::claim(dir, &FILES, args.force)?),
         None => None,
     };
-    let real = real_world(&task, reality, args.noise, args.seed);
+    let real = RealityModel::new(reality, f64::from(args.noise)).with_seed(args.seed);
     let pool = crate::worker_pool(args.threads)?;
     let mut progress = Progress::new(params.max_legs, args.model_free);
     let began = Instant::now();
-    let run = pool.install(|| {
-        let mode = if args.model_free {
-            online::model_free
-        } else {
-            online::model_based
-        };
-        mode(
-            &task,
-            &real,
-            &params,
-            args.seed,
-            start,
-            fault,
-            &mut progress,
-        )
-    });
+    let mode = if args.model_free {
+        Mode::ModelFree
+    } else {
+        Mode::ModelBased
+    };
+    let online = Online::new(&task, &real, params, args.seed)
+        .starting_from(start)
+        .with_fault(fault);
+    let run = pool.install(|| online.run(mode, &mut progress));
     progress.bar.finish_and_clear();
     let setup = OnlineSetup {
         world: &args.world,
@@ -111,26 +104,6 @@ pub fn online(args: &OnlineArgs) -> anyhow::Result<()> {
             seconds,
             1e3 * progress.in_model.as_secs_f64() / run.real_motions.max(1) as f64
         )
-    }
-}
-
-/// Reality as the on-line robot meets it in `task`'s world: each leg (or trial) its own draw,
-/// keyed from `seed`, at noise `noise`, with the wheels' gains it is given.
-pub(crate) fn real_world(
-    task: &Task,
-    reality: RealityParams,
-    noise: u8,
-    seed: u64,
-) -> impl Fn(u64, [f64; 2]) -> Reality + Sync + '_ {
-    move |key, gains| {
-        Reality::new(
-            task.world(),
-            *task.model(),
-            reality,
-            f64::from(noise),
-            seed ^ key,
-        )
-        .with_motors(gains)
     }
 }
 

@@ -24,7 +24,7 @@ use gatebot_core::learn::online::Record;
 use gatebot_core::sim::params::ModelParams;
 use gatebot_core::sim::task::Task;
 use gatebot_core::sim::world::World;
-use gatebot_reality::{Reality, RealityParams};
+use gatebot_reality::{RealityModel, RealityParams};
 use gatebot_render as render;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -284,7 +284,7 @@ fn in_reality(findings: &Findings) -> anyhow::Result<Option<SimToReal>> {
     );
     let real = SimToReal::measure(
         findings,
-        |task, level, seed| Reality::task(task, RealityParams::default(), level, seed),
+        |level| RealityModel::new(RealityParams::default(), level),
         || bar.inc(1),
     )?;
     bar.finish_and_clear();
@@ -511,12 +511,8 @@ fn run_online(
     }
     let path = out.join("jobs").join(definition.file_name());
     let task = &tasks[online::WORLD];
-    let real = crate::cmd_online::real_world(
-        task,
-        RealityParams::default(),
-        definition.noise,
-        definition.seed,
-    );
+    let real = RealityModel::new(RealityParams::default(), f64::from(definition.noise))
+        .with_seed(definition.seed);
     let record = definition.run(task, &real, leg_reuse, &mut ());
     let job = OnlineJob {
         definition: definition.clone(),

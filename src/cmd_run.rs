@@ -14,7 +14,8 @@ use gatebot_core::ehw::fpga;
 use gatebot_core::experiments::assess::WorldAssessment;
 use gatebot_core::sim::circuit::InTheLoop;
 use gatebot_core::sim::task::Trajectory;
-use gatebot_reality::Reality;
+use gatebot_core::sim::world_model::WorldModel;
+use gatebot_reality::RealityModel;
 use gatebot_render::hardware::{self as render_hw, CircuitUse};
 use gatebot_render::{TransferFigure, text};
 
@@ -53,7 +54,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         (a, summary)
     } else if args.reality {
         let params = load_reality(args.config.as_ref())?;
-        let real = Reality::task(&task, params, f64::from(args.noise), args.seed);
+        let real = RealityModel::new(params, f64::from(args.noise)).task(&task, args.seed);
         let episode = real.run(&controller, &mut trajectory);
         let a = WorldAssessment::with_episode(&real, &controller, episode);
         let summary = text::reality_run_json(&args.controller, &a, args.noise, args.seed);

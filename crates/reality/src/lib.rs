@@ -8,7 +8,8 @@
 //! is [`RealityParams`], scaled by one noise level.
 //!
 //! [`Reality`] implements the core's [`Simulator`], so the task, its fitness and every
-//! experiment run in it unchanged. Each leg is its own physics world, seeded from the
+//! experiment run in it unchanged; [`RealityModel`] is reality as the core's `WorldModel`, a
+//! draw for each key. Each leg is its own physics world, seeded from the
 //! reality's seed and the leg's start, on one thread: the same bits on any thread count.
 
 pub mod params;
@@ -20,6 +21,7 @@ use gatebot_core::sim::robot::{Frame, Motion, Pose, RAY_BEARINGS_DEG, fold_rays,
 use gatebot_core::sim::simulator::{Simulator, leg_stream};
 use gatebot_core::sim::task::Task;
 use gatebot_core::sim::world::World;
+use gatebot_core::sim::world_model::WorldModel;
 use rand::RngExt;
 use rapier2d_f64::prelude::*;
 
@@ -85,13 +87,6 @@ impl Reality {
             motors: gains,
             ..self
         }
-    }
-
-    /// `task` in reality: its world, robot model and new positions, with `params` at noise
-    /// `level` from `seed`.
-    pub fn task(task: &Task, params: RealityParams, level: f64, seed: u64) -> Task<Self> {
-        let reality = Self::new(task.world(), *task.model(), params, level, seed);
-        task.in_simulator(task.world().clone(), reality)
     }
 
     /// The speed of a wheel travelling one step length in one control period (as many whole
@@ -209,6 +204,51 @@ impl Reality {
             .physics
             .project_point(centre, reach, true, filter)
             .is_some_and(|(_, p)| p.point.distance(centre) <= reach)
+    }
+}
+
+/// Reality as a world model: the draw keyed `key` is reality at noise `level` whose random
+/// differences are drawn from `seed ^ key`; its motors fail as `motors` say.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RealityModel {
+    /// Reality's parameters at noise level 1.
+    pub params: RealityParams,
+    /// The noise level its parameters are scaled to.
+    pub level: f64,
+    /// Mixed into every key (0: the key is the seed of reality's random differences).
+    pub seed: u64,
+}
+
+impl RealityModel {
+    /// Reality of `params` at noise `level`, each key the seed of its random differences.
+    pub fn new(params: RealityParams, level: f64) -> Self {
+        Self {
+            params,
+            level,
+            seed: 0,
+        }
+    }
+
+    /// The same reality with `seed` mixed into every key (an on-line run's own draws).
+    pub fn with_seed(self, seed: u64) -> Self {
+        Self { seed, ..self }
+    }
+}
+
+impl WorldModel for RealityModel {
+    type Sim = Reality;
+
+    fn with_motors(&self, task: &Task, key: u64, motors: [f64; 2]) -> Task<Reality> {
+        let world = task.world();
+        let reality = Reality::new(
+            world,
+            *task.model(),
+            self.params,
+            self.level,
+            self.seed ^ key,
+        )
+        .with_motors(motors);
+        task.in_simulator(world.clone(), reality)
     }
 }
 

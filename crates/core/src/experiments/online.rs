@@ -7,11 +7,12 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::learn::online::{self, Mode, OnlineObserver, OnlineParams, RealWorld, Record};
+use crate::learn::online::{Mode, Online, OnlineObserver, OnlineParams, Record};
 use crate::learn::params::GaParams;
 use crate::sim::fault::Fault;
 use crate::sim::task::Task;
 use crate::sim::world;
+use crate::sim::world_model::WorldModel;
 
 /// The world of the section, as the measure names it.
 pub const WORLD: &str = "concave";
@@ -97,10 +98,10 @@ impl OnlineDef {
 
     /// Runs it: `task` is [`WORLD`]'s, `real` the real world keyed per leg; with leg reuse in
     /// the model or without ([`OnlineParams::leg_reuse`]: the same bits).
-    pub fn run<R: RealWorld>(
+    pub fn run(
         &self,
         task: &Task,
-        real: &R,
+        real: &impl WorldModel,
         leg_reuse: bool,
         observer: &mut dyn OnlineObserver,
     ) -> Record {
@@ -109,15 +110,14 @@ impl OnlineDef {
             .fault
             .as_deref()
             .map(|f| Fault::parse(f).expect("the section's faults parse"));
-        let learn = match self.mode {
-            Mode::ModelBased => online::model_based,
-            Mode::ModelFree => online::model_free,
-        };
         let params = OnlineParams {
             leg_reuse,
             ..self.params
         };
-        learn(task, real, &params, self.seed, None, fault, observer).record(64)
+        Online::new(task, real, params, self.seed)
+            .with_fault(fault)
+            .run(self.mode, observer)
+            .record(64)
     }
 }
 

@@ -13,9 +13,9 @@ use crate::ehw::pla::ControllerError;
 use crate::experiments::plan::{Findings, Plan, TRAINED_ON, controllers};
 use crate::experiments::reproduce::{CONCAVE_NOISE, GENERATED_NOISE, GENERATED_REDRAWN};
 use crate::experiments::transfer::{Transfer, pooled_ratio};
-use crate::sim::simulator::Simulator;
-use crate::sim::task::{Controller, Task, Trajectory};
+use crate::sim::task::{Controller, Trajectory};
 use crate::sim::world;
+use crate::sim::world_model::WorldModel;
 
 /// The experiments whose controllers are replayed in reality, in the section's order.
 pub const EXPERIMENTS: [&str; 4] = [
@@ -155,12 +155,12 @@ impl SimToReal {
     }
 
     /// Drives the [`EXPERIMENTS`] controllers of `findings` in [`worlds`] in the exact
-    /// simulator and in `reality(task, level, seed)` for each of [`levels`] and [`seeds`],
+    /// simulator and in the world model `reality(level)` for each of [`levels`], drawn for each of [`seeds`],
     /// calling `done` after each controller's world and level; `None` when the plan ran none
     /// of them.
-    pub fn measure<S: Simulator + Sync>(
+    pub fn measure<M: WorldModel>(
         findings: &Findings,
-        reality: impl Fn(&Task, f64, u64) -> Task<S> + Sync,
+        reality: impl Fn(f64) -> M + Sync,
         done: impl Fn() + Sync,
     ) -> Result<Option<Self>, ControllerError> {
         let plan = &findings.plan;
@@ -182,9 +182,8 @@ impl SimToReal {
                 .par_iter()
                 .map(|&(l, s, w)| {
                     let task = &findings.tasks[worlds[w]];
-                    let t = Transfer::measure(task, &evolved[s], &reality_seeds, |seed| {
-                        reality(task, levels[l], seed)
-                    });
+                    let t =
+                        Transfer::measure(task, &evolved[s], &reality_seeds, &reality(levels[l]));
                     done();
                     t
                 })
@@ -226,10 +225,10 @@ impl SimToReal {
 
     /// The episode of the `concave` controller of median ratio (pooled over the worlds at the
     /// default level) in [`FIGURE_WORLD`], in the exact simulator and in reality.
-    fn median_episode<S: Simulator + Sync>(
+    fn median_episode<M: WorldModel>(
         &self,
         findings: &Findings,
-        reality: &impl Fn(&Task, f64, u64) -> Task<S>,
+        reality: &impl Fn(f64) -> M,
     ) -> Result<Option<Episode>, ControllerError> {
         let (Some(group), Some(level)) = (
             self.groups.iter().find(|g| g.experiment == TRAINED_ON),
@@ -256,7 +255,9 @@ impl SimToReal {
         let reality_seed = self.reality_seeds[0];
         let (mut exact, mut real) = (Trajectory::default(), Trajectory::default());
         task.run(&controller, &mut exact);
-        reality(task, DEFAULT_LEVEL, reality_seed).run(&controller, &mut real);
+        reality(DEFAULT_LEVEL)
+            .task(task, reality_seed)
+            .run(&controller, &mut real);
         Ok(Some(Episode {
             experiment: TRAINED_ON.into(),
             seed,
@@ -284,7 +285,8 @@ mod tests {
     use crate::ehw::handcoded;
     use crate::ehw::pla::Pla;
     use crate::experiments::reproduce::{self, SeedRun};
-    use crate::sim::noisy::{NoiseParams, Noisy};
+    use crate::sim::noisy::NoiseParams;
+    use crate::sim::task::Task;
 
     /// Findings of a quick plan whose `concave` runs are the hand-coded controller and two
     /// mutants of it, one a seed.
@@ -338,13 +340,9 @@ mod tests {
     #[test]
     fn the_exact_simulator_as_reality_keeps_every_leg_and_the_same_episode() {
         let f = findings();
-        let s = SimToReal::measure(
-            &f,
-            |task, _, seed| Noisy::task(task, NoiseParams::at_level(0.0), seed),
-            || {},
-        )
-        .unwrap()
-        .unwrap();
+        let s = SimToReal::measure(&f, |_| NoiseParams::at_level(0.0), || {})
+            .unwrap()
+            .unwrap();
         assert_eq!(s.groups.len(), 1, "only the experiments the plan ran");
         assert_eq!(SimToReal::cells(&f), 3 * s.levels.len() * s.worlds.len());
         let g = &s.groups[0];
@@ -370,13 +368,9 @@ mod tests {
     #[test]
     fn noise_moves_the_ratio_and_the_figure_is_the_median_seed() {
         let f = findings();
-        let s = SimToReal::measure(
-            &f,
-            |task, level, seed| Noisy::task(task, NoiseParams::at_level(2.0 * level), seed),
-            || {},
-        )
-        .unwrap()
-        .unwrap();
+        let s = SimToReal::measure(&f, |level| NoiseParams::at_level(2.0 * level), || {})
+            .unwrap()
+            .unwrap();
         let g = &s.groups[0];
         let all: Vec<f64> = g.ratios(0, |_| true);
         assert!(all.iter().any(|&r| r != 1.0), "{all:?}");

@@ -3,13 +3,14 @@
 //! seeds of its random differences — beside its legs in the exact simulator. The transfer
 //! ratio is the legs kept: reality's mean ÷ the exact simulator's.
 //!
-//! The core knows no reality: the caller gives the model of each seed as a [`Simulator`].
+//! The core knows no reality: the caller gives it as a [`WorldModel`], drawn anew for each seed.
 
 use rayon::prelude::*;
 
 use crate::sim::simulator::Simulator;
 use crate::sim::task::{Controller, Task};
 use crate::sim::world::RESTARTS;
+use crate::sim::world_model::WorldModel;
 
 /// How the 64 legs of a world, each driven on its own, ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -48,17 +49,17 @@ pub struct Transfer {
 }
 
 impl Transfer {
-    /// `controller` in `task` and in the model `reality(seed)` of its world for each of
-    /// `seeds`, the seeds in parallel.
-    pub fn measure<S: Simulator + Sync>(
+    /// `controller` in `task` and in `reality`'s draw of its world for each of `seeds` (the
+    /// draw's key), the seeds in parallel.
+    pub fn measure(
         task: &Task,
         controller: &Controller,
         seeds: &[u64],
-        reality: impl Fn(u64) -> Task<S> + Sync,
+        reality: &impl WorldModel,
     ) -> Self {
         let real = seeds
             .par_iter()
-            .map(|&seed| (seed, Legs::of(&reality(seed), controller)))
+            .map(|&seed| (seed, Legs::of(&reality.task(task, seed), controller)))
             .collect();
         Self {
             world: task.world().name.clone(),
@@ -115,16 +116,16 @@ pub fn pooled_ratio(rows: &[Transfer]) -> Option<f64> {
 mod tests {
     use super::*;
     use crate::ehw::handcoded;
-    use crate::sim::noisy::{NoiseParams, Noisy};
+    use crate::sim::noisy::NoiseParams;
+    use crate::sim::world_model::Exact;
 
     #[test]
     fn the_exact_simulator_as_its_own_reality_transfers_all() {
         let task = Task::builtin("concave");
         let controller = Controller::from_pla(&handcoded::pla()).unwrap();
-        let t = Transfer::measure(&task, &controller, &[1, 2], |_| {
-            Noisy::task(&task, NoiseParams::at_level(0.0), 0)
-        });
+        let t = Transfer::measure(&task, &controller, &[1, 2], &NoiseParams::at_level(0.0));
         assert_eq!(t.real, vec![(1, t.exact), (2, t.exact)]);
+        assert_eq!(Transfer::measure(&task, &controller, &[1, 2], &Exact), t);
         assert_eq!(t.exact.reached + t.exact.hits + t.exact.stuck(), 64);
         assert_eq!(t.ratio(), Some(1.0));
         assert_eq!(pooled_ratio(&[t.clone(), t]), Some(1.0));

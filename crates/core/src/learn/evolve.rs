@@ -22,7 +22,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::ehw::pla::Pla;
 use crate::error::FieldError;
-use crate::learn::ga::{self, Purpose};
+use crate::learn::ga::{self, Purpose, best_index};
 use crate::learn::params::{GaParams, Selection};
 use crate::learn::replay::Replay;
 use crate::sim::memo::{ReuseCounter, ReuseStats};
@@ -416,16 +416,8 @@ impl Evolution {
 
     /// Generation 0: random individuals, evaluated.
     pub fn initial(&self) -> State {
-        let population: Vec<Pla> = (0..self.ga.population)
-            .map(|i| {
-                let mut rng = ga::stream(self.seed, 0, i, Purpose::Init);
-                // unreachable: every constructor validates `self.ga` (GaParams::validate
-                // bounds `rows` and `init_or`), the field is private, and the sizes are the
-                // robot's
-                ga::random_individual(&mut rng, &self.ga, Pla::ROBOT_INPUTS, Pla::ROBOT_OUTPUTS)
-                    .expect("GaParams validated by Evolution::new draw robot-sized individuals")
-            })
-            .collect();
+        // every constructor validates `self.ga`, and the field is private
+        let population = ga::initial_population(&self.ga, self.seed);
         let (sample, replay) = self.first_sample();
         let evaluations = self.evaluate_all(&population, &sample, 0);
         let fresh = vec![true; population.len()];
@@ -456,12 +448,15 @@ impl Evolution {
         let rescore = redrawn || self.noise.is_some();
         let scores = scores_of(&state.evaluations);
         let elite = self.ga.elitism.then(|| best_index(&scores));
-        let bred: Vec<Pla> = (elite.is_some() as usize..self.ga.population)
-            .map(|i| {
-                let mut rng = ga::stream(self.seed, generation, i, Purpose::Breed);
-                ga::offspring(&state.population, &scores, &mut rng, &self.ga)
-            })
-            .collect();
+        let first = usize::from(elite.is_some());
+        let bred = ga::bred(
+            &state.population,
+            &scores,
+            &self.ga,
+            self.seed,
+            generation,
+            first,
+        );
         let bred_evaluations = self.evaluate_all(&bred, &sample, generation);
         let mut population = Vec::with_capacity(self.ga.population);
         let mut evaluations = Vec::with_capacity(self.ga.population);
@@ -797,15 +792,4 @@ impl State {
 
 fn scores_of(evaluations: &[Scored]) -> Vec<f64> {
     evaluations.iter().map(|e| e.score).collect()
-}
-
-/// The index of the highest score, the first among equals.
-fn best_index(scores: &[f64]) -> usize {
-    let mut best = 0;
-    for (i, f) in scores.iter().enumerate() {
-        if *f > scores[best] {
-            best = i;
-        }
-    }
-    best
 }

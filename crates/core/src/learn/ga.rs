@@ -254,6 +254,53 @@ pub fn offspring(population: &[Pla], fitness: &[f64], rng: &mut Prng, ga: &GaPar
     child
 }
 
+/// Generation 0 of `seed`: `ga.population` random individuals, individual `i` drawn from the
+/// stream (seed, 0, i, [`Purpose::Init`]).
+///
+/// # Panics
+///
+/// When `ga` does not pass [`GaParams::validate`] (which bounds `rows` and `init_or`): every
+/// caller validates it first.
+pub fn initial_population(ga: &GaParams, seed: u64) -> Vec<Pla> {
+    (0..ga.population)
+        .map(|i| {
+            let mut rng = stream(seed, 0, i, Purpose::Init);
+            random_individual(&mut rng, ga, Pla::ROBOT_INPUTS, Pla::ROBOT_OUTPUTS)
+                .expect("validated GA parameters draw robot-sized individuals")
+        })
+        .collect()
+}
+
+/// The offspring `first..ga.population` of generation `generation`, bred from `population`
+/// scored `fitness`, offspring `i` from the stream (seed, generation, i, [`Purpose::Breed`]);
+/// the places before `first` are the elite's.
+pub fn bred(
+    population: &[Pla],
+    fitness: &[f64],
+    ga: &GaParams,
+    seed: u64,
+    generation: u32,
+    first: usize,
+) -> Vec<Pla> {
+    (first..ga.population)
+        .map(|i| {
+            let mut rng = stream(seed, generation, i, Purpose::Breed);
+            offspring(population, fitness, &mut rng, ga)
+        })
+        .collect()
+}
+
+/// The index of the highest score, the first among equals.
+pub fn best_index(scores: &[f64]) -> usize {
+    let mut best = 0;
+    for (i, f) in scores.iter().enumerate() {
+        if *f > scores[best] {
+            best = i;
+        }
+    }
+    best
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -16,6 +16,7 @@ use crate::sim::robot::{Frame, Motion, Pose, Scene, Step};
 use crate::sim::simulator::{Simulator, leg_stream};
 use crate::sim::task::Task;
 use crate::sim::world::World;
+use crate::sim::world_model::{WorldModel, with_motors};
 use rand::SeedableRng;
 
 /// How much noise training adds, as standard deviations at noise level 1 (lengths in metres,
@@ -107,11 +108,9 @@ impl Noisy {
     }
 
     /// [`Noisy::task`] with `task`'s obstacles given as `bodies`, each a set of edges moved
-    /// and turned as one about the mean of its ends (a learned map's [`bodies`]: an obstacle
+    /// and turned as one about the mean of its ends (a learned map's bodies: an obstacle
     /// the robot found cell by cell moves whole, as in reality, with no crack between its
     /// cells); the arena's walls stay.
-    ///
-    /// [`bodies`]: crate::sim::learned::LearnedMap::bodies
     pub fn with_bodies(
         task: &Task,
         bodies: &[Vec<Segment>],
@@ -131,6 +130,11 @@ impl Noisy {
             edges.extend(moved.chunks(2).map(|e| Segment::new(e[0], e[1])));
         }
         Self::in_edges(task, task.world().clone(), edges, noise, seed)
+    }
+
+    /// The scene its legs are driven in, the obstacles as moved for this evaluation.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
     }
 
     /// `task` in a noisy scene of `edges` (the obstacles as moved for this evaluation; `world`
@@ -197,6 +201,18 @@ fn obstacle_turn(rng: &mut Prng, noise: &NoiseParams) -> f64 {
 /// A draw of a normal angle of `sd_deg` degrees, in radians.
 fn turn(rng: &mut Prng, sd_deg: f64) -> f64 {
     (normal(rng) * sd_deg).to_radians()
+}
+
+/// Training noise as a world model: the draw keyed `key` is [`Noisy::task`]'s of that seed.
+impl WorldModel for NoiseParams {
+    type Sim = Noisy;
+
+    fn with_motors(&self, task: &Task, key: u64, motors: [f64; 2]) -> Task<Noisy> {
+        Noisy::task(task, *self, key).map_simulator(|noisy| Noisy {
+            scene: with_motors(noisy.scene, motors),
+            ..noisy
+        })
+    }
 }
 
 impl Simulator for Noisy {
@@ -287,53 +303,6 @@ mod tests {
         let a = Noisy::task(&task, erring, 3).assess(&handcoded());
         assert_eq!(a, Noisy::task(&task, erring, 3).assess(&handcoded()));
         assert_ne!(a, Noisy::task(&task, level, 3).assess(&handcoded()));
-    }
-
-    /// The learned bodies of a map that saw `concave` from its first new positions.
-    fn learned() -> (Task, Vec<Vec<Segment>>) {
-        let task = Task::builtin("concave");
-        let model = *task.model();
-        let world = task.world();
-        let mut map = crate::sim::learned::LearnedMap::new(world.width, world.height, 0.05);
-        for start in task.restarts().iter().take(20) {
-            map.observe(start, task.simulator().sense(&Frame::new(*start)), &model);
-        }
-        (map.task(&task, [1.0; 2]), map.bodies())
-    }
-
-    #[test]
-    fn bodies_without_noise_are_the_learned_model() {
-        let (model, bodies) = learned();
-        assert!(bodies.len() > 1);
-        let noisy = Noisy::with_bodies(&model, &bodies, NoiseParams::at_level(0.0), 4);
-        assert_eq!(noisy.assess(&handcoded()), model.assess(&handcoded()));
-    }
-
-    /// Each body moves as one rigid piece, the walls stay, and two bodies move apart.
-    #[test]
-    fn each_body_moves_whole() {
-        let (model, bodies) = learned();
-        let noisy = Noisy::with_bodies(&model, &bodies, NoiseParams::at_level(1.0), 4);
-        let edges = noisy.simulator().scene.edges();
-        let walls = 4;
-        assert_eq!(edges[..walls], model.world().edges()[..walls]);
-        let mut moved = &edges[walls..];
-        let mut shifts = Vec::new();
-        for body in &bodies {
-            let (now, rest) = moved.split_at(body.len());
-            moved = rest;
-            let ends = |b: &[Segment]| b.iter().flat_map(|s| [s.a, s.b]).collect::<Vec<_>>();
-            let (before, after) = (ends(body), ends(now));
-            for (i, j) in [(0, before.len() - 1), (1, before.len() / 2)] {
-                let d = (before[i] - before[j]).norm() - (after[i] - after[j]).norm();
-                assert!(d.abs() < 1e-12, "a body keeps its shape");
-            }
-            let shift = after[0] - before[0];
-            assert!(shift.norm() > 0.0 && shift.norm() < 0.2, "{shift:?}");
-            shifts.push(shift);
-        }
-        assert!(moved.is_empty());
-        assert!(shifts.windows(2).any(|w| w[0] != w[1]));
     }
 
     #[test]

@@ -239,6 +239,18 @@ impl<S: Simulator> Task<S> {
         }
     }
 
+    /// The same task in its simulator as `change` makes it (a fault, a weak motor), its world
+    /// and new positions kept; without a memo of its legs: they are other legs.
+    pub fn map_simulator<T: Simulator>(self, change: impl FnOnce(S) -> T) -> Task<T> {
+        Task {
+            world: self.world,
+            model: self.model,
+            simulator: change(self.simulator),
+            restarts: self.restarts,
+            memo: None,
+        }
+    }
+
     /// The same task with legs cut at `max_steps` motions instead of the model's MaxSteps (a
     /// memo of its legs starts empty: they are other legs).
     pub fn with_max_steps(mut self, max_steps: u32) -> Self {

@@ -7,9 +7,9 @@
 
 use gatebot_core::experiments::online::{self, Bound, Configuration, OnlineDef};
 use gatebot_core::experiments::reproduce::Spread;
+use gatebot_core::learn::online::Agreement;
 use gatebot_core::learn::online::{Mode, Record};
 use gatebot_core::sim::fault::sensor_list;
-use gatebot_core::sim::learned::Agreement;
 use gatebot_core::sim::task::Task;
 use serde_json::{Value, json};
 
