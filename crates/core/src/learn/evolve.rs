@@ -25,6 +25,7 @@ use crate::error::FieldError;
 use crate::learn::ga::{self, Purpose, best_index};
 use crate::learn::params::{GaParams, Selection};
 use crate::learn::replay::Replay;
+use crate::rng;
 use crate::sim::memo::{ReuseCounter, ReuseStats};
 use crate::sim::noisy::{NoiseParams, Noisy};
 use crate::sim::params::{ModelParams, ParamError};
@@ -674,11 +675,7 @@ impl Evolution {
 fn noise_seed(seed: u64, generation: u32, pla: &Pla) -> u64 {
     let mut rng = ga::stream(seed, generation, 0, Purpose::Noise);
     let draw = rand::Rng::next_u64(&mut rng);
-    pla.to_bit_string()
-        .bytes()
-        .fold(draw ^ 0xcbf2_9ce4_8422_2325, |h, b| {
-            (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
-        })
+    rng::fnv1a(draw, pla.to_bit_string().bytes())
 }
 
 impl State {

@@ -7,7 +7,7 @@
 
 use rand::SeedableRng;
 
-use crate::rng::Prng;
+use crate::rng::{self, Prng};
 use crate::sim::robot::{Frame, Motion, Pose, Scene, Step};
 
 /// A model of the robot in its world, as an episode drives it.
@@ -45,11 +45,8 @@ pub trait Simulator {
 /// model with noise draws each leg's from its start, so a leg is the same bits whichever
 /// thread drives it, and in whatever order.
 pub fn leg_stream(key: u64, pose: &Pose) -> Prng {
-    let mut key = key;
-    for bits in [pose.x.to_bits(), pose.y.to_bits(), pose.heading.to_bits()] {
-        key = (key ^ bits).wrapping_mul(0x0100_0000_01b3).rotate_left(29);
-    }
-    Prng::seed_from_u64(key)
+    let bits = [pose.x, pose.y, pose.heading].map(f64::to_bits);
+    Prng::seed_from_u64(rng::mix(key, &bits, rng::FNV_PRIME, 29))
 }
 
 /// The exact simulator: a step moves the robot along the motion's exact arc, unless the swept

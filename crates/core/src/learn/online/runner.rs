@@ -6,6 +6,7 @@
 use crate::ehw::pla::Pla;
 use crate::learn::online::params::{Mode, OnlineParams};
 use crate::learn::online::record::OnlineRun;
+use crate::rng;
 use crate::sim::fault::Fault;
 use crate::sim::task::Task;
 use crate::sim::world_model::WorldModel;
@@ -86,11 +87,7 @@ impl OnlineObserver for () {}
 
 /// The key of a real leg or trial: the seed and the two numbers that name it, mixed.
 pub(super) fn key_of(seed: u64, a: u64, b: u64) -> u64 {
-    let mut k = seed ^ 0x6a09_e667_f3bc_c908;
-    for x in [a, b] {
-        k = (k ^ x).wrapping_mul(0x9e37_79b9_7f4a_7c15).rotate_left(31);
-    }
-    k
+    rng::mix(seed ^ 0x6a09_e667_f3bc_c908, &[a, b], rng::GOLDEN, 31)
 }
 
 #[cfg(test)]
