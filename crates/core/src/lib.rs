@@ -24,16 +24,17 @@
 //!
 //! The core does no file I/O, draws nothing and prints nothing; randomness is always passed in.
 //!
+//! The [`prelude`] brings the types a library user starts from:
+//!
 //! ```
-//! use gatebot_core::ehw::handcoded;
-//! use gatebot_core::sim::{params::ModelParams, task::{Controller, Task}, world::World};
+//! use gatebot_core::prelude::*;
 //!
 //! let model = ModelParams::default();
 //! let world = World::builtin("convex", &model).unwrap().unwrap();
 //! let task = Task::new(world, model).unwrap();
-//! let controller = Controller::from_pla(&handcoded::pla()).unwrap();
-//! let result = task.evaluate(&controller);
-//! assert!(result.reaches <= 64);
+//! let result = task.evaluate(&Controller::from_pla(&handcoded::pla()).unwrap());
+//! println!("{} of 64 targets, {}", result.reaches, result.outcome.as_str());
+//! # assert!(result.reaches <= 64);
 //! ```
 
 #![warn(missing_docs)]
@@ -45,6 +46,23 @@ pub mod experiments;
 pub mod learn;
 pub mod rng;
 pub mod sim;
+
+/// The dozen types a library user needs, for `use gatebot_core::prelude::*`: the circuit
+/// ([`Pla`](prelude::Pla), the [`handcoded`](prelude::handcoded) table), the world and its
+/// task, the world models, the GA and its run, and on-line learning.
+pub mod prelude {
+    pub use crate::ehw::handcoded;
+    pub use crate::ehw::pla::Pla;
+    pub use crate::error::FieldError;
+    pub use crate::learn::evolve::{Evolution, State};
+    pub use crate::learn::online::{Mode, Online, OnlineParams, OnlineRun};
+    pub use crate::learn::params::{GaParams, RunConfig};
+    pub use crate::sim::noisy::NoiseParams;
+    pub use crate::sim::params::ModelParams;
+    pub use crate::sim::task::{Controller, Evaluation, Task};
+    pub use crate::sim::world::World;
+    pub use crate::sim::world_model::{Exact, WorldModel};
+}
 
 /// The version of gatebot, written into every output.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");
