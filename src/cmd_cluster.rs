@@ -10,60 +10,21 @@ use std::process::Command;
 
 use anyhow::Context;
 use gatebot_core::experiments::jobs;
-use gatebot_core::experiments::plan::Plan;
-use gatebot_core::experiments::sweep::{Grid, SweepPlan};
 
 use crate::args::{JobArgs, SlurmArgs};
-use crate::cmd_reproduce::{self, PLAN};
-use crate::cmd_sweep;
 use crate::files::{create_dir, write_atomic};
-use crate::input::{bad, read_json};
+use crate::input::bad;
+use crate::plan_dir::{self, PlanIn, Ran, RunOnline, read_any_plan};
 
-/// What one job did: ran, or found its result already there.
-pub(crate) enum Ran {
-    Now,
-    Before,
-}
-
-/// The plan in a directory: a reproduction's or a sweep's.
-enum PlanIn {
-    Reproduction(Plan),
-    Sweep(Grid),
-}
-
-/// The plan in `dir`, by the `format` of its `plan.json`.
-fn read_any_plan(dir: &Path) -> anyhow::Result<PlanIn> {
-    let path = dir.join(PLAN);
-    if !path.exists() {
-        return bad(
-            dir.display(),
-            format!(
-                "no {PLAN}: make one with `gatebot reproduce --plan-only` or `gatebot sweep \
-                 --plan-only`"
-            ),
-        );
-    }
-    let plan: serde_json::Value = read_json(&path)?;
-    if plan["format"] == SweepPlan::FORMAT {
-        Ok(PlanIn::Sweep(cmd_sweep::read_plan(dir)?))
-    } else {
-        Ok(PlanIn::Reproduction(cmd_reproduce::read_plan(dir)?))
-    }
-}
-
-pub fn job(args: &JobArgs) -> anyhow::Result<()> {
+/// Runs the job of `args`, a reproduction's on-line jobs by `in_reality`.
+pub fn job(args: &JobArgs, in_reality: RunOnline) -> anyhow::Result<()> {
     let index = match args.index {
         Some(index) => index,
         None => array_task_id()?,
     };
     let plan = read_any_plan(&args.dir)?;
     let pool = crate::worker_pool(args.threads)?;
-    let (file, ran) = pool.install(|| match &plan {
-        PlanIn::Reproduction(plan) => {
-            cmd_reproduce::run_job(plan, &args.dir, index).map(|(job, ran)| (job.file_name(), ran))
-        }
-        PlanIn::Sweep(grid) => cmd_sweep::run_job(grid, &args.dir, index),
-    })?;
+    let (file, ran) = pool.install(|| plan_dir::run_job(&plan, &args.dir, index, in_reality))?;
     let what = match ran {
         Ran::Now => "finished",
         Ran::Before => "was finished already: nothing to do",

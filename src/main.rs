@@ -30,6 +30,7 @@ mod files;
 mod hardware;
 mod input;
 mod kinds;
+mod plan_dir;
 
 use std::io::Write as _;
 use std::process::ExitCode;
@@ -85,7 +86,8 @@ fn run() -> anyhow::Result<ExitCode> {
         Command::Reproduce(a) => cmd_reproduce::reproduce(&a),
         Command::Sweep(a) => cmd_sweep::sweep(&a),
         Command::Online(a) => cmd_online::online(&a),
-        Command::Job(a) => cmd_cluster::job(&a),
+        // a reproduction's on-line jobs run in reality as `reproduce` runs them
+        Command::Job(a) => cmd_cluster::job(&a, cmd_reproduce::run_online),
         Command::Slurm(a) => cmd_cluster::slurm(&a),
     }?;
     Ok(ExitCode::SUCCESS)
