@@ -114,65 +114,51 @@ pub struct EvolveArgs {
     /// Print the run summary (run.json) on stdout instead of the text summary.
     #[arg(long)]
     pub json: bool,
-    /// Draw only these legs in the trajectory figure and the report's (e.g. `1-8,55`; legs are
-    /// numbered 1 to 64, leg 1 from the start, leg n from new position n − 1; default all).
-    #[arg(long, value_name = "SPEC")]
-    pub legs: Option<String>,
+    #[command(flatten)]
+    pub drawn: Legs,
 }
 
 #[derive(Debug, Args)]
 pub struct RunArgs {
-    /// Controller file (JSON), or `handcoded` for the built-in hand-coded controller.
-    #[arg(long)]
-    pub controller: String,
+    #[command(flatten)]
+    pub input: DrivenController,
     /// World: a built-in name or a TOML file.
     #[arg(long, default_value = "convex")]
     pub world: String,
-    /// A TOML file whose `[model]` table overrides the robot model (and `[reality]`, reality).
-    #[arg(long, value_name = "FILE")]
-    pub config: Option<PathBuf>,
+    #[command(flatten)]
+    pub overrides: ModelConfig,
     /// Also write summary.json, trajectory.csv, trajectory.svg/png and report.html into DIR.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Replace those files when DIR holds them already.
-    #[arg(long, requires = "out")]
-    pub force: bool,
-    /// Print the summary as one JSON object.
-    #[arg(long)]
-    pub json: bool,
-    /// Draw only these legs in the trajectory figure and the report's (e.g. `1-8,55`; legs are
-    /// numbered 1 to 64, leg 1 from the start, leg n from new position n − 1; default all).
-    #[arg(long, value_name = "SPEC")]
-    pub legs: Option<String>,
+    #[command(flatten)]
+    pub replace: Replace,
+    #[command(flatten)]
+    pub summary: JsonSummary,
+    #[command(flatten)]
+    pub drawn: Legs,
     /// Run in reality (a rapier2d physics stand-in with noisy sensors and motors) instead of
     /// the exact simulator.
     #[arg(long)]
     pub reality: bool,
-    /// Reality's noise level: 0 the same physics with no noise, 1 the realistic envelope, 2
-    /// double.
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(0..=2), requires = "reality")]
-    pub noise: u8,
+    #[command(flatten)]
+    pub real: RealityNoise,
     /// Seed of reality's random differences (obstacles moved, sensor and motor noise).
     #[arg(long, default_value_t = 1, requires = "reality")]
     pub seed: u64,
-    /// Take every motion from this circuit, the controller loaded into it through its
-    /// configuration chain (hardware in the loop).
-    #[arg(long, value_enum, conflicts_with = "reality")]
-    pub hardware: Option<Hardware>,
+    #[command(flatten)]
+    pub circuit: InTheLoop,
 }
 
 #[derive(Debug, Args)]
 pub struct AssessArgs {
-    /// Controller file (JSON), or `handcoded` for the built-in hand-coded controller.
-    #[arg(long)]
-    pub controller: String,
+    #[command(flatten)]
+    pub input: DrivenController,
     /// The worlds: a comma-separated list of built-in names and TOML files, or a directory
     /// of TOML files.
     #[arg(long, value_name = "LIST|DIR")]
     pub worlds: String,
-    /// A TOML file whose `[model]` table overrides the robot model (and `[reality]`, reality).
-    #[arg(long, value_name = "FILE")]
-    pub config: Option<PathBuf>,
+    #[command(flatten)]
+    pub overrides: ModelConfig,
     /// Print one JSON object: every world, and the means (with --reality, the transfer).
     #[arg(long)]
     pub json: bool,
@@ -180,17 +166,13 @@ pub struct AssessArgs {
     /// from --seeds seeds, ÷ its legs in the exact simulator.
     #[arg(long)]
     pub reality: bool,
-    /// Reality's noise level: 0 the same physics with no noise, 1 the realistic envelope, 2
-    /// double.
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(0..=2), requires = "reality")]
-    pub noise: u8,
+    #[command(flatten)]
+    pub real: RealityNoise,
     /// Seeds of reality's random differences: 1 to N.
     #[arg(long, value_name = "N", default_value_t = 5, value_parser = clap::value_parser!(u64).range(1..=1000), requires = "reality")]
     pub seeds: u64,
-    /// Take every motion from this circuit, the controller loaded into it through its
-    /// configuration chain (hardware in the loop).
-    #[arg(long, value_enum, conflicts_with = "reality")]
-    pub hardware: Option<Hardware>,
+    #[command(flatten)]
+    pub circuit: InTheLoop,
 }
 
 #[derive(Debug, Args)]
@@ -243,16 +225,14 @@ pub struct BenchArgs {
     /// into this directory.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Replace those files when DIR holds them already.
-    #[arg(long, requires = "out")]
-    pub force: bool,
+    #[command(flatten)]
+    pub replace: Replace,
 }
 
 #[derive(Debug, Args)]
 pub struct MapArgs {
-    /// Controller file (JSON), or `handcoded`.
-    #[arg(long)]
-    pub controller: String,
+    #[command(flatten)]
+    pub input: ControllerFile,
     /// Fade, in map-full, the input states the controller never senses in this world's 64
     /// legs (a built-in name or a TOML file).
     #[arg(long)]
@@ -296,9 +276,8 @@ pub enum Hardware {
 
 #[derive(Debug, Args)]
 pub struct ExportArgs {
-    /// Controller file (JSON), or `handcoded`.
-    #[arg(long)]
-    pub controller: String,
+    #[command(flatten)]
+    pub input: ControllerFile,
     /// What to write.
     #[arg(long, value_enum)]
     pub format: ExportFormat,
@@ -323,9 +302,8 @@ pub enum DontCare {
 
 #[derive(Debug, Args)]
 pub struct MinimizeArgs {
-    /// Controller file (JSON), or `handcoded`.
-    #[arg(long)]
-    pub controller: String,
+    #[command(flatten)]
+    pub input: ControllerFile,
     /// Treat these input states as don't-cares (the result may then act differently on them).
     #[arg(long, value_enum, requires = "world")]
     pub dont_care: Option<DontCare>,
@@ -387,9 +365,8 @@ pub struct PlanFlags {
     /// Output directory (default: runs/reproduce/ or runs/sweep/).
     #[arg(long, value_name = "DIR", conflicts_with = "resume")]
     pub out: Option<PathBuf>,
-    /// Worker threads (default: one per core). Results do not depend on it.
-    #[arg(long, value_parser = thread_count)]
-    pub threads: Option<usize>,
+    #[command(flatten)]
+    pub threads: Threads,
     /// Continue the plan in DIR: finished runs are kept, the rest are run.
     #[arg(long, value_name = "DIR")]
     pub resume: Option<PathBuf>,
@@ -418,19 +395,18 @@ pub struct SweepArgs {
 
 #[derive(Debug, Args)]
 pub struct JobArgs {
-    /// A reproduction's or a sweep's directory (from `--plan-only`).
-    pub dir: PathBuf,
+    #[command(flatten)]
+    pub plan: PlanDir,
     /// The job's index, 0 to one less than the plan's jobs (default: $SLURM_ARRAY_TASK_ID).
     pub index: Option<usize>,
-    /// Worker threads (default: one per core). Results do not depend on it.
-    #[arg(long, value_parser = thread_count)]
-    pub threads: Option<usize>,
+    #[command(flatten)]
+    pub threads: Threads,
 }
 
 #[derive(Debug, Args)]
 pub struct SlurmArgs {
-    /// A reproduction's or a sweep's directory (from `--plan-only`).
-    pub dir: PathBuf,
+    #[command(flatten)]
+    pub plan: PlanDir,
     /// The partition to run in (default: the cluster's default).
     #[arg(long)]
     pub partition: Option<String>,
@@ -544,18 +520,109 @@ pub struct OnlineArgs {
     /// and the real legs over time (legs.svg/png) into DIR.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Replace those files when DIR holds them already.
-    #[arg(long, requires = "out")]
-    pub force: bool,
-    /// Print the summary as one JSON object.
-    #[arg(long)]
-    pub json: bool,
-    /// Worker threads (default: one per core). Results do not depend on it.
-    #[arg(long, value_parser = thread_count)]
-    pub threads: Option<usize>,
+    #[command(flatten)]
+    pub replace: Replace,
+    #[command(flatten)]
+    pub summary: JsonSummary,
+    #[command(flatten)]
+    pub threads: Threads,
     /// Model-based: simulate every leg in the model, none taken from an earlier one whose
     /// controller chose the same motions in every state that leg sensed. The results are the
     /// same bits either way; only the time differs.
     #[arg(long)]
     pub no_memo: bool,
+}
+
+// The flags several subcommands share, each declared once and flattened into them. A flag
+// that `requires` or `conflicts_with` another names a flag of the command it is part of.
+
+/// `--threads` of a command whose results do not depend on its thread count.
+#[derive(Debug, Args)]
+pub struct Threads {
+    /// Worker threads (default: one per core). Results do not depend on it.
+    #[arg(long, value_parser = thread_count)]
+    pub threads: Option<usize>,
+}
+
+impl Threads {
+    /// The worker pool of these threads.
+    pub fn pool(&self) -> anyhow::Result<rayon::ThreadPool> {
+        crate::worker_pool(self.threads)
+    }
+}
+
+/// `--force` of a command that writes its files into `--out DIR` only when asked to.
+#[derive(Debug, Args)]
+pub struct Replace {
+    /// Replace those files when DIR holds them already.
+    #[arg(long, requires = "out")]
+    pub force: bool,
+}
+
+/// `--json` of a command that prints a summary (`run`, `online`).
+#[derive(Debug, Args)]
+pub struct JsonSummary {
+    /// Print the summary as one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `--controller` of a command that reads a controller's truth table (`map`, `export`,
+/// `minimize`).
+#[derive(Debug, Args)]
+pub struct ControllerFile {
+    /// Controller file (JSON), or `handcoded`.
+    #[arg(long)]
+    pub controller: String,
+}
+
+/// `--controller` of a command that drives the robot with it (`run`, `assess`).
+#[derive(Debug, Args)]
+pub struct DrivenController {
+    /// Controller file (JSON), or `handcoded` for the built-in hand-coded controller.
+    #[arg(long)]
+    pub controller: String,
+}
+
+/// `--legs` of a command that draws a trajectory (`evolve`, `run`).
+#[derive(Debug, Args)]
+pub struct Legs {
+    /// Draw only these legs in the trajectory figure and the report's (e.g. `1-8,55`; legs are
+    /// numbered 1 to 64, leg 1 from the start, leg n from new position n − 1; default all).
+    #[arg(long, value_name = "SPEC")]
+    pub legs: Option<String>,
+}
+
+/// The plan directory `job` and `slurm` take.
+#[derive(Debug, Args)]
+pub struct PlanDir {
+    /// A reproduction's or a sweep's directory (from `--plan-only`).
+    pub dir: PathBuf,
+}
+
+/// `--config` of a command that drives a controller in the model or in reality (`run`,
+/// `assess`).
+#[derive(Debug, Args)]
+pub struct ModelConfig {
+    /// A TOML file whose `[model]` table overrides the robot model (and `[reality]`, reality).
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+}
+
+/// `--noise` of a command with `--reality`.
+#[derive(Debug, Args)]
+pub struct RealityNoise {
+    /// Reality's noise level: 0 the same physics with no noise, 1 the realistic envelope, 2
+    /// double.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(0..=2), requires = "reality")]
+    pub noise: u8,
+}
+
+/// `--hardware` of a command with `--reality`.
+#[derive(Debug, Args)]
+pub struct InTheLoop {
+    /// Take every motion from this circuit, the controller loaded into it through its
+    /// configuration chain (hardware in the loop).
+    #[arg(long, value_enum, conflicts_with = "reality")]
+    pub hardware: Option<Hardware>,
 }

@@ -23,8 +23,8 @@ use crate::input::{
 };
 
 pub fn assess(args: &AssessArgs) -> anyhow::Result<()> {
-    let config = load_config(args.config.as_ref())?;
-    let (_, pla, controller) = load_robot_controller(&args.controller)?;
+    let config = load_config(args.overrides.config.as_ref())?;
+    let (_, pla, controller) = load_robot_controller(&args.input.controller)?;
     let sources = load_world_list(&args.worlds)?;
     let tasks = sources
         .iter()
@@ -34,10 +34,10 @@ pub fn assess(args: &AssessArgs) -> anyhow::Result<()> {
     if args.reality {
         return transfer(args, &tasks, &controller, &specs);
     }
-    if let Some(Hardware::Verilator) = args.hardware {
+    if let Some(Hardware::Verilator) = args.circuit.hardware {
         let bits = match fpga::fabric_bits(&pla) {
             Ok(b) => b,
-            Err(e) => return bad(&args.controller, e),
+            Err(e) => return bad(&args.input.controller, e),
         };
         let circuit = Verilated::start()?;
         circuit.load(&bits)?;
@@ -75,13 +75,13 @@ fn report(
     circuit: Option<&CircuitUse>,
 ) -> anyhow::Result<()> {
     if args.json {
-        let mut summary = text::assessment_json(&args.controller, rows, specs);
+        let mut summary = text::assessment_json(&args.input.controller, rows, specs);
         if let Some(used) = circuit {
             summary = render_hw::with_circuit(summary, used);
         }
         outln!("{}", serde_json::to_string_pretty(&summary)?)
     } else {
-        outln!("{}", text::assessment_table(&args.controller, rows))?;
+        outln!("{}", text::assessment_table(&args.input.controller, rows))?;
         match circuit {
             Some(used) => outln!("{}", render_hw::circuit_line(used)),
             None => Ok(()),
@@ -96,8 +96,8 @@ fn transfer(
     controller: &Controller,
     specs: &[String],
 ) -> anyhow::Result<()> {
-    let params = load_reality(args.config.as_ref())?;
-    let level = f64::from(args.noise);
+    let params = load_reality(args.overrides.config.as_ref())?;
+    let level = f64::from(args.real.noise);
     let seeds: Vec<u64> = (1..=args.seeds).collect();
     let pool = crate::worker_pool(None)?;
     let rows: Vec<Transfer> = pool.install(|| {
@@ -111,12 +111,12 @@ fn transfer(
             .collect()
     });
     if args.json {
-        let summary = text::transfer_json(&args.controller, &rows, specs, args.noise);
+        let summary = text::transfer_json(&args.input.controller, &rows, specs, args.real.noise);
         outln!("{}", serde_json::to_string_pretty(&summary)?)
     } else {
         outln!(
             "{}",
-            text::transfer_table(&args.controller, &rows, args.noise)
+            text::transfer_table(&args.input.controller, &rows, args.real.noise)
         )
     }
 }

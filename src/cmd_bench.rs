@@ -36,7 +36,7 @@ use crate::files::OutDir;
 pub fn bench(args: &BenchArgs) -> anyhow::Result<()> {
     // claimed before the measurements, so that a refusal comes at once
     let held = match &args.out {
-        Some(dir) => Some(OutDir::claim(dir, &figures::BENCH, args.force)?),
+        Some(dir) => Some(OutDir::claim(dir, &figures::BENCH, args.replace.force)?),
         None => None,
     };
     let model = ModelParams::default();

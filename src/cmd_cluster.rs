@@ -22,9 +22,10 @@ pub fn job(args: &JobArgs, in_reality: RunOnline) -> anyhow::Result<()> {
         Some(index) => index,
         None => array_task_id()?,
     };
-    let plan = read_any_plan(&args.dir)?;
-    let pool = crate::worker_pool(args.threads)?;
-    let (file, ran) = pool.install(|| plan_dir::run_job(&plan, &args.dir, index, in_reality))?;
+    let plan = read_any_plan(&args.plan.dir)?;
+    let pool = args.threads.pool()?;
+    let (file, ran) =
+        pool.install(|| plan_dir::run_job(&plan, &args.plan.dir, index, in_reality))?;
     let what = match ran {
         Ran::Now => "finished",
         Ran::Before => "was finished already: nothing to do",
@@ -55,11 +56,12 @@ pub fn slurm(args: &SlurmArgs) -> anyhow::Result<()> {
     if let Some(p) = &args.partition {
         check_slurm_word("--partition", p)?;
     }
-    let plan = read_any_plan(&args.dir)?;
+    let plan = read_any_plan(&args.plan.dir)?;
     let dir = args
+        .plan
         .dir
         .canonicalize()
-        .with_context(|| format!("cannot resolve {}", args.dir.display()))?;
+        .with_context(|| format!("cannot resolve {}", args.plan.dir.display()))?;
     let exe = std::env::current_exe().context("cannot find the gatebot executable")?;
     let (arrays, collect) = arrays_of(&plan);
     let scripts = dir.join("slurm");
@@ -81,7 +83,7 @@ pub fn slurm(args: &SlurmArgs) -> anyhow::Result<()> {
              {}/submit.sh`.",
             scripts.display(),
             listed.join(", "),
-            args.dir.display(),
+            args.plan.dir.display(),
             scripts.display()
         )?;
         return Ok(());

@@ -25,7 +25,7 @@ use crate::input::{
 };
 
 pub fn evolve(args: &EvolveArgs) -> anyhow::Result<()> {
-    let legs = parse_legs(args.legs.as_deref())?;
+    let legs = parse_legs(args.drawn.legs.as_deref())?;
     let (spec, resumed) = match &args.resume {
         Some(dir) => {
             let mut file = read_checkpoint(dir)?;

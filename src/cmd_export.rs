@@ -20,8 +20,8 @@ use crate::hardware;
 use crate::input::{bad, load_controller};
 
 pub fn export(args: &ExportArgs) -> anyhow::Result<()> {
-    let (file, pla) = load_controller(&args.controller)?;
-    let provenance = Provenance::from_file(&args.controller, &file);
+    let (file, pla) = load_controller(&args.input.controller)?;
+    let provenance = Provenance::from_file(&args.input.controller, &file);
     if args.format != ExportFormat::Fpga && args.board.is_some() {
         return bad("--board", "is for --format fpga");
     }
@@ -67,7 +67,7 @@ fn fpga_project(args: &ExportArgs, pla: &Pla, provenance: &Provenance) -> anyhow
     };
     let files = match fpga::project(pla, provenance, board) {
         Ok(f) => f,
-        Err(e) => return bad(&args.controller, e),
+        Err(e) => return bad(&args.input.controller, e),
     };
     let Some(dir) = &args.output else {
         return bad("--format fpga", "needs --out DIR, the project's directory");

@@ -7,7 +7,7 @@ use crate::files::OutDir;
 use crate::input::{load_config, load_robot_controller, load_task, out_dir_for};
 
 pub fn map(args: &MapArgs) -> anyhow::Result<()> {
-    let (_, _, controller) = load_robot_controller(&args.controller)?;
+    let (_, _, controller) = load_robot_controller(&args.input.controller)?;
     let sensed = match &args.world {
         Some(spec) => {
             let task = load_task(spec, load_config(args.config.as_ref())?.model)?;
@@ -15,7 +15,7 @@ pub fn map(args: &MapArgs) -> anyhow::Result<()> {
         }
         None => None,
     };
-    let dir = out_dir_for(args.out.as_ref(), "map", &args.controller);
+    let dir = out_dir_for(args.out.as_ref(), "map", &args.input.controller);
     let held = OutDir::claim(&dir, &figures::MAP, args.force)?;
     let sensed_ref = sensed.as_ref().map(|(v, w)| (v, w.as_str()));
     figures::write_map(held.path(), controller.table(), sensed_ref)?;

@@ -15,7 +15,7 @@ use crate::input::{bad, load_config, load_controller, load_task, out_dir_for};
 const FILES: [&str; 2] = ["minimized.json", "minimized.pla"];
 
 pub fn minimize(args: &MinimizeArgs) -> anyhow::Result<()> {
-    let (file, pla) = load_controller(&args.controller)?;
+    let (file, pla) = load_controller(&args.input.controller)?;
     let world = match args.dont_care {
         Some(DontCare::Unseen) => {
             let spec = args.world.as_deref().expect("clap requires --world");
@@ -27,12 +27,12 @@ pub fn minimize(args: &MinimizeArgs) -> anyhow::Result<()> {
     let minimization = match Minimization::of(&pla, world.as_ref()) {
         Ok(m) => m,
         Err(e @ MinimizationError::Differs(_)) => return Err(e.into()),
-        Err(e) => return bad(&args.controller, e),
+        Err(e) => return bad(&args.input.controller, e),
     };
-    let lines = text::minimization_lines(&args.controller, &pla, &minimization);
+    let lines = text::minimization_lines(&args.input.controller, &pla, &minimization);
     outln!("{}", lines.trim_end())?;
-    let out_file = minimization.file(&file, &args.controller);
-    let dir = out_dir_for(args.out.as_ref(), "minimize", &args.controller);
+    let out_file = minimization.file(&file, &args.input.controller);
+    let dir = out_dir_for(args.out.as_ref(), "minimize", &args.input.controller);
     let held = OutDir::claim(&dir, &FILES, args.force)?;
     let json_path = held.path().join(FILES[0]);
     let pla_path = held.path().join(FILES[1]);

@@ -59,11 +59,11 @@ pub fn online(args: &OnlineArgs) -> anyhow::Result<()> {
         spec => Some(load_robot_controller(spec)?.1),
     };
     let held = match &args.out {
-        Some(dir) => Some(OutDir::claim(dir, &FILES, args.force)?),
+        Some(dir) => Some(OutDir::claim(dir, &FILES, args.replace.force)?),
         None => None,
     };
     let real = real_world(&task, reality, args.noise, args.seed);
-    let pool = crate::worker_pool(args.threads)?;
+    let pool = args.threads.pool()?;
     let mut progress = Progress::new(params.max_legs, args.model_free);
     let began = Instant::now();
     let run = pool.install(|| {
@@ -102,7 +102,7 @@ pub fn online(args: &OnlineArgs) -> anyhow::Result<()> {
     if let Some(held) = &held {
         write_out(held.path(), &task, &setup, &run, &summary)?;
     }
-    if args.json {
+    if args.summary.json {
         outln!("{}", serde_json::to_string_pretty(&summary)?)
     } else {
         outln!(

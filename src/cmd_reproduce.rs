@@ -64,7 +64,7 @@ pub fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
     if args.plan.collect_only {
         refuse_unfinished(out, &missing_jobs(&plan, out)?, jobs::all(&plan).len())?;
     }
-    let pool = crate::worker_pool(args.plan.threads)?;
+    let pool = args.plan.threads.pool()?;
     let started = Instant::now();
     let tasks = reproduction_tasks()?;
     let leg_reuse = !args.no_memo;

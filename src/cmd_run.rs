@@ -25,16 +25,16 @@ use crate::hardware::Verilated;
 use crate::input::{bad, load_config, load_reality, load_robot_controller, load_task, parse_legs};
 
 pub fn run(args: &RunArgs) -> anyhow::Result<()> {
-    let legs = parse_legs(args.legs.as_deref())?;
-    let config = load_config(args.config.as_ref())?;
+    let legs = parse_legs(args.drawn.legs.as_deref())?;
+    let config = load_config(args.overrides.config.as_ref())?;
     let task = load_task(&args.world, config.model)?;
-    let (_, pla, controller) = load_robot_controller(&args.controller)?;
+    let (_, pla, controller) = load_robot_controller(&args.input.controller)?;
     let mut trajectory = Trajectory::default();
     let mut circuit_use = None;
-    let (assessment, summary) = if let Some(Hardware::Verilator) = args.hardware {
+    let (assessment, summary) = if let Some(Hardware::Verilator) = args.circuit.hardware {
         let bits = match fpga::fabric_bits(&pla) {
             Ok(b) => b,
-            Err(e) => return bad(&args.controller, e),
+            Err(e) => return bad(&args.input.controller, e),
         };
         let circuit = Verilated::start()?;
         circuit.load(&bits)?;
@@ -49,36 +49,41 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
             motions,
         };
         circuit_use = Some(used);
-        let summary = render_hw::with_circuit(text::run_json(&args.controller, &a), &used);
+        let summary = render_hw::with_circuit(text::run_json(&args.input.controller, &a), &used);
         (a, summary)
     } else if args.reality {
-        let params = load_reality(args.config.as_ref())?;
-        let real = Reality::task(&task, params, f64::from(args.noise), args.seed);
+        let params = load_reality(args.overrides.config.as_ref())?;
+        let real = Reality::task(&task, params, f64::from(args.real.noise), args.seed);
         let episode = real.run(&controller, &mut trajectory);
         let a = WorldAssessment::with_episode(&real, &controller, episode);
-        let summary = text::reality_run_json(&args.controller, &a, args.noise, args.seed);
+        let summary =
+            text::reality_run_json(&args.input.controller, &a, args.real.noise, args.seed);
         (a, summary)
     } else {
         let episode = task.run(&controller, &mut trajectory);
         let a = WorldAssessment::with_episode(&task, &controller, episode);
-        let summary = text::run_json(&args.controller, &a);
+        let summary = text::run_json(&args.input.controller, &a);
         (a, summary)
     };
     if let Some(dir) = &args.out {
-        let held = OutDir::claim(dir, &files(args.reality), args.force)?;
+        let held = OutDir::claim(dir, &files(args.reality), args.replace.force)?;
         let dir = held.path();
         write_replay(dir, &summary, &trajectory)?;
-        figures::write_trajectory(dir, &task, &trajectory, &args.controller, legs)?;
-        let mut report =
-            gatebot_render::Report::new(&task, &trajectory, &args.controller, controller.table());
+        figures::write_trajectory(dir, &task, &trajectory, &args.input.controller, legs)?;
+        let mut report = gatebot_render::Report::new(
+            &task,
+            &trajectory,
+            &args.input.controller,
+            controller.table(),
+        );
         report.sensed = Some(&assessment.sensed);
         report.legs = legs;
         let mut exact = Trajectory::default();
         let names = [
-            format!("{}, exact simulator", args.controller),
+            format!("{}, exact simulator", args.input.controller),
             format!(
                 "{}, reality (noise {}, seed {})",
-                args.controller, args.noise, args.seed
+                args.input.controller, args.real.noise, args.seed
             ),
         ];
         if args.reality {
@@ -90,10 +95,10 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         }
         figures::write_report(dir, &report)?;
     }
-    if args.json {
+    if args.summary.json {
         outln!("{}", serde_json::to_string_pretty(&summary)?)
     } else {
-        outln!("{}", text::run_line(&args.controller, &assessment))?;
+        outln!("{}", text::run_line(&args.input.controller, &assessment))?;
         match &circuit_use {
             Some(used) => outln!("{}", render_hw::circuit_line(used)),
             None => Ok(()),

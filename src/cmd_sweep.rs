@@ -56,7 +56,7 @@ pub fn sweep(args: &SweepArgs) -> anyhow::Result<()> {
     if args.plan.collect_only {
         refuse_unfinished(out, &missing_jobs(&jobs, out)?, jobs.len())?;
     }
-    let pool = crate::worker_pool(args.plan.threads)?;
+    let pool = args.plan.threads.pool()?;
     let runs = pool.install(|| run_all(jobs, out))?;
     write_results(&grid, &runs, out)
 }
