@@ -17,6 +17,7 @@ mod reality;
 mod reproduce;
 mod resume;
 mod run;
+mod shape;
 mod tools;
 mod worlds;
 #[cfg(unix)]
