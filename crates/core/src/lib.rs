@@ -8,10 +8,10 @@
 //!
 //! | module | the paper's | holds |
 //! |---|---|---|
-//! | [`ehw`] | evolvable hardware (§5) | the PLA and its architecture bits, hardware export, exact minimization, the hand-coded controller, sets of input states |
-//! | [`sim`] | the robot and its world (§2, §7) | geometry, the robot's sensors and motions, worlds and their rules, the world generator, the task and its episode, the model parameters |
-//! | [`learn`] | learning (§4, §6) | the genetic operators, the evolution loop and its checkpoints, the GA's parameters and the run configuration, the definition of a run |
-//! | [`experiments`] | the experiments (§7) | a reproduction's plan, jobs, experiments and seeds' runs, random search, replays in unseen worlds, statistics; a controller assessed in a world, and minimized |
+//! | [`ehw`] | evolvable hardware (§5) | the PLA and its architecture bits, hardware export, the fabric and the iCE40 project, exact minimization, the hand-coded controller, sets of input states |
+//! | [`sim`] | the robot and its world (§2, §7) | geometry, the robot's sensors and motions, worlds and their rules, the world generator, the task and its episode, the model parameters, the `Simulator` and `WorldModel` seams, training noise, faults, hardware in the loop |
+//! | [`learn`] | learning (§4, §6) | the genetic operators, the evolution loop and its checkpoints, level replay, the GA's parameters and the run configuration, the definition of a run, on-line learning |
+//! | [`experiments`] | the experiments (§7) | a reproduction's plan, jobs, experiments and seeds' runs, random search, replays in unseen worlds, transfer to reality, the on-line section, sweeps, statistics; a controller assessed in a world, and minimized |
 //!
 //! [`error`] (the one error of a field) and [`rng`] (the one random generator) sit beside them
 //! and use none of them.
