@@ -38,10 +38,11 @@ fn module_of(relative: &Path) -> String {
     parts.join("::")
 }
 
-/// The modules (`folder::file`, or the root module) that `code` names through `crate::` or
-/// `super::`, leaving out comments and everything from the first `#[cfg(test)]` on.
+/// The paths (`folder::file`, or the root module, down to the last lowercase name) that
+/// `code` names through `crate::` or `super::` (the parent of `module`), leaving out comments
+/// and everything from the first `#[cfg(test)]` on; [`graph`] keeps of each the module it is in.
 fn uses(module: &str, code: &str) -> BTreeSet<String> {
-    let folder = module.split("::").next().unwrap_or("");
+    let parent = module.rsplit_once("::").map_or("", |(p, _)| p);
     let mut used = BTreeSet::new();
     for line in code.lines() {
         let line = line.trim_start();
@@ -51,7 +52,7 @@ fn uses(module: &str, code: &str) -> BTreeSet<String> {
         if line.starts_with("//") {
             continue;
         }
-        for (prefix, base) in [("crate::", ""), ("super::", folder)] {
+        for (prefix, base) in [("crate::", ""), ("super::", parent)] {
             for (at, _) in line.match_indices(prefix) {
                 let rest = &line[at + prefix.len()..];
                 let names: Vec<&str> = rest
@@ -61,25 +62,35 @@ fn uses(module: &str, code: &str) -> BTreeSet<String> {
                             .next()
                             .unwrap_or("")
                     })
-                    .take_while(|s| {
-                        !s.is_empty() && s.chars().next().is_some_and(|c| c.is_lowercase())
-                    })
-                    .take(if base.is_empty() { 2 } else { 1 })
+                    .take_while(|s| s.chars().next().is_some_and(|c| c.is_lowercase()))
                     .collect();
-                let Some(first) = names.first() else { continue };
-                let target = if !base.is_empty() {
-                    format!("{base}::{first}")
-                } else if LAYERS[0].contains(first) {
-                    first.to_string()
+                if names.is_empty() {
+                    continue;
+                }
+                let path = names.join("::");
+                used.insert(if base.is_empty() {
+                    path
                 } else {
-                    names.join("::")
-                };
-                used.insert(target);
+                    format!("{base}::{path}")
+                });
             }
         }
     }
     used.remove(module);
     used
+}
+
+/// The module `path` is in: the longest start of it that is one of `modules` (`sim::robot` for
+/// `sim::robot::fold_rays`), or `path` itself if none is.
+fn module_in(path: &str, modules: &BTreeSet<String>) -> String {
+    let mut start = path;
+    while !modules.contains(start) {
+        match start.rsplit_once("::") {
+            Some((shorter, _)) => start = shorter,
+            None => return path.to_string(),
+        }
+    }
+    start.to_string()
 }
 
 /// Every module of the core's `src/` (but `lib.rs`) and the modules it uses.
@@ -101,6 +112,14 @@ fn graph() -> BTreeMap<String, BTreeSet<String>> {
                 graph.insert(module, used);
             }
         }
+    }
+    let modules: BTreeSet<String> = graph.keys().cloned().collect();
+    for (module, used) in &mut graph {
+        *used = used
+            .iter()
+            .map(|u| module_in(u, &modules))
+            .filter(|u| u != module)
+            .collect();
     }
     graph
 }
@@ -160,6 +179,10 @@ fn every_folder_uses_only_the_folders_before_it() {
         graph["sim::task"].contains("ehw::states"),
         "the reader sees uses"
     );
+    assert!(
+        graph["sim::robot::scene"].contains("sim::robot::pose"),
+        "and those of a folder's folder"
+    );
     assert_eq!(upward(&graph), Vec::<(String, String)>::new());
 }
 
@@ -174,6 +197,16 @@ fn the_checks_find_a_cycle_and_an_upward_use() {
     assert_eq!(
         uses("ehw::pla", code),
         BTreeSet::from(["sim::task".to_string()])
+    );
+    let nested = "use super::pose::Frame;\nuse crate::sim::geom::{Vec2, wrap_angle};";
+    let modules = BTreeSet::from(["sim::geom".to_string(), "sim::robot::pose".to_string()]);
+    let used: BTreeSet<String> = uses("sim::robot::motion", nested)
+        .iter()
+        .map(|u| module_in(u, &modules))
+        .collect();
+    assert_eq!(
+        used,
+        BTreeSet::from(["sim::geom".to_string(), "sim::robot::pose".to_string()])
     );
     let graph: BTreeMap<String, BTreeSet<String>> = [
         ("ehw::pla", "sim::task"),
