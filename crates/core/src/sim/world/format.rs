@@ -1,17 +1,14 @@
-//! The robot's world (paper §2, §7; SPEC §3): a rectangular arena with walls, polygonal
-//! obstacles (convex or concave), a start pose, the target (the coloured ball), and the 64 new
-//! positions the robot is moved to after each reach.
-//!
-//! [`World::from_toml`] parses the TOML world format and validates it completely; every
-//! rejection is a [`WorldError`] naming the field. The built-in worlds `convex`, `concave` and
-//! `complex` follow the paper's worlds (a), (b) and (c) (Figs. 6, 9, 10).
+//! [`World`], a validated world, and its TOML world format (SPEC §3): parsed, checked field by
+//! field, written back; its edges and clearance.
 
 use serde::Deserialize;
 
 use crate::error::{FieldError, line_column, misplaced_key};
-use crate::sim::geom::{Segment, Vec2, convex_hull, point_in_polygon, polygon_area2};
+use crate::sim::geom::{Segment, Vec2, point_in_polygon, polygon_area2};
 use crate::sim::params::ModelParams;
 use crate::sim::robot::Pose;
+
+use super::shipped::builtin;
 
 /// A world file that is malformed or describes an impossible world; the field is a path into
 /// the file: `obstacle[2].points[1]`, `start`, `arena.width`.
@@ -26,108 +23,6 @@ const MAX_OBSTACLES: usize = 10_000;
 const MAX_EDGES: usize = 100_000;
 const MAX_POLYGON_POINTS: usize = 1000;
 
-/// The built-in worlds: name and TOML text.
-pub const BUILTIN: [(&str, &str); 3] = [
-    ("convex", include_str!("../../../../worlds/convex.toml")),
-    ("concave", include_str!("../../../../worlds/concave.toml")),
-    ("complex", include_str!("../../../../worlds/complex.toml")),
-];
-
-/// The test worlds (`worlds/test/`): never used in training, only to see how evolved
-/// controllers generalise. Name and TOML text; each is also a built-in world by its name.
-pub const TEST: [(&str, &str); 5] = [
-    ("open4", include_str!("../../../../worlds/test/open4.toml")),
-    (
-        "corridor",
-        include_str!("../../../../worlds/test/corridor.toml"),
-    ),
-    (
-        "centre6",
-        include_str!("../../../../worlds/test/centre6.toml"),
-    ),
-    ("tall", include_str!("../../../../worlds/test/tall.toml")),
-    (
-        "cross5",
-        include_str!("../../../../worlds/test/cross5.toml"),
-    ),
-];
-
-/// The hand-made held-out worlds (`worlds/holdout/`), made by hands that never saw the world
-/// generator: 3 × 3 m to 8 × 6 m, never trained in by any experiment. Name and TOML text;
-/// each is also a built-in world by its name.
-pub const HOLDOUT: [(&str, &str); 8] = [
-    (
-        "small3",
-        include_str!("../../../../worlds/holdout/small3.toml"),
-    ),
-    (
-        "open4x5",
-        include_str!("../../../../worlds/holdout/open4x5.toml"),
-    ),
-    (
-        "wall5",
-        include_str!("../../../../worlds/holdout/wall5.toml"),
-    ),
-    (
-        "tees6x4",
-        include_str!("../../../../worlds/holdout/tees6x4.toml"),
-    ),
-    (
-        "clutter6x5",
-        include_str!("../../../../worlds/holdout/clutter6x5.toml"),
-    ),
-    (
-        "zigzag3.5x6",
-        include_str!("../../../../worlds/holdout/zigzag3.5x6.toml"),
-    ),
-    (
-        "pockets7x5",
-        include_str!("../../../../worlds/holdout/pockets7x5.toml"),
-    ),
-    (
-        "wide8x6",
-        include_str!("../../../../worlds/holdout/wide8x6.toml"),
-    ),
-];
-
-/// A group of the worlds gatebot ships, each a built-in world by its name.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Group {
-    /// Its key in JSON: `paper`, `test` or `holdout`.
-    pub key: &'static str,
-    /// Its title in what gatebot prints: `the paper's worlds`.
-    pub title: &'static str,
-    /// Its worlds: name and TOML text.
-    pub worlds: &'static [(&'static str, &'static str)],
-}
-
-/// The worlds gatebot ships, in groups, as `gatebot worlds` lists them: the paper's, the
-/// test worlds, the hand-made held-out worlds.
-pub const GROUPS: [Group; 3] = [
-    Group {
-        key: "paper",
-        title: "the paper's worlds",
-        worlds: &BUILTIN,
-    },
-    Group {
-        key: "test",
-        title: "test worlds",
-        worlds: &TEST,
-    },
-    Group {
-        key: "holdout",
-        title: "held-out worlds",
-        worlds: &HOLDOUT,
-    },
-];
-
-/// The group of [`GROUPS`] that holds the built-in world `name`.
-pub fn group(name: &str) -> Option<&'static Group> {
-    GROUPS
-        .iter()
-        .find(|g| g.worlds.iter().any(|(n, _)| *n == name))
-}
-
 /// Whether `name` is safe as part of a file name: it can never lead out of a directory.
 fn is_plain_name(name: &str) -> bool {
     (1..=64).contains(&name.len())
@@ -135,27 +30,6 @@ fn is_plain_name(name: &str) -> bool {
         && name
             .chars()
             .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
-}
-
-/// The TOML text of a built-in world, test world or hand-made held-out world.
-pub fn builtin(name: &str) -> Option<&'static str> {
-    GROUPS
-        .iter()
-        .flat_map(|g| g.worlds)
-        .find(|(n, _)| *n == name)
-        .map(|(_, t)| *t)
-}
-
-/// Every built-in world's name, group by group: `the paper's worlds: convex, …; test worlds: …`.
-pub fn builtin_names() -> String {
-    let groups: Vec<String> = GROUPS
-        .iter()
-        .map(|g| {
-            let names: Vec<&str> = g.worlds.iter().map(|(n, _)| *n).collect();
-            format!("{}: {}", g.title, names.join(", "))
-        })
-        .collect();
-    groups.join("; ")
 }
 
 /// A validated world.
@@ -526,185 +400,6 @@ impl World {
     }
 }
 
-impl World {
-    /// Whether a robot of `model` can drive from the start to within reach of the target
-    /// through the free space that the new positions are drawn from (grid cells with a robot
-    /// radius of clearance, neighbour to neighbour). A cell reaches when its centre lies within
-    /// the reach radius of the target widened by half a cell's diagonal, so that the coarse
-    /// grid of a huge arena never calls a reachable target unreachable.
-    pub fn target_reachable(&self, model: &ModelParams) -> bool {
-        let grid = FreeGrid::new(self);
-        let within = model.reach_radius + grid.step * std::f64::consts::FRAC_1_SQRT_2;
-        grid.reachable_from(self.start.position(), model.robot_radius())
-            .into_iter()
-            .any(|cell| grid.center(cell).dist(self.target) <= within)
-    }
-
-    /// The 64 new positions of the task: the file's `restarts` when it lists them, otherwise
-    /// generated by [`generate_restarts`].
-    pub fn restart_positions(&self, model: &ModelParams) -> Result<Vec<Pose>, WorldError> {
-        match &self.restarts {
-            Some(r) => Ok(r.clone()),
-            None => generate_restarts(self, model),
-        }
-    }
-}
-
-/// Generates the 64 new positions, spread evenly over the free space the robot can reach from
-/// the start (SPEC §2), deterministically.
-///
-/// - Candidates are the points of a grid (5 cm, coarser in huge arenas) whose clearance from
-///   every wall and obstacle is at least a robot radius + `restart_clearance`, that lie at
-///   least two reach radii from the target, and that the robot can reach from the start
-///   (through grid points with a robot radius of clearance).
-/// - Farthest-point sampling picks 64 of them, seeded with the target as if it were already
-///   chosen, so the positions cover the arena evenly and none crowds the target.
-/// - The shaping bias of the paper: they are ordered from the nearest to the target to the
-///   farthest, so the first legs are short and later ones add harder situations.
-/// - Heading of position k: the direction of the target turned by k golden angles (137.5°),
-///   so the robot starts with the target in every sector in turn.
-pub fn generate_restarts(world: &World, model: &ModelParams) -> Result<Vec<Pose>, WorldError> {
-    let grid = FreeGrid::new(world);
-    let min_target = 2.0 * model.reach_radius;
-    let min_clearance = model.robot_radius() + model.restart_clearance;
-    // no new position in a concave obstacle's pocket: the clearance holds from every
-    // obstacle's convex hull, not only from its edges
-    let hulls: Vec<Vec<Vec2>> = world.obstacles.iter().map(|o| convex_hull(o)).collect();
-    let hull_edges: Vec<Segment> = hulls.iter().flat_map(|h| polygon_edges(h)).collect();
-    let outside_pockets = |p: &Vec2| {
-        !hulls.iter().any(|h| point_in_polygon(*p, h))
-            && hull_edges
-                .iter()
-                .all(|e| e.dist_to_point(*p) >= min_clearance)
-    };
-    let candidates: Vec<Vec2> = grid
-        .reachable_from(world.start.position(), model.robot_radius())
-        .into_iter()
-        .filter(|&cell| grid.clearance[cell] >= min_clearance)
-        .map(|cell| grid.center(cell))
-        .filter(|p| p.dist(world.target) >= min_target)
-        .filter(outside_pockets)
-        .collect();
-    if candidates.len() < RESTARTS {
-        return Err(WorldError::new(
-            "restarts",
-            format!(
-                "the free space reachable from the start holds only {} candidate new positions; \
-                 list {RESTARTS} under `restarts`",
-                candidates.len()
-            ),
-        ));
-    }
-    let mut nearest: Vec<f64> = candidates.iter().map(|p| p.dist(world.target)).collect();
-    let mut chosen = Vec::with_capacity(RESTARTS);
-    for _ in 0..RESTARTS {
-        let (best, _) = nearest
-            .iter()
-            .enumerate()
-            .fold(
-                (0, f64::NEG_INFINITY),
-                |acc, (i, &d)| {
-                    if d > acc.1 { (i, d) } else { acc }
-                },
-            );
-        let p = candidates[best];
-        chosen.push(p);
-        for (d, q) in nearest.iter_mut().zip(&candidates) {
-            *d = d.min(q.dist(p));
-        }
-    }
-    chosen.sort_by(|a, b| a.dist(world.target).total_cmp(&b.dist(world.target)));
-    let golden = 137.507_764_050_037_85_f64.to_radians();
-    Ok(chosen
-        .iter()
-        .enumerate()
-        .map(|(k, p)| {
-            let to_target = (world.target - *p).angle();
-            Pose::new(
-                p.x,
-                p.y,
-                crate::sim::geom::wrap_angle(to_target + k as f64 * golden),
-            )
-        })
-        .collect())
-}
-
-/// A grid over the arena with the clearance of each cell's centre (0 inside an obstacle).
-struct FreeGrid {
-    step: f64,
-    nx: usize,
-    ny: usize,
-    clearance: Vec<f64>,
-}
-
-impl FreeGrid {
-    /// At most this many cells, so that huge arenas stay cheap.
-    const MAX_CELLS: f64 = 250_000.0;
-
-    fn new(world: &World) -> Self {
-        let step = 0.05f64.max((world.width * world.height / Self::MAX_CELLS).sqrt());
-        let nx = ((world.width / step) as usize).max(1);
-        let ny = ((world.height / step) as usize).max(1);
-        let edges = world.edges();
-        let mut grid = Self {
-            step,
-            nx,
-            ny,
-            clearance: Vec::new(),
-        };
-        grid.clearance = (0..nx * ny)
-            .map(|cell| {
-                let p = grid.center(cell);
-                if world.inside_obstacle(p) {
-                    0.0
-                } else {
-                    edges
-                        .iter()
-                        .map(|e| e.dist_to_point(p))
-                        .fold(f64::INFINITY, f64::min)
-                }
-            })
-            .collect();
-        grid
-    }
-
-    fn center(&self, cell: usize) -> Vec2 {
-        let (i, j) = (cell % self.nx, cell / self.nx);
-        Vec2::new((i as f64 + 0.5) * self.step, (j as f64 + 0.5) * self.step)
-    }
-
-    /// The cells with at least `clearance` connected (4-neighbour) through such cells to the
-    /// one nearest `p`, in index order: where a robot needing that clearance can go from `p`.
-    fn reachable_from(&self, p: Vec2, clearance: f64) -> Vec<usize> {
-        let free: Vec<bool> = self.clearance.iter().map(|c| *c >= clearance).collect();
-        let Some(seed) = (0..free.len())
-            .filter(|&c| free[c])
-            .min_by(|&a, &b| self.center(a).dist(p).total_cmp(&self.center(b).dist(p)))
-        else {
-            return Vec::new();
-        };
-        let mut seen = vec![false; free.len()];
-        let mut queue = std::collections::VecDeque::from([seed]);
-        seen[seed] = true;
-        while let Some(c) = queue.pop_front() {
-            let (i, j) = (c % self.nx, c / self.nx);
-            let neighbours = [
-                (i > 0).then(|| c - 1),
-                (i + 1 < self.nx).then(|| c + 1),
-                (j > 0).then(|| c - self.nx),
-                (j + 1 < self.ny).then(|| c + self.nx),
-            ];
-            for n in neighbours.into_iter().flatten() {
-                if free[n] && !seen[n] {
-                    seen[n] = true;
-                    queue.push_back(n);
-                }
-            }
-        }
-        (0..seen.len()).filter(|&c| seen[c]).collect()
-    }
-}
-
 /// Whether two edges that share an end overlap along a line (the polygon doubles back).
 fn folds_back(e: &Segment, f: &Segment) -> bool {
     let (u, v) = (e.b - e.a, f.b - f.a);
@@ -805,20 +500,9 @@ fn key_before(text: &str, offset: usize) -> Option<&str> {
 
 #[cfg(test)]
 mod tests {
+    use super::super::fixtures::{GOOD, parse};
+    use super::super::shipped::BUILTIN;
     use super::*;
-
-    const GOOD: &str = r#"
-name = "tiny"
-arena = { width = 4.0, height = 4.0 }
-start = { x = 0.4, y = 3.6, heading_deg = 0.0 }
-target = { x = 3.4, y = 2.0 }
-[[obstacle]]
-points = [[1.0, 1.0], [1.5, 1.0], [1.5, 1.5], [1.0, 1.5]]
-"#;
-
-    fn parse(text: &str) -> Result<World, WorldError> {
-        World::from_toml(text, "file", &ModelParams::default())
-    }
 
     #[test]
     fn good_world_parses() {
@@ -837,29 +521,6 @@ points = [[1.0, 1.0], [1.5, 1.0], [1.5, 1.5], [1.0, 1.5]]
                 .unwrap();
             assert_eq!(w.name, name);
         }
-    }
-
-    #[test]
-    fn generated_restarts_are_clear_spread_and_ordered() {
-        let model = ModelParams::default();
-        let w = parse(GOOD).unwrap();
-        let r = w.restart_positions(&model).unwrap();
-        assert_eq!(r.len(), RESTARTS);
-        for p in &r {
-            assert!(w.clearance(p.position()) >= model.robot_radius() + 0.05 - 1e-12);
-            assert!(p.position().dist(w.target) >= 2.0 * model.reach_radius);
-            assert!(!w.inside_obstacle(p.position()));
-        }
-        let d: Vec<f64> = r.iter().map(|p| p.position().dist(w.target)).collect();
-        assert!(d.windows(2).all(|w| w[0] <= w[1]), "near to far");
-        // evenly spread: no two closer than a third of the even spacing of 64 points
-        let spacing = (16.0f64 / 64.0).sqrt();
-        for (i, a) in r.iter().enumerate() {
-            for b in &r[i + 1..] {
-                assert!(a.position().dist(b.position()) > spacing / 3.0);
-            }
-        }
-        assert_eq!(r, w.restart_positions(&model).unwrap(), "deterministic");
     }
 
     #[test]
@@ -912,17 +573,6 @@ points = [[1.0, 1.0], [1.5, 1.0], [1.5, 1.5], [1.0, 1.5]]
                 "must be within ±360°, found 720.0"
             )
         );
-    }
-
-    #[test]
-    fn every_shipped_world_has_a_group() {
-        let key = |name| group(name).map(|g| g.key);
-        assert_eq!(key("convex"), Some("paper"));
-        assert_eq!(key("cross5"), Some("test"));
-        assert_eq!(key("wide8x6"), Some("holdout"));
-        assert_eq!(key("nope"), None);
-        let listed: usize = GROUPS.iter().map(|g| g.worlds.len()).sum();
-        assert_eq!(listed, BUILTIN.len() + TEST.len() + HOLDOUT.len());
     }
 
     #[test]
