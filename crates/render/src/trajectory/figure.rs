@@ -1,44 +1,17 @@
-//! The robot's trajectory in a world: paper Figs. 6 (convex obstacles), 9 (concave), 10 (the
-//! more complex unseen world) and 11 (the hand-coded controller).
-//!
-//! The picture shows the arena and its walls with x and y in metres, one polygon per obstacle
-//! (`class="obstacle"`), the target with its reach radius, the start, the 64 new positions
-//! numbered in the order the robot is moved to them (`class="restart"`, filled when a leg
-//! started there), the legs of the episode, and how the episode ended: for a hit, the robot
-//! where its disc first touches and a red cross at the contact point (`class="hit"`); for a
-//! stuck robot, the last steps of the last leg drawn thick (`class="loop"`) so the loop shows.
-//! A legend box beside the arena names the world, the controller (wrapped, never cut), the
-//! reaches, steps, outcome, fitness and the legs drawn, and keys only what the picture shows.
-//!
-//! **Legs** are numbered 1..=64 as the figure labels them: leg n is the n-th leg driven,
-//! leg 1 from the start and leg n from new position n − 1. [`TrajectoryFigure::legs`] chooses
-//! which are drawn ([`LegSet`]); by default all.
-//!
-//! **Colour tells how a leg ended, a label tells which leg it is.** Each leg is coloured by its
-//! outcome — blue for a leg that reached the target, red for the one that hit, orange for the
-//! one that got stuck — and carries its number in a tag at its midpoint. With up to 64 legs no
-//! set of hues stays apart (ten colours in turn made legs 1, 11, 21, … look alike), while an
-//! outcome colour answers the question the figure is for (where did it fail?) at a glance, and
-//! the number (with `--legs` to draw only some) lets any one leg be followed.
-//!
-//! **No robot outlines along the path.** Outlines every so many metres crowded the figure,
-//! and their spacing changed from figure to figure with the episode's length; the robot's
-//! size shows at the start, at the end and in the reach radius, so they are left out.
-//!
-//! The world maps to pixels by a [`Frame`]: metres scaled to fit [`ARENA_PX`], y up in the
-//! world and down on the canvas.
-
-use std::fmt;
+//! The trajectory figure of one episode (Figs. 6, 9, 10, 11): the arena, the target, the new
+//! positions, the legs coloured by how they ended and numbered, the ending, and the legend.
 
 use gatebot_core::sim::geom::Vec2;
-use gatebot_core::sim::robot::{Motion, Pose};
+use gatebot_core::sim::robot::Pose;
 use gatebot_core::sim::task::{Outcome, Task, Trajectory};
-use gatebot_core::sim::world::RESTARTS;
 
 use crate::Figure;
 use crate::canvas::{
     Canvas, Color, GRID, INK, MUTED, Point, Style, TextStyle, dedup, shorten, text_width, wrap,
 };
+
+use super::frame::Frame;
+use super::legs::{Leg, LegSet, contact, legs};
 
 /// The larger side of the arena, in pixels.
 pub const ARENA_PX: f64 = 680.0;
@@ -68,108 +41,6 @@ const LEGEND_SIZE: f64 = 14.0;
 const TICK_SIZE: f64 = 13.0;
 const RESTART_SIZE: f64 = 10.5;
 
-/// How world metres map to canvas pixels.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Frame {
-    /// Pixels per metre.
-    pub scale: f64,
-    /// The pixel of the world's origin (the arena's lower-left corner).
-    pub origin: Point,
-}
-
-impl Frame {
-    /// The pixel of world point `p`.
-    pub fn to_px(&self, p: Vec2) -> Point {
-        (
-            self.origin.0 + p.x * self.scale,
-            self.origin.1 - p.y * self.scale,
-        )
-    }
-
-    /// The world point of pixel `p`.
-    pub fn to_world(&self, p: Point) -> Vec2 {
-        Vec2::new(
-            (p.0 - self.origin.0) / self.scale,
-            (self.origin.1 - p.1) / self.scale,
-        )
-    }
-
-    /// The end of a heading tick of `len` pixels from the pixel of `pose`.
-    pub fn heading_tip(&self, pose: &Pose, len: f64) -> Point {
-        let c = self.to_px(pose.position());
-        (
-            c.0 + pose.heading.cos() * len,
-            c.1 - pose.heading.sin() * len,
-        )
-    }
-}
-
-/// A set of legs, numbered 1..=64 as the figure labels them (leg n is the n-th leg driven).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub struct LegSet(u64);
-
-impl LegSet {
-    /// Every leg.
-    pub const ALL: LegSet = LegSet(u64::MAX);
-    /// No leg.
-    pub const NONE: LegSet = LegSet(0);
-
-    /// The set with leg `n` added; `None` unless `n` is in 1..=64.
-    pub fn with(self, n: u32) -> Option<Self> {
-        (1..=RESTARTS as u32)
-            .contains(&n)
-            .then(|| LegSet(self.0 | 1 << (n - 1)))
-    }
-
-    /// Whether leg `n` (1..=64) is in the set.
-    pub fn contains(self, n: u32) -> bool {
-        (1..=RESTARTS as u32).contains(&n) && self.0 >> (n - 1) & 1 == 1
-    }
-
-    /// Whether every leg is in the set.
-    pub fn is_all(self) -> bool {
-        self == Self::ALL
-    }
-}
-
-impl Default for LegSet {
-    fn default() -> Self {
-        Self::ALL
-    }
-}
-
-/// The legs as ranges, `1–8, 55`.
-impl fmt::Display for LegSet {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let mut n = 1;
-        let mut first = true;
-        while n <= RESTARTS as u32 {
-            if !self.contains(n) {
-                n += 1;
-                continue;
-            }
-            let mut end = n;
-            while end < RESTARTS as u32 && self.contains(end + 1) {
-                end += 1;
-            }
-            if !first {
-                f.write_str(", ")?;
-            }
-            first = false;
-            match end - n {
-                0 => write!(f, "{n}")?,
-                1 => write!(f, "{n}, {end}")?,
-                _ => write!(f, "{n}–{end}")?,
-            }
-            n = end + 1;
-        }
-        if first {
-            f.write_str("none")?;
-        }
-        Ok(())
-    }
-}
-
 /// The trajectory figure of one episode.
 #[derive(Debug, Clone, Copy)]
 pub struct TrajectoryFigure<'a> {
@@ -183,80 +54,6 @@ pub struct TrajectoryFigure<'a> {
     pub legs: LegSet,
     /// For a stuck episode, how many of the last steps to highlight (default 120).
     pub loop_steps: usize,
-}
-
-/// One leg of the episode: its number and the poses it passed through, starting pose first.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Leg {
-    /// 0 from the start, k after the k-th reach (the episode's own numbering; the figure
-    /// labels this leg [`Leg::label`]).
-    pub number: u32,
-    /// The poses, the first one where the leg started.
-    pub poses: Vec<Pose>,
-}
-
-impl Leg {
-    /// The leg's number in the figure: 1 for the leg from the start, k + 1 for the leg from
-    /// new position k.
-    pub fn label(&self) -> u32 {
-        self.number + 1
-    }
-}
-
-/// The legs of a recorded episode, in order. Hit steps (which leave the robot in place) add
-/// no pose.
-pub fn legs(trajectory: &Trajectory) -> Vec<Leg> {
-    let mut legs: Vec<Leg> = Vec::new();
-    for step in &trajectory.steps {
-        if legs.last().is_none_or(|l| l.number != step.leg) {
-            legs.push(Leg {
-                number: step.leg,
-                poses: vec![step.from],
-            });
-        }
-        if !step.hit {
-            legs.last_mut().expect("a leg").poses.push(step.to);
-        }
-    }
-    if legs.is_empty() {
-        legs.push(Leg {
-            number: 0,
-            poses: vec![trajectory.start],
-        });
-    }
-    legs
-}
-
-/// Where a hit happened: the pose at which the robot's disc first touches an edge while
-/// performing `motion` from `from` (a fraction of a step along the exact arc), and the
-/// contact point on that edge.
-pub fn contact(task: &Task, from: &Pose, motion: Motion) -> (Pose, Vec2) {
-    let model = task.model();
-    let radius = model.robot_radius();
-    let edges = task.scene().edges();
-    let nearest = |p: Vec2| {
-        edges
-            .iter()
-            .map(|e| (e.dist_to_point(p), e.closest_point(p)))
-            .fold((f64::INFINITY, p), |a, b| if b.0 < a.0 { b } else { a })
-    };
-    let touches = |t: f64| nearest(task.scene().pose_after(from, motion, t).position()).0 <= radius;
-    // the first of 64 samples that touches, then bisection to a micrometre
-    let mut hi = 1.0;
-    if let Some(k) = (1..=64).find(|&k| touches(k as f64 / 64.0)) {
-        let mut lo = (k - 1) as f64 / 64.0;
-        hi = k as f64 / 64.0;
-        for _ in 0..40 {
-            let mid = (lo + hi) / 2.0;
-            if touches(mid) {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-        }
-    }
-    let pose = task.scene().pose_after(from, motion, hi);
-    (pose, nearest(pose.position()).1)
 }
 
 /// How a leg ended, as its colour tells.
@@ -878,35 +675,9 @@ mod tests {
     use super::*;
 
     #[test]
-    fn frame_round_trips() {
-        let f = Frame {
-            scale: 100.0,
-            origin: (10.0, 510.0),
-        };
-        let p = f.to_px(Vec2::new(1.0, 2.0));
-        assert_eq!(p, (110.0, 310.0));
-        let q = f.to_world(p);
-        assert!((q.x - 1.0).abs() < 1e-12 && (q.y - 2.0).abs() < 1e-12);
-    }
-
-    #[test]
     fn nice_steps() {
         assert_eq!(nice_step(5.0, 6), 1.0);
         assert_eq!(nice_step(12.0, 6), 2.0);
         assert_eq!(nice_step(300.0, 8), 50.0);
-    }
-
-    #[test]
-    fn leg_sets_hold_legs_1_to_64_and_name_them_as_ranges() {
-        let set = [1, 2, 3, 4, 5, 6, 7, 8, 55]
-            .into_iter()
-            .fold(LegSet::NONE, |s, n| s.with(n).unwrap());
-        assert!(set.contains(1) && set.contains(8) && set.contains(55));
-        assert!(!set.contains(9) && !set.contains(0) && !set.contains(65));
-        assert_eq!(set.to_string(), "1–8, 55");
-        assert_eq!(LegSet::NONE.with(0), None);
-        assert_eq!(LegSet::NONE.with(65), None);
-        assert_eq!(LegSet::ALL.to_string(), "1–64");
-        assert!(LegSet::ALL.is_all() && !set.is_all());
     }
 }
