@@ -121,6 +121,21 @@ impl Row {
 }
 
 /// A programmable logic array: `rows` AND rows over `inputs` inputs, OR-ed into `outputs`.
+///
+/// # Example
+///
+/// ```
+/// use gatebot_core::ehw::pla::{Pla, Row};
+///
+/// // over 2 inputs and 3 outputs: y0 = x0 ∧ ¬x1, y2 = x1
+/// let rows = vec![Row::new(0b01, 0b10, 0b001), Row::new(0b10, 0, 0b100)];
+/// let pla = Pla::from_rows(2, 3, rows).unwrap();
+/// let bits = pla.to_bit_string(); // each row: x0 ¬x0 x1 ¬x1, then y0 y1 y2
+/// assert_eq!(bits, "10011000010001");
+/// assert_eq!(Pla::from_bit_string(2, 2, 3, &bits), Ok(pla.clone()));
+/// let table = pla.truth_table();
+/// assert_eq!((0..4).map(|x| table.output(x)).collect::<Vec<_>>(), [0, 1, 4, 4]);
+/// ```
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
 pub struct Pla {
     inputs: usize,
@@ -138,6 +153,11 @@ impl Pla {
 
     /// An array of the given size with every fuse open (every row the constant 1, driving
     /// nothing, so every output is 0).
+    ///
+    /// # Errors
+    ///
+    /// [`ControllerError::Size`] naming the first of `rows`, `inputs` and `outputs` outside
+    /// `1..=`[`Limits`]' bound.
     pub fn empty(rows: usize, inputs: usize, outputs: usize) -> Result<Self, ControllerError> {
         check_size(rows, inputs, outputs)?;
         Ok(Self {
@@ -148,6 +168,12 @@ impl Pla {
     }
 
     /// An array made of the given rows; masks may not name inputs or outputs beyond the size.
+    ///
+    /// # Errors
+    ///
+    /// [`ControllerError::Size`] as [`Pla::empty`] (the rows counted from `rows`), or
+    /// [`ControllerError::RowOutOfRange`] naming the first row whose masks set a bit at or
+    /// beyond `inputs` (direct, inverse) or `outputs` (OR).
     pub fn from_rows(
         inputs: usize,
         outputs: usize,
@@ -217,6 +243,10 @@ impl Pla {
     }
 
     /// Architecture bit `k` in the SPEC §3 order.
+    ///
+    /// # Panics
+    ///
+    /// When `k` ≥ [`Pla::bit_len`].
     pub fn bit(&self, k: usize) -> bool {
         let (row, col) = (k / self.row_width(), k % self.row_width());
         let r = &self.rows[row];
@@ -229,6 +259,10 @@ impl Pla {
     }
 
     /// Sets architecture bit `k` in the SPEC §3 order.
+    ///
+    /// # Panics
+    ///
+    /// When `k` ≥ [`Pla::bit_len`].
     pub fn set_bit(&mut self, k: usize, value: bool) {
         let width = self.row_width();
         let inputs = self.inputs;
@@ -266,6 +300,12 @@ impl Pla {
     }
 
     /// Parses architecture bits (bit 0 first) for an array of the given size.
+    ///
+    /// # Errors
+    ///
+    /// [`ControllerError::Size`] as [`Pla::empty`]; [`ControllerError::BitsLength`] when
+    /// `bits` is not `rows × (2·inputs + outputs)` bytes long; [`ControllerError::BitsCharacter`]
+    /// at the byte index of the first character other than `0` and `1`.
     pub fn from_bit_string(
         rows: usize,
         inputs: usize,
@@ -344,6 +384,11 @@ impl Pla {
 
     /// The motion code for each of the 256 input states of the robot controller
     /// (`y0 + 2·y1 + 4·y2`). Only for the robot's 8-input, 3-output arrays.
+    ///
+    /// # Panics
+    ///
+    /// In builds with debug assertions, when the array is not 8 inputs by 3 outputs (without
+    /// them the table means nothing).
     ///
     /// The fixed-size twin of [`Pla::truth_table`]. The 256 states are 4 words of 64: word
     /// `q = x6 + 2·x7` holds the states of x0..x5 as bit index. A row's support within a word is
@@ -644,6 +689,11 @@ impl ControllerFile {
     }
 
     /// Parses and checks a controller file's JSON text.
+    ///
+    /// # Errors
+    ///
+    /// [`ControllerError::Json`] with serde_json's message when `text` is not JSON of a
+    /// controller file (a field missing, of the wrong type); else [`ControllerFile::to_pla`]'s.
     pub fn parse(text: &str) -> Result<(Self, Pla), ControllerError> {
         let file: Self =
             serde_json::from_str(text).map_err(|e| ControllerError::Json(e.to_string()))?;
@@ -652,6 +702,12 @@ impl ControllerFile {
     }
 
     /// Checks `format` and `version` and decodes the bits.
+    ///
+    /// # Errors
+    ///
+    /// [`ControllerError::Format`] when `format` is not [`Self::FORMAT`],
+    /// [`ControllerError::Version`] when `version` is not [`Self::VERSION`]; else
+    /// [`Pla::from_bit_string`]'s errors for `rows`, `inputs`, `outputs` and `bits`.
     pub fn to_pla(&self) -> Result<Pla, ControllerError> {
         if self.format != Self::FORMAT {
             return Err(ControllerError::Format(self.format.clone()));

@@ -161,6 +161,28 @@ enum Training {
 }
 
 /// An evolution: the task, the GA parameters and the seed.
+///
+/// # Example
+///
+/// ```
+/// use gatebot_core::prelude::*;
+///
+/// let model = ModelParams::default();
+/// let task = Task::new(World::builtin("convex", &model).unwrap().unwrap(), model).unwrap();
+/// let ga = GaParams { population: 10, generations: 3, ..GaParams::default() };
+/// let evolution = Evolution::new(task, ga, 7).unwrap();
+/// let mut generations = Vec::new();
+/// let last = evolution.run(|state| generations.push(state.generation));
+/// assert_eq!(generations, [0, 1, 2]);
+/// assert_eq!(last.generations_csv().lines().count(), 1 + 3); // the header, a line each
+/// let (best, _scored, _generation) = &last.best;
+///
+/// // step by step, the same bits
+/// let first = evolution.initial();
+/// let second = evolution.next(&first);
+/// assert!(!evolution.is_finished(&second));
+/// assert_eq!(evolution.next(&second).best.0, *best);
+/// ```
 #[derive(Debug, Clone)]
 pub struct Evolution {
     task: Task,
@@ -229,6 +251,11 @@ pub struct Checkpoint {
 
 impl Evolution {
     /// An evolution of `task` with `ga` from `seed`.
+    ///
+    /// # Errors
+    ///
+    /// A [`ParamError`] naming the first field of `ga` out of its range (`ga.population`,
+    /// `ga.tournament`, …), as [`GaParams::validate`] finds it.
     pub fn new(task: Task, ga: GaParams, seed: u64) -> Result<Self, ParamError> {
         ga.validate()?;
         let reuse = ReuseCounter::default();
@@ -248,6 +275,10 @@ impl Evolution {
     /// An evolution in several worlds at once (beyond the paper): each individual is scored
     /// in every world as [`Evolution::new`] scores it in one, and the scores are summed; what
     /// is reported is summed too (reaches of `64 × worlds`). The first world is the task.
+    ///
+    /// # Errors
+    ///
+    /// A [`ParamError`] naming `worlds` when `tasks` is empty; else [`Evolution::new`]'s.
     pub fn in_worlds(tasks: Vec<Task>, ga: GaParams, seed: u64) -> Result<Self, ParamError> {
         let Some(first) = tasks.first().cloned() else {
             return Err(ParamError::new("worlds", "at least one world is needed"));
@@ -266,6 +297,13 @@ impl Evolution {
     /// taking the first `count` of `j = 0, 1, …` that the recipe can make (with replay, a
     /// share of each later draw is taken again from earlier draws). The task is the first
     /// world of the first draw.
+    ///
+    /// # Errors
+    ///
+    /// A [`ParamError`] naming, in this order: `train.worlds` when `draws.count` is not in
+    /// 1..=10000; `train.replay` when `draws.replay` is not in 0..=1; `recipe` when the recipe
+    /// does not validate or the generator cannot make a single world of it; else
+    /// [`Evolution::new`]'s.
     pub fn in_drawn_worlds(
         draws: Draws,
         model: ModelParams,
@@ -510,6 +548,16 @@ impl Evolution {
 
     /// The state saved in `checkpoint`, with its evaluations recomputed. The checkpoint must
     /// fit this evolution: its seed, population size, row count and history.
+    ///
+    /// # Errors
+    ///
+    /// A [`CheckpointError`] naming the first field that does not fit: `seed` (not the
+    /// run's), `population` (not `ga.population` individuals), `generation` (not below
+    /// `ga.generations`), `history` (not generations 0..=`generation` in order),
+    /// `best_generation` (later than `generation`), `population[i]` (bits that do not decode
+    /// as a robot-sized PLA of `ga.rows` rows), `replay` (given to a run that replays no
+    /// worlds, or missing from one that does), `replay.current` (worlds the recipe does not
+    /// make), `best` or `champion` (bits that do not decode).
     pub fn resume(&self, checkpoint: &Checkpoint) -> Result<State, CheckpointError> {
         if checkpoint.seed != self.seed {
             return Err(CheckpointError::new(

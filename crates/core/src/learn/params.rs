@@ -144,6 +144,17 @@ impl Default for GaParams {
 
 impl GaParams {
     /// Checks every field's range.
+    ///
+    /// # Errors
+    ///
+    /// A [`ParamError`] naming the first field out of its range, in this order:
+    /// `ga.population` (2..=10000), `ga.rows` (1..=[`Limits::MAX_ROWS`]), `ga.tournament`
+    /// (1..=population), `ga.mutation_rate`, `ga.crossover`, `ga.init_direct`, `ga.init_inverse`
+    /// and `ga.init_or` (probabilities), `ga.init_direct` again when `init_direct +
+    /// init_inverse` exceeds 1, `ga.mutation_weights` (negative or not finite, no weight on
+    /// the AND or the OR array, or an infinite sum), `ga.generations` (1..=1000000).
+    ///
+    /// [`Limits::MAX_ROWS`]: crate::ehw::pla::Limits::MAX_ROWS
     pub fn validate(&self) -> Result<(), ParamError> {
         if !(2..=10_000).contains(&self.population) {
             return Err(ParamError::new("ga.population", "must be in 2..=10000"));
@@ -265,6 +276,11 @@ impl Default for TrainParams {
 
 impl TrainParams {
     /// Checks every field's range.
+    ///
+    /// # Errors
+    ///
+    /// A [`ParamError`] naming the first field out of its range: `train.worlds` (1..=10000),
+    /// `train.redraw_every` (0..=1000000), `train.replay` (0..=1), `train.noise` (0..=4).
     pub fn validate(&self) -> Result<(), ParamError> {
         if !(1..=10_000).contains(&self.worlds) {
             return Err(ParamError::new("train.worlds", "must be in 1..=10000"));
@@ -293,6 +309,13 @@ pub const GENERATED_GENERATIONS: u32 = 1000;
 impl RunConfig {
     /// Parses a run configuration's TOML text and validates it. A TOML error gives the line
     /// and column of `text` where it was found; a range error names the field.
+    ///
+    /// # Errors
+    ///
+    /// [`ConfigError::Toml`] when `text` is not TOML of a run configuration (bad syntax, an
+    /// unknown table or key, a value of the wrong type), with the place where the parser
+    /// stopped when it gives one; [`ConfigError::Param`] with [`RunConfig::validate`]'s error
+    /// when a value is out of its range.
     pub fn from_toml(text: &str) -> Result<Self, ConfigError> {
         let config: Self = toml::from_str(text).map_err(|e| config_toml_error(text, &e))?;
         config.validate()?;
@@ -301,6 +324,10 @@ impl RunConfig {
 
     /// The configuration of a run in generated worlds: the defaults, or [`RunConfig::from_toml`]
     /// of `text`, with [`GENERATED_GENERATIONS`] unless its `[ga]` table gives `generations`.
+    ///
+    /// # Errors
+    ///
+    /// [`RunConfig::from_toml`]'s, for `Some(text)`; never for `None`.
     pub fn for_generated_worlds(text: Option<&str>) -> Result<Self, ConfigError> {
         let Some(text) = text else {
             let mut config = Self::default();
@@ -318,7 +345,12 @@ impl RunConfig {
         Ok(config)
     }
 
-    /// Checks both tables, the model first.
+    /// Checks the three tables: the model, then the GA, then training.
+    ///
+    /// # Errors
+    ///
+    /// The first [`ParamError`] of [`ModelParams::validate`] (`model.*`),
+    /// [`GaParams::validate`] (`ga.*`) and [`TrainParams::validate`] (`train.*`).
     pub fn validate(&self) -> Result<(), ParamError> {
         self.model.validate()?;
         self.ga.validate()?;

@@ -21,6 +21,26 @@ use rand::SeedableRng;
 
 /// How much noise training adds, as standard deviations at noise level 1 (lengths in metres,
 /// angles in degrees). [`NoiseParams::at_level`] scales them all.
+///
+/// # Example
+///
+/// ```
+/// use gatebot_core::prelude::*;
+///
+/// let model = ModelParams::default();
+/// let task = Task::new(World::builtin("concave", &model).unwrap().unwrap(), model).unwrap();
+/// let controller = Controller::from_pla(&handcoded::pla()).unwrap();
+/// let noise = NoiseParams::at_level(2.0); // twice the default envelope
+/// assert_eq!(noise.obstacle_shift, 2.0 * NoiseParams::default().obstacle_shift);
+/// // as a world model: draw 5 of the task, its obstacles moved, its new positions kept
+/// let noisy = noise.task(&task, 5);
+/// assert_ne!(noisy.world().obstacles, task.world().obstacles);
+/// assert_eq!(noisy.restarts(), task.restarts());
+/// assert_eq!(noisy.assess(&controller), noise.task(&task, 5).assess(&controller));
+/// // at level 0 it is the exact simulator, bit for bit
+/// let quiet = NoiseParams::at_level(0.0).task(&task, 5);
+/// assert_eq!(quiet.assess(&controller), task.assess(&controller));
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NoiseParams {
     /// Per step: how far from the robot's position it senses.
@@ -204,6 +224,7 @@ fn turn(rng: &mut Prng, sd_deg: f64) -> f64 {
 }
 
 /// Training noise as a world model: the draw keyed `key` is [`Noisy::task`]'s of that seed.
+/// Its `with_motors` panics as [`with_motors`] does.
 impl WorldModel for NoiseParams {
     type Sim = Noisy;
 

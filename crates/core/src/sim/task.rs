@@ -12,6 +12,28 @@
 //! which of the 256 input states it senses. [`Task::with_leg_reuse`] gives a task a memo of
 //! the legs driven in it ([`crate::sim::memo`]): a leg whose controller agrees with one driven
 //! before on every state that leg sensed is taken from it, not simulated, with the same bits.
+//!
+//! ```
+//! use gatebot_core::prelude::*;
+//! use gatebot_core::sim::robot::Motion::{RotationLeft, RotationRight};
+//! use gatebot_core::sim::task::{Observer, StepRecord};
+//!
+//! /// Counts the steps that turn in place.
+//! struct Rotations(u64);
+//! impl Observer for Rotations {
+//!     fn step(&mut self, step: &StepRecord) {
+//!         self.0 += u64::from(matches!(step.motion, RotationLeft | RotationRight));
+//!     }
+//! }
+//!
+//! let model = ModelParams::default();
+//! let task = Task::new(World::builtin("convex", &model).unwrap().unwrap(), model).unwrap();
+//! let controller = Controller::from_pla(&handcoded::pla()).unwrap();
+//! let mut rotations = Rotations(0);
+//! let episode = task.run(&controller, &mut rotations);
+//! assert_eq!(episode, task.evaluate(&controller));
+//! assert!(rotations.0 <= episode.steps);
+//! ```
 
 use std::sync::Arc;
 
@@ -34,6 +56,21 @@ pub struct Controller {
 
 impl Controller {
     /// The controller computed by a robot-sized (8 inputs, 3 outputs) PLA.
+    ///
+    /// # Errors
+    ///
+    /// [`ControllerError::NotRobotSized`], with the PLA's sizes, when it has not 8 inputs and
+    /// 3 outputs.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use gatebot_core::prelude::*;
+    ///
+    /// let pla = handcoded::pla();
+    /// assert_eq!(Controller::from_pla(&pla).unwrap().table(), &pla.motion_table());
+    /// assert!(Controller::from_pla(&Pla::empty(4, 6, 3).unwrap()).is_err());
+    /// ```
     pub fn from_pla(pla: &Pla) -> Result<Self, ControllerError> {
         if pla.inputs() != Pla::ROBOT_INPUTS || pla.outputs() != Pla::ROBOT_OUTPUTS {
             return Err(ControllerError::NotRobotSized {
@@ -171,7 +208,27 @@ pub struct Task<S = Scene> {
 }
 
 impl Task {
-    /// The task in `world` for a robot of `model`, in the exact simulator.
+    /// The task in `world` for a robot of `model`, in the exact simulator. An episode with an
+    /// [`Observer`]: [the module's example](self).
+    ///
+    /// # Errors
+    ///
+    /// A [`WorldError`] naming `restarts` when `world` lists no new positions and the free
+    /// space reachable from its start holds fewer than 64 candidates for them
+    /// ([`generate_restarts`](crate::sim::world::generate_restarts)).
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use gatebot_core::prelude::*;
+    ///
+    /// let model = ModelParams::default();
+    /// let task = Task::new(World::builtin("concave", &model).unwrap().unwrap(), model).unwrap();
+    /// let controller = Controller::from_pla(&handcoded::pla()).unwrap();
+    /// let (episode, assessed) = (task.evaluate(&controller), task.assess(&controller));
+    /// assert_eq!(assessed.episode, episode);
+    /// assert!(assessed.legs >= episode.reaches); // and the later legs that reach on their own
+    /// ```
     pub fn new(world: World, model: ModelParams) -> Result<Self, WorldError> {
         let scene = Scene::new(world.edges(), world.target, &model);
         Self::with_simulator(world, model, scene)
@@ -194,6 +251,10 @@ impl Task {
 impl<S: Simulator> Task<S> {
     /// The task in `world` for a robot of `model`, driven in `simulator` (a model of that
     /// world).
+    ///
+    /// # Errors
+    ///
+    /// As [`Task::new`]'s.
     pub fn with_simulator(
         world: World,
         model: ModelParams,
@@ -403,7 +464,8 @@ impl<S: Simulator> Task<S> {
     }
 
     /// One episode of `controller`, reported to `observer`: legs driven one after another
-    /// from the start and then from the new positions, until the 64th reach or a failed leg.
+    /// from the start and then from the new positions, until the 64th reach or a failed leg:
+    /// [`Task::evaluate`]'s result ([the module's example](self)).
     pub fn run<O: Observer + ?Sized>(
         &self,
         controller: &Controller,
@@ -489,6 +551,10 @@ impl<S: Simulator> Task<S> {
     }
 
     /// Where leg `k` starts: the start for leg 0, new position k for leg k.
+    ///
+    /// # Panics
+    ///
+    /// When `k` > 64.
     pub fn leg_start(&self, k: usize) -> Pose {
         if k == 0 {
             self.world.start

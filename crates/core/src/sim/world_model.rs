@@ -13,6 +13,26 @@ use crate::sim::task::Task;
 pub const SOUND_MOTORS: [f64; 2] = [1.0, 1.0];
 
 /// A model of a task's world, drawn anew for each key.
+///
+/// # Example
+///
+/// ```
+/// use gatebot_core::prelude::*;
+///
+/// /// The legs `controller` completes on their own in draws 0, 1 and 2 of `real`.
+/// fn legs(real: &impl WorldModel, task: &Task, controller: &Controller) -> Vec<u32> {
+///     (0..3).map(|key| real.task(task, key).assess(controller).legs).collect()
+/// }
+///
+/// let model = ModelParams::default();
+/// let task = Task::new(World::builtin("concave", &model).unwrap().unwrap(), model).unwrap();
+/// let controller = Controller::from_pla(&handcoded::pla()).unwrap();
+/// // the exact model: every draw the task itself
+/// assert_eq!(legs(&Exact, &task, &controller), [task.assess(&controller).legs; 3]);
+/// // training noise: each draw its own, the same bits for the same key
+/// let noise = NoiseParams::at_level(1.0);
+/// assert_eq!(legs(&noise, &task, &controller), legs(&noise, &task, &controller));
+/// ```
 pub trait WorldModel: Sync {
     /// The simulator the model's legs are driven in.
     type Sim: Simulator + Sync;
@@ -20,6 +40,12 @@ pub trait WorldModel: Sync {
     /// `task` (its world, robot and new positions) in this model, drawn for `key`, with the
     /// wheels' speeds multiplied by `motors` (left, right; [`SOUND_MOTORS`]: as the model has
     /// them).
+    ///
+    /// # Panics
+    ///
+    /// [`Exact`]'s and [`NoiseParams`](crate::sim::noisy::NoiseParams)'s, when `motors` is not
+    /// [`SOUND_MOTORS`] and a gain of the task's scene times its factor in `motors` is not in
+    /// [0, 1] ([`with_motors`]); for a task's own scene, when a factor is outside [0, 1].
     fn with_motors(&self, task: &Task, key: u64, motors: [f64; 2]) -> Task<Self::Sim>;
 
     /// `task` in this model, drawn for `key`, with sound motors.
@@ -29,6 +55,18 @@ pub trait WorldModel: Sync {
 }
 
 /// The exact simulator as a world model: every key the task's own scene.
+///
+/// # Example
+///
+/// ```
+/// use gatebot_core::prelude::*;
+///
+/// let model = ModelParams::default();
+/// let task = Task::new(World::builtin("convex", &model).unwrap().unwrap(), model).unwrap();
+/// let weak = Exact.with_motors(&task, 0, [1.0, 0.5]); // the right wheel at half speed
+/// assert_eq!(weak.simulator().wheel_gains(), [1.0, 0.5]);
+/// assert_eq!(weak.restarts(), task.restarts());
+/// ```
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Exact;
 
@@ -42,6 +80,11 @@ impl WorldModel for Exact {
 }
 
 /// `scene` with its wheels' speeds multiplied by `motors` (unchanged when both are sound).
+///
+/// # Panics
+///
+/// When `motors` is not [`SOUND_MOTORS`] and a gain of `scene` times its factor in `motors`
+/// is not in [0, 1] ([`Scene::with_wheel_gains`]).
 pub fn with_motors(scene: Scene, motors: [f64; 2]) -> Scene {
     if motors == SOUND_MOTORS {
         return scene;
