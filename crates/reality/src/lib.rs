@@ -28,6 +28,29 @@ use rapier2d_f64::prelude::*;
 pub use params::RealityParams;
 
 /// A world as reality simulates it: its obstacles, the robot model and the noise.
+///
+/// # Example
+///
+/// A few motions of the hand-coded controller from the world's start, driven through the
+/// core's [`Simulator`]:
+///
+/// ```
+/// use gatebot_core::prelude::*;
+/// use gatebot_core::sim::simulator::Simulator;
+/// use gatebot_reality::{Reality, RealityParams};
+///
+/// let model = ModelParams::default();
+/// let world = World::builtin("convex", &model).unwrap().unwrap();
+/// let reality = Reality::new(&world, model, RealityParams::default(), 1.0, 7);
+/// let controller = Controller::from_pla(&handcoded::pla()).unwrap();
+/// let mut robot = reality.place(world.start);
+/// for _ in 0..5 {
+///     let (_inputs, _motion, hit) = reality.step(&mut robot, |x| controller.motion(x));
+///     assert!(!hit);
+/// }
+/// let moved = reality.pose(&robot).position().dist(world.start.position());
+/// assert!(moved > 0.0 && moved <= 5.0 * model.step_length * 1.5);
+/// ```
 #[derive(Debug, Clone)]
 pub struct Reality {
     width: f64,
@@ -221,6 +244,25 @@ pub struct RealityModel {
 
 impl RealityModel {
     /// Reality of `params` at noise `level`, each key the seed of its random differences.
+    ///
+    /// # Example
+    ///
+    /// The hand-coded controller's episode in one draw of reality, its legs cut at 50 motions
+    /// to keep it short:
+    ///
+    /// ```
+    /// use gatebot_core::prelude::*;
+    /// use gatebot_reality::{RealityModel, RealityParams};
+    ///
+    /// let model = ModelParams::default();
+    /// let task = Task::new(World::builtin("convex", &model).unwrap().unwrap(), model).unwrap();
+    /// let controller = Controller::from_pla(&handcoded::pla()).unwrap();
+    /// let real = RealityModel::new(RealityParams::default(), 1.0).with_seed(3);
+    /// let episode = real.task(&task, 0).with_max_steps(50).evaluate(&controller);
+    /// // the same key, the same bits
+    /// assert_eq!(episode, real.task(&task, 0).with_max_steps(50).evaluate(&controller));
+    /// assert!(episode.reaches <= 64);
+    /// ```
     pub fn new(params: RealityParams, level: f64) -> Self {
         Self {
             params,
