@@ -17,9 +17,7 @@ use gatebot_core::sim::world::World;
 
 fn convex() -> Task {
     let model = ModelParams::default();
-    let world = World::builtin("convex", &model)
-        .expect("convex is built in")
-        .expect("convex is valid");
+    let world = World::builtin("convex", &model).expect("convex is valid");
     Task::new(world, model).expect("convex is valid")
 }
 

@@ -41,7 +41,7 @@ pub fn bench(args: &BenchArgs) -> anyhow::Result<()> {
         None => None,
     };
     let model = ModelParams::default();
-    let world = World::builtin("convex", &model).expect("convex is built in")?;
+    let world = World::builtin("convex", &model)?;
     let task = Task::new(world, model)?;
     // progress on stderr: a failure to show it is no reason to stop the benchmark
     let say = |s: &str| {
@@ -488,7 +488,7 @@ const BATCH: usize = 256;
 /// controller and assessed in `concave` (its episode and its 64 legs) on `threads` threads;
 /// the median of 5, in seconds.
 fn batch_seconds(model: &ModelParams, threads: usize) -> anyhow::Result<f64> {
-    let world = World::builtin("concave", model).expect("concave is built in")?;
+    let world = World::builtin("concave", model)?;
     let task = Task::new(world, *model)?;
     let handcoded = handcoded::pla();
     let mut row = vec![false; Pla::PAPER_ROWS * handcoded.row_width()];

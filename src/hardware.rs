@@ -450,7 +450,7 @@ mod tests {
             asked: Cell::new(0),
         };
         let params = ModelParams::default();
-        let world = World::builtin("concave", &params).unwrap().unwrap();
+        let world = World::builtin("concave", &params).unwrap();
         let task = Task::new(world, params).unwrap();
         let wired = InTheLoop::new(task.scene().clone(), &circuit);
         let hil = task.in_simulator(task.world().clone(), wired);

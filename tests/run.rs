@@ -78,7 +78,7 @@ fn concave_and_handcoded() -> (
     use gatebot_core::sim::task::{Controller, Task};
     use gatebot_core::sim::world::World;
     let model = ModelParams::default();
-    let world = World::builtin("concave", &model).unwrap().unwrap();
+    let world = World::builtin("concave", &model).unwrap();
     let hand = Controller::from_pla(&gatebot_core::ehw::handcoded::pla()).unwrap();
     (Task::new(world, model).unwrap(), hand)
 }

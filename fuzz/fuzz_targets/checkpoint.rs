@@ -17,7 +17,7 @@ fuzz_target!(|data: &[u8]| {
         max_steps: 30,
         ..ModelParams::default()
     };
-    let world = World::builtin("convex", &model).unwrap().unwrap();
+    let world = World::builtin("convex", &model).unwrap();
     let ga = GaParams {
         population: 4,
         tournament: 2,

@@ -77,7 +77,7 @@ fuzz_target!(|data: &[u8]| {
     assert_eq!(child.rows(), ga.rows);
     assert!(Controller::from_pla(&child).is_ok());
 
-    if let Some(Ok(world)) = World::builtin("convex", &config.model)
+    if let Ok(world) = World::builtin("convex", &config.model)
         && let Ok(task) = Task::new(world, config.model)
     {
         assert!(Evolution::new(task, ga, 1).is_ok());

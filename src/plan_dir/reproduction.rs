@@ -27,7 +27,7 @@ pub(crate) fn reproduction_tasks() -> anyhow::Result<BTreeMap<String, Task>> {
     let model = ModelParams::default();
     let mut tasks = BTreeMap::new();
     for name in curve_worlds() {
-        let world = World::builtin(name, &model).expect("listed")?;
+        let world = World::builtin(name, &model)?;
         tasks.insert(name.to_string(), Task::new(world, model)?);
     }
     Ok(tasks)

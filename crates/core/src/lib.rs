@@ -30,7 +30,7 @@
 //! use gatebot_core::prelude::*;
 //!
 //! let model = ModelParams::default();
-//! let world = World::builtin("convex", &model).unwrap().unwrap();
+//! let world = World::builtin("convex", &model).unwrap();
 //! let task = Task::new(world, model).unwrap();
 //! let result = task.evaluate(&Controller::from_pla(&handcoded::pla()).unwrap());
 //! println!("{} of 64 targets, {}", result.reaches, result.outcome.as_str());

@@ -7,9 +7,7 @@ use gatebot_core::sim::rules::{self, is_convex};
 use gatebot_core::sim::world::{BUILTIN, HOLDOUT, TEST, World, polygon_edges};
 
 fn builtin(name: &str) -> World {
-    World::builtin(name, &ModelParams::default())
-        .unwrap()
-        .unwrap()
+    World::builtin(name, &ModelParams::default()).unwrap()
 }
 
 /// Shortest distance between two polygons' edges.
@@ -139,4 +137,15 @@ fn concave_world_has_five_convex_and_four_concave_obstacles() {
     let w = builtin("concave");
     let concave = w.obstacles.iter().filter(|o| !is_convex(o)).count();
     assert_eq!((w.obstacles.len() - concave, concave), (5, 4));
+}
+
+/// A name no shipped world has is an error naming `world` and listing the names there are.
+#[test]
+fn an_unknown_builtin_name_is_an_error_that_lists_the_names() {
+    let err = World::builtin("convexx", &ModelParams::default()).unwrap_err();
+    assert_eq!(err.field, "world");
+    assert!(err.reason.contains("`convexx`"), "{}", err.reason);
+    for (name, _) in BUILTIN.iter().chain(&TEST).chain(&HOLDOUT) {
+        assert!(err.reason.contains(name), "{name} in {}", err.reason);
+    }
 }

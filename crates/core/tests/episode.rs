@@ -12,7 +12,7 @@ use gatebot_core::sim::world::{RESTARTS, World};
 
 fn convex() -> Task {
     let model = ModelParams::default();
-    let world = World::builtin("convex", &model).unwrap().unwrap();
+    let world = World::builtin("convex", &model).unwrap();
     Task::new(world, model).unwrap()
 }
 
@@ -198,7 +198,7 @@ fn leg_alone(task: &Task, k: usize, c: &Controller) -> (bool, u64) {
 fn assess_counts_what_every_leg_driven_on_its_own_does() {
     let model = ModelParams::default();
     for name in ["convex", "concave", "complex"] {
-        let world = World::builtin(name, &model).unwrap().unwrap();
+        let world = World::builtin(name, &model).unwrap();
         let task = Task::new(world, model).unwrap();
         for c in [handcoded(), constant(0), constant(1)] {
             let a = task.assess(&c);
@@ -218,7 +218,7 @@ fn assess_counts_what_every_leg_driven_on_its_own_does() {
         }
     }
     let hand_concave = {
-        let world = World::builtin("concave", &model).unwrap().unwrap();
+        let world = World::builtin("concave", &model).unwrap();
         let task = Task::new(world, model).unwrap();
         (
             task.evaluate(&handcoded()).reaches,
@@ -237,7 +237,7 @@ fn assess_counts_what_every_leg_driven_on_its_own_does() {
 fn leg_visits_are_the_legs_assess_counts() {
     let model = ModelParams::default();
     for name in ["convex", "concave"] {
-        let world = World::builtin(name, &model).unwrap().unwrap();
+        let world = World::builtin(name, &model).unwrap();
         let task = Task::new(world, model).unwrap();
         for c in [handcoded(), constant(0), constant(3)] {
             let legs = task.leg_visits(&c);

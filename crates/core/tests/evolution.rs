@@ -11,7 +11,7 @@ const SEED: u64 = 3;
 
 fn evolution(ga: GaParams) -> Evolution {
     let model = ModelParams::default();
-    let world = World::builtin("convex", &model).unwrap().unwrap();
+    let world = World::builtin("convex", &model).unwrap();
     Evolution::new(Task::new(world, model).unwrap(), ga, SEED).unwrap()
 }
 
@@ -179,7 +179,7 @@ fn elite_score_never_decreases() {
 fn also_in_adds_the_legs_of_the_other_worlds() {
     use gatebot_core::sim::task::Controller;
     let model = ModelParams::default();
-    let task = |name| Task::new(World::builtin(name, &model).unwrap().unwrap(), model).unwrap();
+    let task = |name| Task::new(World::builtin(name, &model).unwrap(), model).unwrap();
     let ga = GaParams {
         generations: 3,
         ..short()

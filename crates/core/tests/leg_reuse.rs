@@ -18,7 +18,7 @@ const SEED: u64 = 7;
 
 fn task(name: &str) -> Task {
     let model = ModelParams::default();
-    Task::new(World::builtin(name, &model).unwrap().unwrap(), model).unwrap()
+    Task::new(World::builtin(name, &model).unwrap(), model).unwrap()
 }
 
 fn ga(generations: u32) -> GaParams {

@@ -221,7 +221,7 @@ fn robot1_minimizes_to_13_terms() {
 #[test]
 fn unseen_states_as_dont_cares_keep_the_path() {
     let model = ModelParams::default();
-    let world = World::builtin("convex", &model).unwrap().unwrap();
+    let world = World::builtin("convex", &model).unwrap();
     let task = Task::new(world, model).unwrap();
     for pla in [evolved(), handcoded::pla()] {
         let controller = Controller::from_pla(&pla).unwrap();

@@ -24,9 +24,7 @@ fn held_out_test_worlds_are_the_files_and_valid() {
     assert!(built_in.len() >= 5);
     let model = ModelParams::default();
     for (name, _) in world::TEST {
-        let world = World::builtin(name, &model)
-            .unwrap()
-            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let world = World::builtin(name, &model).unwrap_or_else(|e| panic!("{name}: {e}"));
         let task = Task::new(world, model).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_eq!(task.restarts().len(), 64, "{name}");
     }

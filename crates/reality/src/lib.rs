@@ -40,7 +40,7 @@ pub use params::RealityParams;
 /// use gatebot_reality::{Reality, RealityParams};
 ///
 /// let model = ModelParams::default();
-/// let world = World::builtin("convex", &model).unwrap().unwrap();
+/// let world = World::builtin("convex", &model).unwrap();
 /// let reality = Reality::new(&world, model, RealityParams::default(), 1.0, 7);
 /// let controller = Controller::from_pla(&handcoded::pla()).unwrap();
 /// let mut robot = reality.place(world.start);
@@ -255,7 +255,7 @@ impl RealityModel {
     /// use gatebot_reality::{RealityModel, RealityParams};
     ///
     /// let model = ModelParams::default();
-    /// let task = Task::new(World::builtin("convex", &model).unwrap().unwrap(), model).unwrap();
+    /// let task = Task::new(World::builtin("convex", &model).unwrap(), model).unwrap();
     /// let controller = Controller::from_pla(&handcoded::pla()).unwrap();
     /// let real = RealityModel::new(RealityParams::default(), 1.0).with_seed(3);
     /// let episode = real.task(&task, 0).with_max_steps(50).evaluate(&controller);

@@ -170,9 +170,7 @@ fn forward_into_a_wall_is_a_hit_and_the_robot_does_not_pass_it() {
 
 #[test]
 fn the_same_seed_gives_the_same_leg_and_another_seed_another() {
-    let world = World::builtin("concave", &ModelParams::default())
-        .unwrap()
-        .unwrap();
+    let world = World::builtin("concave", &ModelParams::default()).unwrap();
     let controller = Controller::from_pla(&handcoded::pla()).unwrap();
     let run = |seed| {
         let r = reality(&world, 1.0, seed);
@@ -191,7 +189,7 @@ fn the_same_seed_gives_the_same_leg_and_another_seed_another() {
 #[test]
 fn the_task_runs_whole_episodes_in_reality() {
     let model = ModelParams::default();
-    let world = World::builtin("convex", &model).unwrap().unwrap();
+    let world = World::builtin("convex", &model).unwrap();
     let controller = Controller::from_pla(&handcoded::pla()).unwrap();
     for level in [0.0, 1.0] {
         let r = reality(&world, level, 5);

@@ -20,7 +20,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let extra: Vec<String> = std::env::args().skip(2).collect();
     let mut worlds = Vec::new();
     for name in ["convex", "concave", "complex"] {
-        worlds.push(World::builtin(name, &model).expect("built in")?);
+        worlds.push(World::builtin(name, &model)?);
     }
     for path in &extra {
         let stem = std::path::Path::new(path)
@@ -79,7 +79,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .ok()
         .and_then(|g| g.parse().ok())
         .unwrap_or(30);
-    let world = World::builtin("convex", &model).expect("built in")?;
+    let world = World::builtin("convex", &model)?;
     let task = Task::new(world, model)?;
     let ga = GaParams {
         generations,

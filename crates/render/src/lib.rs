@@ -27,7 +27,7 @@
 //! use gatebot_core::sim::{params::ModelParams, task::{Controller, Task, Trajectory}, world::World};
 //!
 //! let model = ModelParams::default();
-//! let world = World::builtin("convex", &model).unwrap().unwrap();
+//! let world = World::builtin("convex", &model).unwrap();
 //! let task = Task::new(world, model).unwrap();
 //! let controller = Controller::from_pla(&handcoded::pla()).unwrap();
 //! let mut trajectory = Trajectory::default();

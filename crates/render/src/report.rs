@@ -471,7 +471,7 @@ mod tests {
     /// [`CONTROLLER`], with [`VALUE`] in its configuration.
     fn hostile_report() -> String {
         let model = ModelParams::default();
-        let mut world = World::builtin("convex", &model).unwrap().unwrap();
+        let mut world = World::builtin("convex", &model).unwrap();
         world.name = WORLD.to_string();
         let task = Task::new(world, model).unwrap();
         let controller = Controller::from_pla(&handcoded::pla()).unwrap();

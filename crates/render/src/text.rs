@@ -404,7 +404,7 @@ mod tests {
 
     fn convex() -> WorldAssessment {
         let model = ModelParams::default();
-        let world = World::builtin("convex", &model).unwrap().unwrap();
+        let world = World::builtin("convex", &model).unwrap();
         let task = Task::new(world, model).unwrap();
         WorldAssessment::of(&task, &Controller::from_pla(&handcoded::pla()).unwrap())
     }

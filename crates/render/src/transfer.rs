@@ -101,7 +101,7 @@ mod tests {
     #[test]
     fn the_right_panel_is_the_trajectory_figure_moved_right() {
         let model = ModelParams::default();
-        let world = World::builtin("convex", &model).unwrap().unwrap();
+        let world = World::builtin("convex", &model).unwrap();
         let task = Task::new(world, model).unwrap();
         let controller = Controller::from_pla(&handcoded::pla()).unwrap();
         let mut t = Trajectory::default();

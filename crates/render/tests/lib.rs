@@ -22,9 +22,7 @@ pub const WORLDS: [&str; 3] = ["convex", "concave", "complex"];
 /// The task of a built-in world with the default model.
 pub fn builtin(name: &str) -> Task {
     let model = ModelParams::default();
-    let world = World::builtin(name, &model)
-        .expect("a built-in world")
-        .unwrap();
+    let world = World::builtin(name, &model).unwrap();
     Task::new(world, model).unwrap()
 }
 

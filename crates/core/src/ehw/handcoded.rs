@@ -89,7 +89,7 @@ mod tests {
         let model = ModelParams::default();
         let controller = Controller::from_pla(&pla()).unwrap();
         let run = |name: &str| {
-            let world = World::builtin(name, &model).unwrap().unwrap();
+            let world = World::builtin(name, &model).unwrap();
             Task::new(world, model).unwrap().evaluate(&controller)
         };
         assert_eq!(run("convex").outcome, Outcome::Done);

@@ -131,7 +131,7 @@ mod tests {
         assert_eq!(file.extra["rows_before"], pla.rows());
 
         let model = ModelParams::default();
-        let world = World::builtin("convex", &model).unwrap().unwrap();
+        let world = World::builtin("convex", &model).unwrap();
         let task = Task::new(world, model).unwrap();
         let free = Minimization::of(&pla, Some(&task)).unwrap();
         let unseen = free.unseen.as_ref().unwrap();

@@ -680,7 +680,7 @@ mod tests {
         use crate::sim::params::ModelParams;
         use crate::sim::world::World;
         let model = ModelParams::default();
-        let task = |name| Task::new(World::builtin(name, &model).unwrap().unwrap(), model);
+        let task = |name| Task::new(World::builtin(name, &model).unwrap(), model);
         let (convex, complex) = (task("convex").unwrap(), task("complex").unwrap());
         let hand = Controller::from_pla(&crate::ehw::handcoded::pla()).unwrap();
         let trained = convex.states_sensed(&hand);

@@ -168,7 +168,7 @@ enum Training {
 /// use gatebot_core::prelude::*;
 ///
 /// let model = ModelParams::default();
-/// let task = Task::new(World::builtin("convex", &model).unwrap().unwrap(), model).unwrap();
+/// let task = Task::new(World::builtin("convex", &model).unwrap(), model).unwrap();
 /// let ga = GaParams { population: 10, generations: 3, ..GaParams::default() };
 /// let evolution = Evolution::new(task, ga, 7).unwrap();
 /// let mut generations = Vec::new();

@@ -28,7 +28,7 @@ use rand::SeedableRng;
 /// use gatebot_core::prelude::*;
 ///
 /// let model = ModelParams::default();
-/// let task = Task::new(World::builtin("concave", &model).unwrap().unwrap(), model).unwrap();
+/// let task = Task::new(World::builtin("concave", &model).unwrap(), model).unwrap();
 /// let controller = Controller::from_pla(&handcoded::pla()).unwrap();
 /// let noise = NoiseParams::at_level(2.0); // twice the default envelope
 /// assert_eq!(noise.obstacle_shift, 2.0 * NoiseParams::default().obstacle_shift);

@@ -27,7 +27,7 @@
 //! }
 //!
 //! let model = ModelParams::default();
-//! let task = Task::new(World::builtin("convex", &model).unwrap().unwrap(), model).unwrap();
+//! let task = Task::new(World::builtin("convex", &model).unwrap(), model).unwrap();
 //! let controller = Controller::from_pla(&handcoded::pla()).unwrap();
 //! let mut rotations = Rotations(0);
 //! let episode = task.run(&controller, &mut rotations);
@@ -223,7 +223,7 @@ impl Task {
     /// use gatebot_core::prelude::*;
     ///
     /// let model = ModelParams::default();
-    /// let task = Task::new(World::builtin("concave", &model).unwrap().unwrap(), model).unwrap();
+    /// let task = Task::new(World::builtin("concave", &model).unwrap(), model).unwrap();
     /// let controller = Controller::from_pla(&handcoded::pla()).unwrap();
     /// let (episode, assessed) = (task.evaluate(&controller), task.assess(&controller));
     /// assert_eq!(assessed.episode, episode);
@@ -243,7 +243,7 @@ impl Task {
     #[cfg(test)]
     pub(crate) fn builtin(name: &str) -> Self {
         let model = ModelParams::default();
-        let world = World::builtin(name, &model).unwrap().unwrap();
+        let world = World::builtin(name, &model).unwrap();
         Self::new(world, model).unwrap()
     }
 }
@@ -759,7 +759,7 @@ target = { x = 3.0, y = 2.0 }
         let model = ModelParams::default();
         let mut rng = crate::rng::Prng::seed_from_u64(16);
         for name in ["convex", "concave"] {
-            let world = World::builtin(name, &model).unwrap().unwrap();
+            let world = World::builtin(name, &model).unwrap();
             let t = Task::new(world, model).unwrap();
             let mut controllers: Vec<Controller> =
                 (0..40).map(|_| random_controller(&mut rng)).collect();
@@ -792,7 +792,7 @@ target = { x = 3.0, y = 2.0 }
         let model = ModelParams::default();
         let mut rng = crate::rng::Prng::seed_from_u64(41);
         for name in ["convex", "concave"] {
-            let world = World::builtin(name, &model).unwrap().unwrap();
+            let world = World::builtin(name, &model).unwrap();
             let plain = Task::new(world, model).unwrap();
             let counter = ReuseCounter::default();
             let memo = plain.clone().with_leg_reuse(&counter);

@@ -25,7 +25,7 @@ pub const SOUND_MOTORS: [f64; 2] = [1.0, 1.0];
 /// }
 ///
 /// let model = ModelParams::default();
-/// let task = Task::new(World::builtin("concave", &model).unwrap().unwrap(), model).unwrap();
+/// let task = Task::new(World::builtin("concave", &model).unwrap(), model).unwrap();
 /// let controller = Controller::from_pla(&handcoded::pla()).unwrap();
 /// // the exact model: every draw the task itself
 /// assert_eq!(legs(&Exact, &task, &controller), [task.assess(&controller).legs; 3]);
@@ -62,7 +62,7 @@ pub trait WorldModel: Sync {
 /// use gatebot_core::prelude::*;
 ///
 /// let model = ModelParams::default();
-/// let task = Task::new(World::builtin("convex", &model).unwrap().unwrap(), model).unwrap();
+/// let task = Task::new(World::builtin("convex", &model).unwrap(), model).unwrap();
 /// let weak = Exact.with_motors(&task, 0, [1.0, 0.5]); // the right wheel at half speed
 /// assert_eq!(weak.simulator().wheel_gains(), [1.0, 0.5]);
 /// assert_eq!(weak.restarts(), task.restarts());

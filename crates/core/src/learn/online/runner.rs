@@ -23,7 +23,7 @@ use crate::sim::world_model::WorldModel;
 /// use gatebot_core::sim::world_model::Exact;
 ///
 /// let model = ModelParams::default();
-/// let task = Task::new(World::builtin("convex", &model).unwrap().unwrap(), model).unwrap();
+/// let task = Task::new(World::builtin("convex", &model).unwrap(), model).unwrap();
 /// let params = OnlineParams { max_legs: 64, ..OnlineParams::default() };
 /// let start = Some(gatebot_core::ehw::handcoded::pla());
 /// // the exact simulator stands in for reality; the hand-coded table completes every leg
@@ -103,7 +103,7 @@ mod tests {
 
     fn task(name: &str) -> Task {
         let model = ModelParams::default();
-        Task::new(World::builtin(name, &model).unwrap().unwrap(), model).unwrap()
+        Task::new(World::builtin(name, &model).unwrap(), model).unwrap()
     }
 
     /// Small runs in the exact model on the map (no training noise there: faster, and what

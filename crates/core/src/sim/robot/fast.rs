@@ -184,9 +184,7 @@ mod tests {
 
     /// The built-in `concave` world for a robot of `model`.
     fn concave(model: &ModelParams) -> crate::sim::world::World {
-        crate::sim::world::World::builtin("concave", model)
-            .unwrap()
-            .unwrap()
+        crate::sim::world::World::builtin("concave", model).unwrap()
     }
 
     #[test]
@@ -276,9 +274,7 @@ mod tests {
         let (mut random, mut boundary) = (0, 0);
         for group in crate::sim::world::GROUPS {
             for (name, _) in group.worlds {
-                let world = crate::sim::world::World::builtin(name, &model)
-                    .unwrap()
-                    .unwrap();
+                let world = crate::sim::world::World::builtin(name, &model).unwrap();
                 let s = Scene::new(world.edges(), world.target, &model);
                 for _ in 0..12_000 {
                     let frame = at(

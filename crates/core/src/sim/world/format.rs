@@ -8,7 +8,7 @@ use crate::sim::geom::{Segment, Vec2, point_in_polygon, polygon_area2};
 use crate::sim::params::ModelParams;
 use crate::sim::robot::Pose;
 
-use super::shipped::builtin;
+use super::shipped::{builtin, builtin_names};
 
 /// A world file that is malformed or describes an impossible world; the field is a path into
 /// the file: `obstacle[2].points[1]`, `start`, `arena.width`.
@@ -153,9 +153,24 @@ impl World {
         Ok(world)
     }
 
-    /// A built-in world by name.
-    pub fn builtin(name: &str, model: &ModelParams) -> Option<Result<Self, WorldError>> {
-        builtin(name).map(|text| Self::from_toml(text, name, model))
+    /// A built-in world by name (a built-in, test or held-out world: [`builtin_names`]).
+    ///
+    /// # Errors
+    ///
+    /// A [`FieldError`] naming `world` when no world has that name, listing those that do; a
+    /// shipped world is tested to read, and fails only for a robot `model` it does not fit
+    /// (its new positions, as [`World::from_toml`]).
+    pub fn builtin(name: &str, model: &ModelParams) -> Result<Self, WorldError> {
+        match builtin(name) {
+            Some(text) => Self::from_toml(text, name, model),
+            None => Err(FieldError::new(
+                "world",
+                format!(
+                    "no built-in world is named `{name}` (built-in: {})",
+                    builtin_names()
+                ),
+            )),
+        }
     }
 
     /// The world as a world file (SPEC §3), after a header of `#` comment lines. Headings are
@@ -516,9 +531,7 @@ mod tests {
     #[test]
     fn builtin_worlds_are_valid() {
         for (name, _) in BUILTIN {
-            let w = World::builtin(name, &ModelParams::default())
-                .unwrap()
-                .unwrap();
+            let w = World::builtin(name, &ModelParams::default()).unwrap();
             assert_eq!(w.name, name);
         }
     }
