@@ -1,4 +1,4 @@
-//! Checkpoints: any JSON state is refused with a `CheckpointError` or resumes to a state that
+//! Checkpoints: any JSON state is refused with a `FieldError` or resumes to a state that
 //! continues for a generation without panicking.
 #![no_main]
 

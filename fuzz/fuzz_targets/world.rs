@@ -1,4 +1,4 @@
-//! World validation and one short episode: any text either is refused with a `WorldError` or
+//! World validation and one short episode: any text either is refused with a `FieldError` or
 //! gives a world in which the hand-coded controller runs an episode without panicking.
 #![no_main]
 

@@ -1,8 +1,7 @@
 //! The one error of a field: every error of a world file, a recipe, a parameter or a
 //! checkpoint names the field it is about and why, so that the command-line tool can print one
-//! line: `FILE: FIELD: reason`. Each module names it for what it checks (`WorldError`,
-//! `ParamError`, `RecipeError`, `CheckpointError`); errors of another shape sit beside their
-//! module (`ControllerError` in `ehw::pla`, `ConfigError` in `learn::params`).
+//! line: `FILE: FIELD: reason`. It goes by this one name everywhere; errors of another shape
+//! sit beside their module (`ControllerError` in `ehw::pla`, `ConfigError` in `learn::params`).
 //!
 //! Beside it, what every TOML file's errors share: [`line_column`] of a place, and
 //! [`misplaced_key`], the hint for a top-level key written after a table header.

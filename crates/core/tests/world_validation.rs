@@ -4,8 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
+use gatebot_core::error::FieldError;
 use gatebot_core::sim::params::ModelParams;
-use gatebot_core::sim::world::WorldError;
 use gatebot_core::sim::world::{RESTARTS, World};
 
 fn corpus_dir(kind: &str) -> PathBuf {
@@ -14,7 +14,7 @@ fn corpus_dir(kind: &str) -> PathBuf {
         .join(kind)
 }
 
-fn parse(text: &str) -> Result<World, WorldError> {
+fn parse(text: &str) -> Result<World, FieldError> {
     World::from_toml(text, "file", &ModelParams::default())
 }
 

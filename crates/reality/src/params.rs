@@ -12,8 +12,8 @@
 //! rings, a few degrees on a camera's bearing, a few centimetres on obstacles placed by hand).
 //! They are the envelope to test against, to be replaced by figures measured on a robot.
 
+use gatebot_core::error::FieldError;
 use gatebot_core::learn::params::{ConfigError, config_toml_error};
-use gatebot_core::sim::params::ParamError;
 use serde::{Deserialize, Serialize};
 
 /// How reality differs from the exact model. Lengths in metres, times in seconds, angles in
@@ -136,9 +136,9 @@ impl RealityParams {
     }
 
     /// Checks every field's range; the error names `reality.FIELD`.
-    pub fn validate(&self) -> Result<(), ParamError> {
+    pub fn validate(&self) -> Result<(), FieldError> {
         let bad =
-            |field: &str, reason: &str| Err(ParamError::new(format!("reality.{field}"), reason));
+            |field: &str, reason: &str| Err(FieldError::new(format!("reality.{field}"), reason));
         let within = |v: f64, lo: f64, hi: f64| v.is_finite() && (lo..=hi).contains(&v);
         if !within(self.physics_hz, 10.0, 10_000.0) {
             return bad("physics_hz", "must be a number in 10..=10000");

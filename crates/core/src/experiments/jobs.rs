@@ -9,12 +9,13 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+use crate::error::FieldError;
 use crate::experiments::online::OnlineDef;
 use crate::experiments::plan::Plan;
 use crate::experiments::reproduce::{self, Experiment, RandomSearch, SeedRun};
 use crate::learn::evolve::State;
 use crate::learn::params::GaParams;
-use crate::sim::params::{ModelParams, ParamError};
+use crate::sim::params::ModelParams;
 use crate::sim::task::Task;
 use crate::sim::world;
 use crate::sim::worldgen::Recipe;
@@ -67,7 +68,7 @@ impl EvolutionDef {
         tasks: &BTreeMap<String, Task>,
         leg_reuse: bool,
         after: impl FnMut(&State),
-    ) -> Result<SeedRun, ParamError> {
+    ) -> Result<SeedRun, FieldError> {
         let experiment = &self.experiment;
         if experiment.generated.is_some() {
             let model = ModelParams::default();
@@ -125,7 +126,7 @@ impl SearchDef {
     }
 
     /// Runs the search in `task`, the task of its world.
-    pub fn run(&self, task: &Task) -> Result<RandomSearch, ParamError> {
+    pub fn run(&self, task: &Task) -> Result<RandomSearch, FieldError> {
         reproduce::random_search(task, &self.ga, self.seed, self.budget)
     }
 }

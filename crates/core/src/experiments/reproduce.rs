@@ -15,11 +15,12 @@ use serde::{Deserialize, Serialize};
 use crate::ehw::minimize::{self, Function, MinimizeError};
 use crate::ehw::pla::{ControllerError, Pla};
 use crate::ehw::states::StateSet;
+use crate::error::FieldError;
 use crate::learn::evolve::{Draws, Evolution, GenerationStats, State};
 use crate::learn::ga;
 use crate::learn::params::{GaParams, MutationWeights, Selection, TrainParams, is_zero};
 use crate::sim::noisy::NoiseParams;
-use crate::sim::params::{ModelParams, ParamError};
+use crate::sim::params::ModelParams;
 use crate::sim::task::{Controller, LegVisit, Task};
 use crate::sim::world::RESTARTS;
 use crate::sim::worldgen::Recipe;
@@ -311,7 +312,7 @@ pub fn evolve_seed(
     seed: u64,
     leg_reuse: bool,
     after: impl FnMut(&State),
-) -> Result<SeedRun, ParamError> {
+) -> Result<SeedRun, FieldError> {
     let evolution = Evolution::new(task.clone(), experiment.ga, seed)?
         .also_in(also)
         .with_leg_reuse(leg_reuse);
@@ -335,7 +336,7 @@ pub fn evolve_generated(
     seed: u64,
     leg_reuse: bool,
     after: impl FnMut(&State),
-) -> Result<SeedRun, ParamError> {
+) -> Result<SeedRun, FieldError> {
     let train = experiment.generated.unwrap_or_default();
     let draws = Draws {
         recipe: Recipe::mixture(),
@@ -436,7 +437,7 @@ pub fn random_search(
     ga: &GaParams,
     seed: u64,
     budget: u64,
-) -> Result<RandomSearch, ParamError> {
+) -> Result<RandomSearch, FieldError> {
     const BATCH: usize = 64;
     let mut search = RandomSearch {
         world: task.world().name.clone(),
@@ -457,7 +458,7 @@ pub fn random_search(
                 Ok(task
                     .evaluate(&Controller::from_pla(&pla).expect("ga::sample draws robot-sized")))
             })
-            .collect::<Result<_, ParamError>>()?;
+            .collect::<Result<_, FieldError>>()?;
         next += BATCH;
         for eval in batch {
             if search.steps >= budget {

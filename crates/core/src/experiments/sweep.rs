@@ -22,7 +22,7 @@ use crate::error::FieldError;
 use crate::experiments::reproduce::{self, Experiment, SeedRun};
 use crate::learn::evolve::State;
 use crate::learn::params::{ConfigError, GaParams, RunConfig};
-use crate::sim::params::{ModelParams, ParamError};
+use crate::sim::params::ModelParams;
 use crate::sim::task::Task;
 use crate::sim::world::{self, World};
 
@@ -270,7 +270,7 @@ impl SweepDef {
     }
 
     /// Runs the evolution, calling `after` after every generation.
-    pub fn run(&self, after: impl FnMut(&State)) -> Result<SeedRun, ParamError> {
+    pub fn run(&self, after: impl FnMut(&State)) -> Result<SeedRun, FieldError> {
         let world = World::from_toml(&self.world_text, &self.world, &self.model)?;
         let task = Task::new(world, self.model)?;
         let experiment = Experiment {

@@ -28,7 +28,7 @@ use crate::learn::replay::Replay;
 use crate::rng;
 use crate::sim::memo::{ReuseCounter, ReuseStats};
 use crate::sim::noisy::{NoiseParams, Noisy};
-use crate::sim::params::{ModelParams, ParamError};
+use crate::sim::params::ModelParams;
 use crate::sim::simulator::Simulator;
 use crate::sim::task::{Controller, Evaluation, Outcome, Task};
 use crate::sim::world::RESTARTS;
@@ -36,10 +36,6 @@ use crate::sim::world::RESTARTS;
 mod draws;
 pub use draws::{Draws, VALIDATION_WORLDS};
 use draws::{draw, validation_worlds};
-
-/// A checkpoint whose state does not fit the run it claims to continue; the field is the
-/// checkpoint state's: `population`, `history`, `generation`.
-pub type CheckpointError = FieldError;
 
 /// One line of `generations.csv`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -254,9 +250,9 @@ impl Evolution {
     ///
     /// # Errors
     ///
-    /// A [`ParamError`] naming the first field of `ga` out of its range (`ga.population`,
+    /// A [`FieldError`] naming the first field of `ga` out of its range (`ga.population`,
     /// `ga.tournament`, …), as [`GaParams::validate`] finds it.
-    pub fn new(task: Task, ga: GaParams, seed: u64) -> Result<Self, ParamError> {
+    pub fn new(task: Task, ga: GaParams, seed: u64) -> Result<Self, FieldError> {
         ga.validate()?;
         let reuse = ReuseCounter::default();
         Ok(Self {
@@ -278,10 +274,10 @@ impl Evolution {
     ///
     /// # Errors
     ///
-    /// A [`ParamError`] naming `worlds` when `tasks` is empty; else [`Evolution::new`]'s.
-    pub fn in_worlds(tasks: Vec<Task>, ga: GaParams, seed: u64) -> Result<Self, ParamError> {
+    /// A [`FieldError`] naming `worlds` when `tasks` is empty; else [`Evolution::new`]'s.
+    pub fn in_worlds(tasks: Vec<Task>, ga: GaParams, seed: u64) -> Result<Self, FieldError> {
         let Some(first) = tasks.first().cloned() else {
-            return Err(ParamError::new("worlds", "at least one world is needed"));
+            return Err(FieldError::new("worlds", "at least one world is needed"));
         };
         let evolution = Self::new(first, ga, seed)?;
         Ok(Self {
@@ -300,7 +296,7 @@ impl Evolution {
     ///
     /// # Errors
     ///
-    /// A [`ParamError`] naming, in this order: `train.worlds` when `draws.count` is not in
+    /// A [`FieldError`] naming, in this order: `train.worlds` when `draws.count` is not in
     /// 1..=10000; `train.replay` when `draws.replay` is not in 0..=1; `recipe` when the recipe
     /// does not validate or the generator cannot make a single world of it; else
     /// [`Evolution::new`]'s.
@@ -309,20 +305,20 @@ impl Evolution {
         model: ModelParams,
         ga: GaParams,
         seed: u64,
-    ) -> Result<Self, ParamError> {
+    ) -> Result<Self, FieldError> {
         if !(1..=10_000).contains(&draws.count) {
-            return Err(ParamError::new("train.worlds", "must be in 1..=10000"));
+            return Err(FieldError::new("train.worlds", "must be in 1..=10000"));
         }
         if !(0.0..=1.0).contains(&draws.replay) {
-            return Err(ParamError::new("train.replay", "must be a share in 0..=1"));
+            return Err(FieldError::new("train.replay", "must be a share in 0..=1"));
         }
         draws
             .recipe
             .validate()
-            .map_err(|e| ParamError::new("recipe", e.to_string()))?;
+            .map_err(|e| FieldError::new("recipe", e.to_string()))?;
         let first = draw(&draws, &model, seed, 0, draws.count);
         let Some((_, task)) = first.first().cloned() else {
-            return Err(ParamError::new(
+            return Err(FieldError::new(
                 "recipe",
                 "the generator cannot make a single world of it",
             ));
@@ -551,22 +547,22 @@ impl Evolution {
     ///
     /// # Errors
     ///
-    /// A [`CheckpointError`] naming the first field that does not fit: `seed` (not the
+    /// A [`FieldError`] naming the first field that does not fit: `seed` (not the
     /// run's), `population` (not `ga.population` individuals), `generation` (not below
     /// `ga.generations`), `history` (not generations 0..=`generation` in order),
     /// `best_generation` (later than `generation`), `population[i]` (bits that do not decode
     /// as a robot-sized PLA of `ga.rows` rows), `replay` (given to a run that replays no
     /// worlds, or missing from one that does), `replay.current` (worlds the recipe does not
     /// make), `best` or `champion` (bits that do not decode).
-    pub fn resume(&self, checkpoint: &Checkpoint) -> Result<State, CheckpointError> {
+    pub fn resume(&self, checkpoint: &Checkpoint) -> Result<State, FieldError> {
         if checkpoint.seed != self.seed {
-            return Err(CheckpointError::new(
+            return Err(FieldError::new(
                 "seed",
                 format!("is {}, the run's is {}", checkpoint.seed, self.seed),
             ));
         }
         if checkpoint.population.len() != self.ga.population {
-            return Err(CheckpointError::new(
+            return Err(FieldError::new(
                 "population",
                 format!(
                     "holds {} individuals, the run has {}",
@@ -576,7 +572,7 @@ impl Evolution {
             ));
         }
         if checkpoint.generation >= self.ga.generations {
-            return Err(CheckpointError::new(
+            return Err(FieldError::new(
                 "generation",
                 format!(
                     "{} is beyond the run's {} generations",
@@ -590,7 +586,7 @@ impl Evolution {
             .enumerate()
             .all(|(g, h)| h.generation as usize == g);
         if checkpoint.history.len() != checkpoint.generation as usize + 1 || !numbered {
-            return Err(CheckpointError::new(
+            return Err(FieldError::new(
                 "history",
                 format!(
                     "must hold generations 0..={} in order",
@@ -599,14 +595,14 @@ impl Evolution {
             ));
         }
         if checkpoint.best_generation > checkpoint.generation {
-            return Err(CheckpointError::new(
+            return Err(FieldError::new(
                 "best_generation",
                 "is later than the checkpoint's generation",
             ));
         }
         let decode = |field: &str, bits: &str| {
             Pla::from_bit_string(self.ga.rows, Pla::ROBOT_INPUTS, Pla::ROBOT_OUTPUTS, bits)
-                .map_err(|e| CheckpointError::new(field, e.to_string()))
+                .map_err(|e| FieldError::new(field, e.to_string()))
         };
         let population = checkpoint
             .population
@@ -624,21 +620,18 @@ impl Evolution {
                     .worlds_at(draws, &replay.current)
                     .filter(|s| s.len() == replay.current.len() && !s.is_empty())
                     .ok_or_else(|| {
-                        CheckpointError::new(
-                            "replay.current",
-                            "names worlds the recipe does not make",
-                        )
+                        FieldError::new("replay.current", "names worlds the recipe does not make")
                     })?;
                 (sample, Some(replay.clone()))
             }
             (Some(_), None) => {
-                return Err(CheckpointError::new(
+                return Err(FieldError::new(
                     "replay",
                     "is missing: the run replays worlds",
                 ));
             }
             (None, Some(_)) => {
-                return Err(CheckpointError::new(
+                return Err(FieldError::new(
                     "replay",
                     "is given: the run replays no worlds",
                 ));

@@ -10,9 +10,10 @@
 use rand::{RngExt, SeedableRng};
 
 use crate::ehw::pla::{ControllerError, Pla, Row};
+use crate::error::FieldError;
 use crate::learn::params::{GaParams, MutationReading, MutationWeights};
 pub use crate::rng::Prng;
-use crate::sim::params::{ParamError, probability};
+use crate::sim::params::probability;
 
 /// What a random stream is used for; part of its key.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -47,7 +48,7 @@ pub fn stream(seed: u64, generation: u32, individual: usize, purpose: Purpose) -
 /// # Errors
 ///
 /// As [`random_individual`]: `ga.rows` out of range, or `ga.init_or` not a probability.
-pub fn sample(seed: u64, i: usize, ga: &GaParams) -> Result<Pla, ParamError> {
+pub fn sample(seed: u64, i: usize, ga: &GaParams) -> Result<Pla, FieldError> {
     let mut rng = stream(seed, 0, i, Purpose::Sample);
     random_individual(&mut rng, ga, Pla::ROBOT_INPUTS, Pla::ROBOT_OUTPUTS)
 }
@@ -66,19 +67,19 @@ pub fn random_individual(
     ga: &GaParams,
     inputs: usize,
     outputs: usize,
-) -> Result<Pla, ParamError> {
+) -> Result<Pla, FieldError> {
     let mut pla = Pla::empty(ga.rows, inputs, outputs).map_err(|e| match e {
         ControllerError::Size {
             field,
             value,
             min,
             max,
-        } => ParamError::new(
+        } => FieldError::new(
             if field == "rows" { "ga.rows" } else { field },
             format!("{value} is out of range {min}..={max}"),
         ),
         // Pla::empty checks the sizes alone
-        other => ParamError::new("ga.rows", other.to_string()),
+        other => FieldError::new("ga.rows", other.to_string()),
     })?;
     probability("ga.init_or", ga.init_or)?;
     for row in pla.rows_mut() {

@@ -6,8 +6,9 @@ use serde::de::IgnoredAny;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+use crate::error::FieldError;
 use crate::error::{line_column, misplaced_key};
-use crate::sim::params::{ModelParams, ParamError, probability};
+use crate::sim::params::{ModelParams, probability};
 
 /// Relative weights of the five mutation kinds of paper §6.1.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -147,7 +148,7 @@ impl GaParams {
     ///
     /// # Errors
     ///
-    /// A [`ParamError`] naming the first field out of its range, in this order:
+    /// A [`FieldError`] naming the first field out of its range, in this order:
     /// `ga.population` (2..=10000), `ga.rows` (1..=[`Limits::MAX_ROWS`]), `ga.tournament`
     /// (1..=population), `ga.mutation_rate`, `ga.crossover`, `ga.init_direct`, `ga.init_inverse`
     /// and `ga.init_or` (probabilities), `ga.init_direct` again when `init_direct +
@@ -155,18 +156,18 @@ impl GaParams {
     /// the AND or the OR array, or an infinite sum), `ga.generations` (1..=1000000).
     ///
     /// [`Limits::MAX_ROWS`]: crate::ehw::pla::Limits::MAX_ROWS
-    pub fn validate(&self) -> Result<(), ParamError> {
+    pub fn validate(&self) -> Result<(), FieldError> {
         if !(2..=10_000).contains(&self.population) {
-            return Err(ParamError::new("ga.population", "must be in 2..=10000"));
+            return Err(FieldError::new("ga.population", "must be in 2..=10000"));
         }
         if !(1..=crate::ehw::pla::Limits::MAX_ROWS).contains(&self.rows) {
-            return Err(ParamError::new(
+            return Err(FieldError::new(
                 "ga.rows",
                 format!("must be in 1..={}", crate::ehw::pla::Limits::MAX_ROWS),
             ));
         }
         if !(1..=self.population).contains(&self.tournament) {
-            return Err(ParamError::new(
+            return Err(FieldError::new(
                 "ga.tournament",
                 "must be in 1..=population",
             ));
@@ -181,7 +182,7 @@ impl GaParams {
             probability(field, p)?;
         }
         if self.init_direct + self.init_inverse > 1.0 {
-            return Err(ParamError::new(
+            return Err(FieldError::new(
                 "ga.init_direct",
                 "init_direct + init_inverse must not exceed 1",
             ));
@@ -189,7 +190,7 @@ impl GaParams {
         let w = self.mutation_weights.as_array();
         let (and, or) = (w[2] + w[3] + w[4], w[0] + w[1]);
         if w.iter().any(|x| !x.is_finite() || *x < 0.0) || and <= 0.0 || or <= 0.0 {
-            return Err(ParamError::new(
+            return Err(FieldError::new(
                 "ga.mutation_weights",
                 "weights must be finite and non-negative, with some weight on each array",
             ));
@@ -198,13 +199,13 @@ impl GaParams {
         if !total.is_finite() {
             // a drawn kind is a uniform number times the total: an infinite one picks the
             // last kind every time
-            return Err(ParamError::new(
+            return Err(FieldError::new(
                 "ga.mutation_weights",
                 format!("the weights must have a finite sum, found {total}"),
             ));
         }
         if !(1..=1_000_000).contains(&self.generations) {
-            return Err(ParamError::new("ga.generations", "must be in 1..=1000000"));
+            return Err(FieldError::new("ga.generations", "must be in 1..=1000000"));
         }
         Ok(())
     }
@@ -279,23 +280,23 @@ impl TrainParams {
     ///
     /// # Errors
     ///
-    /// A [`ParamError`] naming the first field out of its range: `train.worlds` (1..=10000),
+    /// A [`FieldError`] naming the first field out of its range: `train.worlds` (1..=10000),
     /// `train.redraw_every` (0..=1000000), `train.replay` (0..=1), `train.noise` (0..=4).
-    pub fn validate(&self) -> Result<(), ParamError> {
+    pub fn validate(&self) -> Result<(), FieldError> {
         if !(1..=10_000).contains(&self.worlds) {
-            return Err(ParamError::new("train.worlds", "must be in 1..=10000"));
+            return Err(FieldError::new("train.worlds", "must be in 1..=10000"));
         }
         if self.redraw_every > 1_000_000 {
-            return Err(ParamError::new(
+            return Err(FieldError::new(
                 "train.redraw_every",
                 "must be in 0..=1000000",
             ));
         }
         if !(0.0..=1.0).contains(&self.replay) {
-            return Err(ParamError::new("train.replay", "must be a share in 0..=1"));
+            return Err(FieldError::new("train.replay", "must be a share in 0..=1"));
         }
         if !(0.0..=4.0).contains(&self.noise) {
-            return Err(ParamError::new("train.noise", "must be a number in 0..=4"));
+            return Err(FieldError::new("train.noise", "must be a number in 0..=4"));
         }
         Ok(())
     }
@@ -349,9 +350,9 @@ impl RunConfig {
     ///
     /// # Errors
     ///
-    /// The first [`ParamError`] of [`ModelParams::validate`] (`model.*`),
+    /// The first [`FieldError`] of [`ModelParams::validate`] (`model.*`),
     /// [`GaParams::validate`] (`ga.*`) and [`TrainParams::validate`] (`train.*`).
-    pub fn validate(&self) -> Result<(), ParamError> {
+    pub fn validate(&self) -> Result<(), FieldError> {
         self.model.validate()?;
         self.ga.validate()?;
         self.train.validate()
@@ -397,7 +398,7 @@ pub enum ConfigError {
     },
     /// A parameter is out of its range.
     #[error(transparent)]
-    Param(#[from] ParamError),
+    Param(#[from] FieldError),
 }
 
 /// `line L, column C: `, or nothing without a place.
@@ -499,7 +500,7 @@ mod tests {
         let err = RunConfig::from_toml("[model]\nmax_steps = 0\n").unwrap_err();
         assert_eq!(
             err,
-            ConfigError::Param(ParamError::new("model.max_steps", "must be in 1..=1000000"))
+            ConfigError::Param(FieldError::new("model.max_steps", "must be in 1..=1000000"))
         );
     }
 

@@ -15,9 +15,9 @@ use crate::error::FieldError;
 use crate::learn::evolve::{Checkpoint, Draws, Evolution, State, VALIDATION_WORLDS};
 use crate::learn::params::RunConfig;
 use crate::sim::noisy::NoiseParams;
-use crate::sim::params::{ModelParams, ParamError};
+use crate::sim::params::ModelParams;
 use crate::sim::task::Task;
-use crate::sim::world::{self, RESTARTS, World, WorldError};
+use crate::sim::world::{self, RESTARTS, World};
 use crate::sim::worldgen::{self, Recipe};
 
 /// Longest name of a run in listed worlds that joins their names; longer, it is `worldsN`.
@@ -45,12 +45,12 @@ impl WorldSource {
     }
 
     /// The validated world.
-    pub fn world(&self, model: &ModelParams) -> Result<World, WorldError> {
+    pub fn world(&self, model: &ModelParams) -> Result<World, FieldError> {
         World::from_toml(&self.text, &self.default_name, model)
     }
 
     /// The task in the validated world (its 64 new positions made).
-    pub fn task(&self, model: ModelParams) -> Result<Task, WorldError> {
+    pub fn task(&self, model: ModelParams) -> Result<Task, FieldError> {
         Task::new(self.world(&model)?, model)
     }
 }
@@ -91,7 +91,7 @@ pub enum RunError {
         /// The world's spec ([`WorldSource::spec`]).
         spec: String,
         /// What is wrong with it.
-        error: WorldError,
+        error: FieldError,
     },
     /// Parameters the evolution refuses.
     #[error("{input}: {error}")]
@@ -99,7 +99,7 @@ pub enum RunError {
         /// Where the run trains ([`RunSpec::source`]).
         input: String,
         /// The parameter and what is wrong with it.
-        error: ParamError,
+        error: FieldError,
     },
     /// A run with neither a world nor training.
     #[error("run: names no world")]

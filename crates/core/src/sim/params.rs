@@ -6,10 +6,6 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::FieldError;
 
-/// A model parameter out of its range; `field` is named as in a config file
-/// (`model.step_length`, `ga.population`).
-pub type ParamError = FieldError;
-
 /// The simulated robot and task. Lengths in metres.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -48,16 +44,16 @@ impl ModelParams {
     }
 
     /// Checks every field's range.
-    pub fn validate(&self) -> Result<(), ParamError> {
+    pub fn validate(&self) -> Result<(), FieldError> {
         positive("model.robot_diameter", self.robot_diameter, 10.0)?;
         positive("model.sensor_range", self.sensor_range, 10.0)?;
         positive("model.step_length", self.step_length, self.robot_diameter)?;
         positive("model.reach_radius", self.reach_radius, 100.0)?;
         if !(1..=1_000_000).contains(&self.max_steps) {
-            return Err(ParamError::new("model.max_steps", "must be in 1..=1000000"));
+            return Err(FieldError::new("model.max_steps", "must be in 1..=1000000"));
         }
         if !(self.restart_clearance.is_finite() && (0.0..=10.0).contains(&self.restart_clearance)) {
-            return Err(ParamError::new(
+            return Err(FieldError::new(
                 "model.restart_clearance",
                 "must be in 0..=10 metres",
             ));
@@ -66,22 +62,22 @@ impl ModelParams {
     }
 }
 
-pub(crate) fn positive(field: &str, v: f64, max: f64) -> Result<(), ParamError> {
+pub(crate) fn positive(field: &str, v: f64, max: f64) -> Result<(), FieldError> {
     if v.is_finite() && v > 0.0 && v <= max {
         Ok(())
     } else {
-        Err(ParamError::new(
+        Err(FieldError::new(
             field,
             format!("must be a number in (0, {max}], found {v}"),
         ))
     }
 }
 
-pub(crate) fn probability(field: &str, p: f64) -> Result<(), ParamError> {
+pub(crate) fn probability(field: &str, p: f64) -> Result<(), FieldError> {
     if p.is_finite() && (0.0..=1.0).contains(&p) {
         Ok(())
     } else {
-        Err(ParamError::new(
+        Err(FieldError::new(
             field,
             format!("must be a probability in [0, 1], found {p}"),
         ))

@@ -39,11 +39,12 @@ use std::sync::Arc;
 
 use crate::ehw::pla::{ControllerError, Pla};
 use crate::ehw::states::StateSet;
+use crate::error::FieldError;
 use crate::sim::memo::{self, LegEnd, LegMemo, LegOutcome, MotionPlanes, ReuseCounter, StateBits};
 use crate::sim::params::ModelParams;
 use crate::sim::robot::{Motion, Pose, Scene};
 use crate::sim::simulator::Simulator;
-use crate::sim::world::{RESTARTS, World, WorldError};
+use crate::sim::world::{RESTARTS, World};
 
 use rayon::prelude::*;
 
@@ -213,7 +214,7 @@ impl Task {
     ///
     /// # Errors
     ///
-    /// A [`WorldError`] naming `restarts` when `world` lists no new positions and the free
+    /// A [`FieldError`] naming `restarts` when `world` lists no new positions and the free
     /// space reachable from its start holds fewer than 64 candidates for them
     /// ([`generate_restarts`](crate::sim::world::generate_restarts)).
     ///
@@ -229,7 +230,7 @@ impl Task {
     /// assert_eq!(assessed.episode, episode);
     /// assert!(assessed.legs >= episode.reaches); // and the later legs that reach on their own
     /// ```
-    pub fn new(world: World, model: ModelParams) -> Result<Self, WorldError> {
+    pub fn new(world: World, model: ModelParams) -> Result<Self, FieldError> {
         let scene = Scene::new(world.edges(), world.target, &model);
         Self::with_simulator(world, model, scene)
     }
@@ -259,7 +260,7 @@ impl<S: Simulator> Task<S> {
         world: World,
         model: ModelParams,
         simulator: S,
-    ) -> Result<Self, WorldError> {
+    ) -> Result<Self, FieldError> {
         let restarts = world.restart_positions(&model)?;
         Ok(Self {
             world,

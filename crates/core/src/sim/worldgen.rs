@@ -28,10 +28,6 @@ use crate::sim::params::ModelParams;
 use crate::sim::rules;
 use crate::sim::world::{World, polygon_edges};
 
-/// A world recipe that does not parse, is out of range, or from which no world can be made;
-/// the field is the recipe's (`arena_width`, `obstacles`, `shapes`; `line L` for bad syntax).
-pub type RecipeError = FieldError;
-
 /// The shapes an obstacle can take.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -199,11 +195,11 @@ const STREAM: u64 = 0x5747_454E; // "WGEN"
 
 impl Recipe {
     /// Parses a recipe's TOML text and validates it.
-    pub fn from_toml(text: &str) -> Result<Self, RecipeError> {
+    pub fn from_toml(text: &str) -> Result<Self, FieldError> {
         let recipe: Self = toml::from_str(text).map_err(|e| {
             // a recipe's only tables are its families, whose keys are a recipe's own
             let e = crate::sim::world::toml_error(text, &e, &[]);
-            RecipeError::new(e.field, e.reason)
+            FieldError::new(e.field, e.reason)
         })?;
         if !recipe.families.is_empty() {
             let outside = Self {
@@ -211,7 +207,7 @@ impl Recipe {
                 ..recipe.clone()
             };
             if outside != Self::default() {
-                return Err(RecipeError::new(
+                return Err(FieldError::new(
                     "family",
                     "a mixture's keys go inside its [[family]] tables, none before them",
                 ));
@@ -232,16 +228,16 @@ impl Recipe {
 
     /// Checks every range, and that the smallest arena can hold the fewest obstacles; of a
     /// mixture, every family (`family[i].FIELD`), none a mixture itself.
-    pub fn validate(&self) -> Result<(), RecipeError> {
+    pub fn validate(&self) -> Result<(), FieldError> {
         if !self.families.is_empty() {
             if self.families.len() > 64 {
-                return Err(RecipeError::new("family", "at most 64 families"));
+                return Err(FieldError::new("family", "at most 64 families"));
             }
             for (i, family) in self.families.iter().enumerate() {
                 let named =
-                    |e: RecipeError| RecipeError::new(format!("family[{i}].{}", e.field), e.reason);
+                    |e: FieldError| FieldError::new(format!("family[{i}].{}", e.field), e.reason);
                 if !family.families.is_empty() {
-                    return Err(named(RecipeError::new(
+                    return Err(named(FieldError::new(
                         "family",
                         "a family cannot be a mixture",
                     )));
@@ -257,13 +253,13 @@ impl Recipe {
         range("thickness", self.thickness, rules::MIN_WIDTH, 2.0)?;
         let [lo, hi] = self.obstacles;
         if lo > hi || hi > 500 {
-            return Err(RecipeError::new(
+            return Err(FieldError::new(
                 "obstacles",
                 format!("must be [min, max] with min <= max <= 500, found [{lo}, {hi}]"),
             ));
         }
         if !(self.min_gap.is_finite() && (0.3..=5.0).contains(&self.min_gap)) {
-            return Err(RecipeError::new(
+            return Err(FieldError::new(
                 "min_gap",
                 format!(
                     "must be in [0.3, 5] metres (the robot is 0.25 m wide), found {}",
@@ -272,19 +268,19 @@ impl Recipe {
             ));
         }
         if self.shapes.is_empty() {
-            return Err(RecipeError::new("shapes", "must name at least one shape"));
+            return Err(FieldError::new("shapes", "must name at least one shape"));
         }
         if self.targets.is_empty() {
-            return Err(RecipeError::new("targets", "must name at least one place"));
+            return Err(FieldError::new("targets", "must name at least one place"));
         }
         if !(0.0..=1.0).contains(&self.aligned) {
-            return Err(RecipeError::new(
+            return Err(FieldError::new(
                 "aligned",
                 format!("must be a share in [0, 1], found {}", self.aligned),
             ));
         }
         if self.size[0] < self.thickness[1] + 0.05 {
-            return Err(RecipeError::new(
+            return Err(FieldError::new(
                 "size",
                 format!(
                     "its min {} must exceed thickness's max {} by 0.05 at least (the arms of \
@@ -298,7 +294,7 @@ impl Recipe {
 
     /// The fewest obstacles must fit into the smallest arena: each needs its smallest
     /// footprint plus the gap around it.
-    fn validate_fit(&self) -> Result<(), RecipeError> {
+    fn validate_fit(&self) -> Result<(), FieldError> {
         if self.obstacles[0] == 0 {
             return Ok(());
         }
@@ -306,7 +302,7 @@ impl Recipe {
         let inner = (w - 2.0 * self.min_gap).min(h - 2.0 * self.min_gap);
         let smallest = self.smallest_extent();
         if inner < smallest {
-            return Err(RecipeError::new(
+            return Err(FieldError::new(
                 "obstacles",
                 format!(
                     "cannot fit: a {w} × {h} m arena with {} m gaps to the walls leaves no room \
@@ -319,7 +315,7 @@ impl Recipe {
         let room = (w - self.min_gap) * (h - self.min_gap);
         let fewest = f64::from(self.obstacles[0]);
         if fewest * footprint > room {
-            return Err(RecipeError::new(
+            return Err(FieldError::new(
                 "obstacles",
                 format!(
                     "cannot fit: {fewest} obstacles with {} m gaps need more than the {w} × {h} m \
@@ -355,7 +351,7 @@ pub fn training_seed(run_seed: u64, index: u64) -> u64 {
 
 /// The world of `seed` under `recipe` for a robot of `model`; its name is `gen-SEED`. The
 /// recipe must be valid ([`Recipe::validate`]).
-pub fn generate(recipe: &Recipe, seed: u64, model: &ModelParams) -> Result<World, RecipeError> {
+pub fn generate(recipe: &Recipe, seed: u64, model: &ModelParams) -> Result<World, FieldError> {
     let recipe = recipe.family_of(seed);
     let mut rng = Prng::seed_from_u64(seed);
     rng.set_stream(STREAM);
@@ -365,7 +361,7 @@ pub fn generate(recipe: &Recipe, seed: u64, model: &ModelParams) -> Result<World
             return Ok(world);
         }
     }
-    Err(RecipeError::new(
+    Err(FieldError::new(
         "recipe",
         format!("no valid world in {WORLD_TRIES} draws for seed {seed}: the recipe is too tight"),
     ))
@@ -741,11 +737,11 @@ fn is_simple(poly: &[Vec2]) -> bool {
     })
 }
 
-fn range(field: &str, [lo, hi]: [f64; 2], min: f64, max: f64) -> Result<(), RecipeError> {
+fn range(field: &str, [lo, hi]: [f64; 2], min: f64, max: f64) -> Result<(), FieldError> {
     if lo.is_finite() && hi.is_finite() && min <= lo && lo <= hi && hi <= max {
         Ok(())
     } else {
-        Err(RecipeError::new(
+        Err(FieldError::new(
             field,
             format!("must be [min, max] with {min} <= min <= max <= {max}, found [{lo}, {hi}]"),
         ))

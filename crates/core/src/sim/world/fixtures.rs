@@ -2,7 +2,8 @@
 
 use crate::sim::params::ModelParams;
 
-use super::format::{World, WorldError};
+use super::format::World;
+use crate::error::FieldError;
 
 pub(super) const GOOD: &str = r#"
 name = "tiny"
@@ -13,6 +14,6 @@ target = { x = 3.4, y = 2.0 }
 points = [[1.0, 1.0], [1.5, 1.0], [1.5, 1.5], [1.0, 1.5]]
 "#;
 
-pub(super) fn parse(text: &str) -> Result<World, WorldError> {
+pub(super) fn parse(text: &str) -> Result<World, FieldError> {
     World::from_toml(text, "file", &ModelParams::default())
 }

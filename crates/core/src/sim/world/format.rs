@@ -10,10 +10,6 @@ use crate::sim::robot::Pose;
 
 use super::shipped::{builtin, builtin_names};
 
-/// A world file that is malformed or describes an impossible world; the field is a path into
-/// the file: `obstacle[2].points[1]`, `start`, `arena.width`.
-pub type WorldError = FieldError;
-
 /// Number of new positions (restarts) of the task: the paper's 64.
 pub const RESTARTS: usize = 64;
 
@@ -105,7 +101,7 @@ impl World {
         text: &str,
         default_name: &str,
         model: &ModelParams,
-    ) -> Result<Self, WorldError> {
+    ) -> Result<Self, FieldError> {
         let raw: WorldToml = toml::from_str(text).map_err(|e| toml_error(text, &e, &TOP_LEVEL))?;
         for (i, o) in raw.obstacles.iter().enumerate() {
             for (k, p) in o.points.iter().enumerate() {
@@ -122,7 +118,7 @@ impl World {
         }
         let name = match raw.name {
             Some(name) if !is_plain_name(&name) => {
-                return Err(WorldError::new(
+                return Err(FieldError::new(
                     "name",
                     "must be 1 to 64 letters, digits, '-', '_' or '.', not starting with '.' \
                      (it names output directories)",
@@ -160,7 +156,7 @@ impl World {
     /// A [`FieldError`] naming `world` when no world has that name, listing those that do; a
     /// shipped world is tested to read, and fails only for a robot `model` it does not fit
     /// (its new positions, as [`World::from_toml`]).
-    pub fn builtin(name: &str, model: &ModelParams) -> Result<Self, WorldError> {
+    pub fn builtin(name: &str, model: &ModelParams) -> Result<Self, FieldError> {
         match builtin(name) {
             Some(text) => Self::from_toml(text, name, model),
             None => Err(FieldError::new(
@@ -256,25 +252,25 @@ impl World {
         self.obstacles.iter().any(|o| point_in_polygon(p, o))
     }
 
-    fn validate(&self, model: &ModelParams) -> Result<(), WorldError> {
+    fn validate(&self, model: &ModelParams) -> Result<(), FieldError> {
         for (field, v) in [("arena.width", self.width), ("arena.height", self.height)] {
             finite(field, v)?;
             if v <= 0.0 || v > MAX_ARENA_SIDE {
-                return Err(WorldError::new(
+                return Err(FieldError::new(
                     field,
                     format!("must be in (0, {MAX_ARENA_SIDE}] metres, found {v}"),
                 ));
             }
         }
         if self.obstacles.len() > MAX_OBSTACLES {
-            return Err(WorldError::new(
+            return Err(FieldError::new(
                 "obstacle",
                 format!("more than {MAX_OBSTACLES} obstacles"),
             ));
         }
         let edges: usize = self.obstacles.iter().map(Vec::len).sum();
         if edges > MAX_EDGES {
-            return Err(WorldError::new(
+            return Err(FieldError::new(
                 "obstacle",
                 format!("more than {MAX_EDGES} points in all"),
             ));
@@ -291,7 +287,7 @@ impl World {
             .iter()
             .position(|o| point_in_polygon(self.target, o))
         {
-            return Err(WorldError::new(
+            return Err(FieldError::new(
                 "target",
                 format!("lies inside obstacle[{i}]"),
             ));
@@ -299,7 +295,7 @@ impl World {
         self.validate_pose("start", &self.start, model)?;
         if let Some(restarts) = &self.restarts {
             if restarts.len() != RESTARTS {
-                return Err(WorldError::new(
+                return Err(FieldError::new(
                     "restarts",
                     format!(
                         "must list exactly {RESTARTS} positions, found {}",
@@ -317,16 +313,16 @@ impl World {
         Ok(())
     }
 
-    fn validate_polygon(&self, i: usize, poly: &[Vec2]) -> Result<(), WorldError> {
+    fn validate_polygon(&self, i: usize, poly: &[Vec2]) -> Result<(), FieldError> {
         let field = format!("obstacle[{i}].points");
         if poly.len() < 3 {
-            return Err(WorldError::new(
+            return Err(FieldError::new(
                 field,
                 format!("a polygon needs at least 3 points, found {}", poly.len()),
             ));
         }
         if poly.len() > MAX_POLYGON_POINTS {
-            return Err(WorldError::new(
+            return Err(FieldError::new(
                 field,
                 format!("more than {MAX_POLYGON_POINTS} points"),
             ));
@@ -337,7 +333,7 @@ impl World {
         let n = poly.len();
         for k in 0..n {
             if poly[k] == poly[(k + 1) % n] {
-                return Err(WorldError::new(
+                return Err(FieldError::new(
                     format!("{field}[{}]", (k + 1) % n),
                     "repeats the point before it",
                 ));
@@ -345,7 +341,7 @@ impl World {
         }
         let along = poly[1] - poly[0];
         if poly.iter().all(|p| (*p - poly[0]).cross(along) == 0.0) {
-            return Err(WorldError::new(field, "the polygon has zero area"));
+            return Err(FieldError::new(field, "the polygon has zero area"));
         }
         let edges = polygon_edges(poly);
         for a in 0..n {
@@ -358,7 +354,7 @@ impl World {
                     edges[a].intersects(&edges[b])
                 };
                 if crossing {
-                    return Err(WorldError::new(
+                    return Err(FieldError::new(
                         field,
                         format!("edges {a} and {b} cross: the polygon is not simple"),
                     ));
@@ -367,20 +363,20 @@ impl World {
         }
         let area = polygon_area2(poly) / 2.0;
         if area.abs() < 1e-9 {
-            return Err(WorldError::new(field, "the polygon has zero area"));
+            return Err(FieldError::new(field, "the polygon has zero area"));
         }
         Ok(())
     }
 
-    fn validate_point(&self, field: &str, p: Vec2) -> Result<(), WorldError> {
+    fn validate_point(&self, field: &str, p: Vec2) -> Result<(), FieldError> {
         finite(&format!("{field}.x"), p.x)?;
         finite(&format!("{field}.y"), p.y)?;
         self.inside_arena(field, p)
     }
 
-    fn inside_arena(&self, field: &str, p: Vec2) -> Result<(), WorldError> {
+    fn inside_arena(&self, field: &str, p: Vec2) -> Result<(), FieldError> {
         if p.x < 0.0 || p.x > self.width || p.y < 0.0 || p.y > self.height {
-            return Err(WorldError::new(
+            return Err(FieldError::new(
                 field,
                 format!(
                     "({}, {}) lies outside the {} × {} arena",
@@ -396,14 +392,14 @@ impl World {
         field: &str,
         pose: &Pose,
         model: &ModelParams,
-    ) -> Result<(), WorldError> {
+    ) -> Result<(), FieldError> {
         let p = pose.position();
         if let Some(i) = self.obstacles.iter().position(|o| point_in_polygon(p, o)) {
-            return Err(WorldError::new(field, format!("lies inside obstacle[{i}]")));
+            return Err(FieldError::new(field, format!("lies inside obstacle[{i}]")));
         }
         let clearance = self.clearance(p);
         if clearance < model.robot_radius() {
-            return Err(WorldError::new(
+            return Err(FieldError::new(
                 field,
                 format!(
                     "is {clearance:.3} m from a wall or obstacle, closer than the robot radius {:.3} m",
@@ -430,12 +426,12 @@ pub fn polygon_edges(points: &[Vec2]) -> Vec<Segment> {
 }
 
 /// Checks that `values` has as many numbers as `shape` (`[x, y]`) names.
-fn tuple(field: &str, values: &[f64], shape: &str) -> Result<(), WorldError> {
+fn tuple(field: &str, values: &[f64], shape: &str) -> Result<(), FieldError> {
     let expected = shape.split(',').count();
     if values.len() == expected {
         Ok(())
     } else {
-        Err(WorldError::new(
+        Err(FieldError::new(
             field,
             format!("must be {shape}, found {} numbers", values.len()),
         ))
@@ -443,10 +439,10 @@ fn tuple(field: &str, values: &[f64], shape: &str) -> Result<(), WorldError> {
 }
 
 /// A heading in degrees: finite and within ±[`MAX_HEADING_DEG`].
-fn heading(field: &str, degrees: f64) -> Result<(), WorldError> {
+fn heading(field: &str, degrees: f64) -> Result<(), FieldError> {
     finite(field, degrees)?;
     if degrees.abs() > MAX_HEADING_DEG {
-        return Err(WorldError::new(
+        return Err(FieldError::new(
             field,
             format!("must be within ±{MAX_HEADING_DEG}°, found {degrees:?}"),
         ));
@@ -454,25 +450,25 @@ fn heading(field: &str, degrees: f64) -> Result<(), WorldError> {
     Ok(())
 }
 
-fn finite(field: &str, v: f64) -> Result<(), WorldError> {
+fn finite(field: &str, v: f64) -> Result<(), FieldError> {
     if v.is_finite() {
         Ok(())
     } else {
-        Err(WorldError::new(
+        Err(FieldError::new(
             field,
             format!("must be a finite number, found {v}"),
         ))
     }
 }
 
-/// A TOML error as a one-line [`WorldError`]: the field is the key the message names (with
+/// A TOML error as a one-line [`FieldError`]: the field is the key the message names (with
 /// the table it sits in, when the error points at an inline table), else the key at the error's
 /// place; the reason carries the line and column, and the hint of [`misplaced_key`] when one
 /// of the `top_level` keys was written below a table header.
-pub(crate) fn toml_error(text: &str, e: &toml::de::Error, top_level: &[&str]) -> WorldError {
+pub(crate) fn toml_error(text: &str, e: &toml::de::Error, top_level: &[&str]) -> FieldError {
     let message = e.message().trim().replace('\n', " ");
     let Some(span) = e.span() else {
-        return WorldError::new("file", message);
+        return FieldError::new("file", message);
     };
     let (line, column) = line_column(text, span.start);
     let snippet = text.get(span.clone()).unwrap_or("").trim();
@@ -489,7 +485,7 @@ pub(crate) fn toml_error(text: &str, e: &toml::de::Error, top_level: &[&str]) ->
     };
     let hint = misplaced_key(text, span.start, &message, top_level)
         .map_or_else(String::new, |h| format!("; {h}"));
-    WorldError::new(
+    FieldError::new(
         field,
         format!("{message} (line {line}, column {column}){hint}"),
     )
@@ -561,7 +557,7 @@ mod tests {
         let err = parse(&GOOD.replace(start, "heading_deg = 1e300")).unwrap_err();
         assert_eq!(
             err,
-            WorldError::new("start.heading_deg", "must be within ±360°, found 1e300")
+            FieldError::new("start.heading_deg", "must be within ±360°, found 1e300")
         );
         let err = parse(&GOOD.replace(start, "heading_deg = -360.5")).unwrap_err();
         assert_eq!(err.field, "start.heading_deg");
@@ -581,7 +577,7 @@ mod tests {
         let err = parse(&listed).unwrap_err();
         assert_eq!(
             err,
-            WorldError::new(
+            FieldError::new(
                 "restarts[9].heading_deg",
                 "must be within ±360°, found 720.0"
             )

@@ -3,7 +3,7 @@
 //! positions the robot is moved to after each reach.
 //!
 //! [`World::from_toml`] parses the TOML world format and validates it completely; every
-//! rejection is a [`WorldError`] naming the field. The built-in worlds `convex`, `concave` and
+//! rejection is a [`FieldError`](crate::error::FieldError) naming the field. The built-in worlds `convex`, `concave` and
 //! `complex` follow the paper's worlds (a), (b) and (c) (Figs. 6, 9, 10).
 //!
 //! One concept a file: [`World`] with its TOML format and its validation (`format`), the
@@ -16,6 +16,6 @@ mod restarts;
 mod shipped;
 
 pub(crate) use format::toml_error;
-pub use format::{MAX_HEADING_DEG, RESTARTS, World, WorldError, polygon_edges};
+pub use format::{MAX_HEADING_DEG, RESTARTS, World, polygon_edges};
 pub use restarts::generate_restarts;
 pub use shipped::{BUILTIN, GROUPS, Group, HOLDOUT, TEST, builtin, builtin_names, group};
