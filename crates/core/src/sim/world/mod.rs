@@ -3,8 +3,8 @@
 //! positions the robot is moved to after each reach.
 //!
 //! [`World::from_toml`] parses the TOML world format and validates it completely; every
-//! rejection is a [`FieldError`](crate::error::FieldError) naming the field. The built-in worlds `convex`, `concave` and
-//! `complex` follow the paper's worlds (a), (b) and (c) (Figs. 6, 9, 10).
+//! rejection is a [`FieldError`](crate::error::FieldError) naming the field. The built-in
+//! worlds `convex`, `concave` and `complex` follow the paper's worlds (a), (b) and (c) (Figs. 6, 9, 10).
 //!
 //! One concept a file: [`World`] with its TOML format and its validation (`format`), the
 //! worlds gatebot ships (`shipped`), and the generated new positions (`restarts`).
