@@ -1,9 +1,9 @@
 //! # gatebot-python
 //!
-//! The `gatebot._gatebot` extension module: gatebot's worlds, controllers, tasks, evolution and
-//! a leg driven a motion at a time, for Python (PyO3; built into the `gatebot` wheel by
-//! maturin). The Python package `gatebot` (in `python/`) re-exports it and adds the Gymnasium
-//! environment `gatebot/Navigate-v0`.
+//! The `gatebot._gatebot` extension module: gatebot's worlds, controllers, tasks, evolution,
+//! a leg driven a motion at a time and N legs stepped together, for Python (PyO3; built into
+//! the `gatebot` wheel by maturin). The Python package `gatebot` (in `python/`) re-exports it
+//! and adds the Gymnasium environment `gatebot/Navigate-v0` and its vector environment.
 //!
 //! Everything here is a thin layer over the core: a number Python sees is the number the CLI
 //! prints, computed by the same functions (`gatebot run --json` is
@@ -22,6 +22,7 @@ use pyo3::types::{PyDict, PyList, PyTuple};
 mod controller;
 mod evolve;
 mod leg;
+mod legs;
 mod task;
 mod world;
 
@@ -96,6 +97,7 @@ fn _gatebot(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<controller::Controller>()?;
     m.add_class::<task::Task>()?;
     m.add_class::<leg::Leg>()?;
+    m.add_class::<legs::Legs>()?;
     m.add_function(wrap_pyfunction!(world::generate_world, m)?)?;
     m.add_function(wrap_pyfunction!(world::builtin_worlds, m)?)?;
     m.add_function(wrap_pyfunction!(evolve::evolve, m)?)?;

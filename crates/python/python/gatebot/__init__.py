@@ -10,7 +10,8 @@ computed by the same Rust code.
 >>> task.evaluate(gatebot.Controller.handcoded())["legs"]
 64
 
-Importing the package registers the Gymnasium environment ``gatebot/Navigate-v0``.
+Importing the package registers the Gymnasium environment ``gatebot/Navigate-v0``, whose
+vector environment (``gymnasium.make_vec``) is ``gatebot.vector.NavigateVectorEnv``.
 """
 
 from gatebot._gatebot import (
@@ -19,6 +20,7 @@ from gatebot._gatebot import (
     RESTARTS,
     Controller,
     Leg,
+    Legs,
     Task,
     World,
     __version__,
@@ -27,6 +29,7 @@ from gatebot._gatebot import (
     generate_world,
 )
 from gatebot.env import NavigateEnv, register_envs
+from gatebot.vector import NavigateVectorEnv
 
 __all__ = [
     "ARCHITECTURE_BITS",
@@ -34,7 +37,9 @@ __all__ = [
     "RESTARTS",
     "Controller",
     "Leg",
+    "Legs",
     "NavigateEnv",
+    "NavigateVectorEnv",
     "Task",
     "World",
     "__version__",

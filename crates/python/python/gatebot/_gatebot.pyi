@@ -102,6 +102,25 @@ class Leg:
     def render(self, scale: float = 1.0) -> npt.NDArray[np.uint8]:
         """The world and the path so far as an (H, W, 3) uint8 image."""
 
+class Legs:
+    """N legs in progress stepped together (the engine of ``gatebot.vector.NavigateVectorEnv``)."""
+
+    def __init__(self, tasks: list[Task], observation: str = "multibinary", threads: Optional[int] = None) -> None: ...
+    def __len__(self) -> int: ...
+    def max_steps(self) -> npt.NDArray[np.int64]: ...
+    def queue(self, env: int, legs: npt.NDArray[np.int64], clear: bool = False) -> None:
+        """Appends legs (0-63) to environment ``env``'s queue of restarts."""
+    def reset(
+        self, mask: Optional[npt.NDArray[np.bool_]] = None, legs: Optional[npt.NDArray[np.int64]] = None
+    ) -> tuple[npt.NDArray[Any], dict[str, Any], list[int]]:
+        """Restarts the robots of ``mask`` (all without it): ``(observations, info, hungry)``."""
+    def step(
+        self, actions: npt.NDArray[np.int64]
+    ) -> tuple[
+        npt.NDArray[Any], npt.NDArray[np.float64], npt.NDArray[np.bool_], npt.NDArray[np.bool_], dict[str, Any], list[int]
+    ]:
+        """One step of every robot (next-step autoreset): ``(obs, rewards, terminated, truncated, info, hungry)``."""
+
 def evolve(
     world: World,
     seed: int = 1,

@@ -37,6 +37,14 @@ from gatebot._gatebot import MOTIONS, RESTARTS, Leg, Task, World
 ENV_ID = "gatebot/Navigate-v0"
 
 
+def as_world(world: str | World) -> World:
+    """``world`` as a ``World``: a built-in name, TOML text or a file (text with a line break or
+    an ``=``, or a name ending ``.toml``), or a ``World`` itself."""
+    if isinstance(world, str):
+        return World.from_toml(world) if ("\n" in world or "=" in world or world.endswith(".toml")) else World.builtin(world)
+    return world
+
+
 class NavigateEnv(gym.Env):
     """One leg of gatebot's navigation task per episode (see the module's documentation).
 
@@ -56,8 +64,7 @@ class NavigateEnv(gym.Env):
         config: str | None = None,
         render_scale: float = 1.0,
     ):
-        if isinstance(world, str):
-            world = World.from_toml(world) if ("\n" in world or "=" in world or world.endswith(".toml")) else World.builtin(world)
+        world = as_world(world)
         if observation not in ("multibinary", "discrete"):
             raise ValueError(f"observation: {observation!r} is neither 'multibinary' nor 'discrete'")
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -123,6 +130,8 @@ class NavigateEnv(gym.Env):
 
 
 def register_envs() -> None:
-    """Registers ``gatebot/Navigate-v0`` with Gymnasium (done on ``import gatebot``)."""
+    """Registers ``gatebot/Navigate-v0`` with Gymnasium (done on ``import gatebot``), with
+    ``gatebot.vector.NavigateVectorEnv`` as its vector entry point, the one
+    ``gymnasium.make_vec`` takes by default."""
     if ENV_ID not in gym.registry:
-        gym.register(id=ENV_ID, entry_point="gatebot.env:NavigateEnv")
+        gym.register(id=ENV_ID, entry_point="gatebot.env:NavigateEnv", vector_entry_point="gatebot.vector:NavigateVectorEnv")
