@@ -59,15 +59,18 @@ def judged(result, tasks):
     return result
 
 
-def main(doc, learn, limit, default, what):
+def main(doc, learn, limit, default, what, **options):
     """A learner script's command line: `--world`, `--seed` and its limit (`--budget` or
-    `--generations`, passed to `learn` under that name); prints the judged result."""
+    `--generations`, passed to `learn` under that name), and the integer `options` given as
+    `name=(default, help)`, passed to `learn` by name too; prints the judged result."""
     parser = argparse.ArgumentParser(description=doc.splitlines()[0])
     parser.add_argument("--world", default="concave")
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument(f"--{limit}", type=int, default=default, help=what)
+    for name, (value, help) in options.items():
+        parser.add_argument(f"--{name}", type=int, default=value, help=help)
     args = parser.parse_args()
-    result = learn(args.world, args.seed, **{limit: getattr(args, limit)})
+    result = learn(args.world, args.seed, **{name: getattr(args, name) for name in [limit, *options]})
     report(judged(result, unseen_tasks()))
 
 

@@ -7,16 +7,26 @@ as the GA's episode drives them; every `--check-every` legs the greedy table (ar
 evaluated on the whole task, and the run stops when it completes all 64 legs or the budget of
 robot steps of experience runs out. The checks' own steps are counted apart.
 
+With `--envs N` (N > 1) the same learner runs on the vector environment
+`gatebot.vector.NavigateVectorEnv` of N robots: each step takes N transitions at once, and each
+(state, motion) pair of the batch moves by `alpha` times the mean of its temporal-difference
+errors in the batch (so a pair met many times in one batch takes one step, not many); legs are
+drawn by the environment's seeded generators rather than in turn.
+
     python qlearning.py --world concave --seed 1 --budget 2000000
+    python qlearning.py --world concave --seed 1 --budget 2000000 --envs 256
 """
 
 import numpy as np
 
 import gatebot
 from common import Clock, main
+from gatebot.vector import NavigateVectorEnv
 
 
-def learn(world="concave", seed=1, budget=2_000_000, alpha=0.2, gamma=0.99, epsilon=0.1, check_every=64):
+def learn(world="concave", seed=1, budget=2_000_000, alpha=0.2, gamma=0.99, epsilon=0.1, check_every=64, envs=1):
+    if envs > 1:
+        return learn_vector(world, seed, budget, alpha, gamma, epsilon, check_every, envs)
     env = gatebot.NavigateEnv(world, observation="discrete")
     rng = np.random.default_rng(seed)
     q = np.zeros((256, 8))
@@ -58,5 +68,56 @@ def learn(world="concave", seed=1, budget=2_000_000, alpha=0.2, gamma=0.99, epsi
     }
 
 
+def learn_vector(world, seed, budget, alpha, gamma, epsilon, check_every, envs):
+    """`learn` on `envs` robots at once (see the module's documentation)."""
+    env = NavigateVectorEnv(envs, world, observation="discrete", seed=seed)
+    task = env.tasks[0]
+    rng = np.random.default_rng(seed)
+    q = np.zeros((256, 8))
+    steps = legs = check_steps = 0
+    clock = Clock()
+    state, _ = env.reset()
+    restarting = np.zeros(envs, dtype=bool)
+    solved, table, best, next_check = False, q.argmax(1).astype(np.uint8), -1, check_every
+    while steps < budget and not solved:
+        row = q[state]
+        ties = (row == row.max(axis=1, keepdims=True)) * (1.0 + rng.random(row.shape))
+        explore = rng.random(envs) < epsilon
+        action = np.where(explore, rng.integers(8, size=envs), ties.argmax(axis=1))
+        after, reward, terminated, truncated, _ = env.step(action)
+        # the autoreset's restarts took no motion: no transition to learn from
+        moved = ~restarting
+        s, a = state[moved], action[moved]
+        target = reward[moved] + gamma * q[after[moved]].max(axis=1) * ~terminated[moved]
+        pair = s * 8 + a
+        errors = np.bincount(pair, weights=target - q[s, a], minlength=256 * 8)
+        counts = np.bincount(pair, minlength=256 * 8)
+        met = counts > 0
+        q.reshape(-1)[met] += alpha * errors[met] / counts[met]
+        steps += int(moved.sum())
+        restarting = terminated | truncated
+        legs += int(restarting.sum())
+        state = after
+        if legs >= next_check or steps >= budget:
+            next_check = legs + check_every
+            greedy = q.argmax(1).astype(np.uint8)
+            result = task.evaluate_table(greedy)
+            check_steps += result["steps"]
+            if result["legs"] > best:
+                best, table = result["legs"], greedy
+            solved = result["legs"] == gatebot.RESTARTS
+    return {
+        "learner": f"Q-learning (tabular, 256 × 8) on {envs} robots at once",
+        "world": world,
+        "seed": seed,
+        "solved": solved,
+        "robot_steps": steps,
+        "check_steps": check_steps,
+        "legs": best,
+        "seconds": clock.seconds(),
+        "table": table,
+    }
+
+
 if __name__ == "__main__":
-    main(__doc__, learn, "budget", 2_000_000, "robot steps of experience at most")
+    main(__doc__, learn, "budget", 2_000_000, "robot steps of experience at most", envs=(1, "robots at once (the vector environment when more than 1)"))
