@@ -5,9 +5,10 @@ Each is driven with uniformly random motions drawn beforehand (64 batches, used 
 `concave`, with its own autoreset (the vector environments' next-step one; the single
 environment is reset by the loop at each end), for `--seconds` a run; the figure is the median
 of `--repeats` runs, in robot steps (environment steps) a second. The vector environment steps
-on one thread per core (`threads=None`).
+on `--threads` threads (one per core by default); `--no-sync` leaves out the slow ones.
 
     python bench_vector.py --sizes 1 16 256 4096 --seconds 1 --repeats 3
+    python bench_vector.py --sizes 4096 --threads 1 --no-sync
 """
 
 import argparse
@@ -65,18 +66,21 @@ def main():
     parser.add_argument("--sizes", type=int, nargs="+", default=[1, 16, 256, 4096])
     parser.add_argument("--seconds", type=float, default=1.0)
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--threads", type=int, default=None)
+    parser.add_argument("--no-sync", action="store_true", help="only NavigateVectorEnv")
     args = parser.parse_args()
 
-    made = gym.make(ENV_ID, world="concave")
-    rows = {
-        "single (gym.make)": median_of(args.repeats, lambda: single_rate(made, args.seconds)),
-        "single (unwrapped)": median_of(args.repeats, lambda: single_rate(made.unwrapped, args.seconds)),
-    }
+    rows = {}
+    if not args.no_sync:
+        made = gym.make(ENV_ID, world="concave")
+        rows["single (gym.make)"] = median_of(args.repeats, lambda: single_rate(made, args.seconds))
+        rows["single (unwrapped)"] = median_of(args.repeats, lambda: single_rate(made.unwrapped, args.seconds))
     for n in args.sizes:
-        native = NavigateVectorEnv(n, world="concave")
-        sync = gym.make_vec(ENV_ID, num_envs=n, vectorization_mode="sync", world="concave")
+        native = NavigateVectorEnv(n, world="concave", threads=args.threads)
         rows[f"NavigateVectorEnv N={n}"] = median_of(args.repeats, lambda: vector_rate(native, n, args.seconds))
-        rows[f"SyncVectorEnv N={n}"] = median_of(args.repeats, lambda: vector_rate(sync, n, args.seconds))
+        if not args.no_sync:
+            sync = gym.make_vec(ENV_ID, num_envs=n, vectorization_mode="sync", world="concave")
+            rows[f"SyncVectorEnv N={n}"] = median_of(args.repeats, lambda: vector_rate(sync, n, args.seconds))
     for name, rate in rows.items():
         print(json.dumps({"env": name, "steps_per_second": round(rate)}))
 
