@@ -73,14 +73,21 @@ def test_each_environment_is_navigate_v0_bit_for_bit_across_restarts(observation
 
 
 def test_results_are_the_same_on_any_number_of_threads():
+    # 1024 robots are stepped in parallel; the first two are also stepped alone, in a vector
+    # environment of two (the same seeds: 3 and 4), whose step is the caller's thread's
     runs = []
     for threads in (1, 2):
         env = NavigateVectorEnv(1024, world=["concave", "complex"] * 512, seed=3, threads=threads)
+        alone = NavigateVectorEnv(2, world=["concave", "complex"], seed=3)
         env.reset()
+        alone.reset()
         rng = np.random.default_rng(0)
         total = np.zeros(1024)
         for _ in range(150):
-            obs, rewards, terminated, truncated, info = env.step(rng.integers(8, size=1024))
+            actions = rng.integers(8, size=1024)
+            obs, rewards, terminated, truncated, info = env.step(actions)
+            alone_obs, alone_rewards, *_ = alone.step(actions[:2])
+            assert np.array_equal(obs[:2], alone_obs) and np.array_equal(rewards[:2], alone_rewards)
             total += rewards
         runs.append((obs, total, info["steps"], info["pose"]))
     for a, b in zip(*runs):
