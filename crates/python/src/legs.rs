@@ -97,6 +97,7 @@ impl Robot {
     /// `−0.5 (MaxSteps − steps) / MaxSteps` on a hit, as `Navigate-v0` computes it.
     fn step(&mut self, motion: Motion) -> Report {
         if self.ended {
+            // never empty here: `Legs::step` checks the queues first
             let leg = self.queue.pop_front().unwrap_or(0);
             self.start(leg);
             return Report {
@@ -104,16 +105,17 @@ impl Robot {
                 ..Report::default()
             };
         }
+        let before = self.distance;
+        // a hit leaves the robot where it was, sensing what it sensed
         let hit = match self.task.scene().advance_fast(&self.frame, motion) {
             Step::Moved(next) => {
                 self.frame = next;
+                self.sense();
                 false
             }
             Step::Hit => true,
         };
         self.steps += 1;
-        let before = self.distance;
-        self.sense();
         let reached = !hit && self.task.reached(&self.frame.pose);
         let max_steps = self.task.model().max_steps;
         let mut reward = 0.5 * (before - self.distance) / self.task.world().env_dim()
