@@ -81,6 +81,7 @@ pub fn online(args: &OnlineArgs) -> anyhow::Result<()> {
         seed: args.seed,
         noise: args.noise,
         start: &args.controller,
+        control_period: reality.control_period,
     };
     let mut summary = report::online_json(&setup, &run);
     let seconds = began.elapsed().as_secs_f64();

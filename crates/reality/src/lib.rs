@@ -12,6 +12,7 @@
 //! draw for each key. Each leg is its own physics world, seeded from the
 //! reality's seed and the leg's start, on one thread: the same bits on any thread count.
 
+mod odometry;
 pub mod params;
 
 use gatebot_core::rng::{Prng, normal};
@@ -26,6 +27,8 @@ use rand::RngExt;
 use rapier2d_f64::prelude::*;
 
 pub use params::RealityParams;
+
+use odometry::Encoders;
 
 /// A world as reality simulates it: its obstacles, the robot model and the noise.
 ///
@@ -77,8 +80,9 @@ pub struct RealRobot {
     wheels: [f64; 2],
     /// The command the motors follow, and the one they follow after the delay.
     command: [f64; 2],
-    /// What the wheel encoders counted in the last step, m, left and right.
-    encoders: [f64; 2],
+    /// The wheel encoders, and what they counted in the last step, m, left and right.
+    encoders: Encoders,
+    counted: [f64; 2],
 }
 
 impl Reality {
@@ -122,6 +126,11 @@ impl Reality {
     /// The random stream of the leg starting at `pose`.
     fn leg_rng(&self, pose: &Pose) -> Prng {
         leg_stream(self.seed ^ 0x9e37_79b9_7f4a_7c15, pose)
+    }
+
+    /// The random stream of the encoders' errors in the leg starting at `pose`.
+    fn odometry_rng(&self, pose: &Pose) -> Prng {
+        leg_stream(self.seed ^ 0x3c6e_f372_fe94_f82b, pose)
     }
 
     /// The arena's walls and this leg's obstacles, moved and turned by `rng`.
@@ -332,12 +341,13 @@ impl Simulator for Reality {
             thresholds,
             wheels: [0.0; 2],
             command: [0.0; 2],
-            encoders: [0.0; 2],
+            encoders: Encoders::new(self.odometry_rng(&pose), &self.params),
+            counted: [0.0; 2],
         }
     }
 
     fn encoders(&self, robot: &RealRobot) -> Option<(f64, f64)> {
-        Some((robot.encoders[0], robot.encoders[1]))
+        Some((robot.counted[0], robot.counted[1]))
     }
 
     fn pose(&self, robot: &RealRobot) -> Pose {
@@ -363,8 +373,9 @@ impl Simulator for Reality {
         let follow = (dt / self.params.motor_time_constant).min(1.0);
         let diameter = self.model.robot_diameter;
         let mut hit = false;
-        robot.encoders = [0.0; 2];
-        for tick in 0..self.params.steps_per_motion() {
+        robot.encoders.start_motion();
+        let ticks = self.params.steps_per_motion();
+        for tick in 0..ticks {
             if tick == self.params.motor_delay_steps {
                 robot.command = next;
             }
@@ -375,7 +386,7 @@ impl Simulator for Reality {
             // the encoders count what the wheels really turn: the leg's gain differences and a
             // failed motor are the motors', which they see
             for w in 0..2 {
-                robot.encoders[w] += robot.wheels[w] * dt;
+                robot.encoders.turn(w, robot.wheels[w] * dt);
             }
             let body = &mut robot.physics.bodies[robot.body];
             let heading = body.rotation().angle();
@@ -385,12 +396,16 @@ impl Simulator for Reality {
             robot.physics.step();
             if self.bumped(robot) {
                 hit = true;
+                let left = f64::from(ticks - tick - 1) * dt;
+                let unturned = [0, 1].map(|w| robot.command[w] * left);
+                robot.encoders.slip(unturned, self.params.wheel_slip);
                 break;
             }
         }
         if self.params.motor_delay_steps >= self.params.steps_per_motion() {
             robot.command = next;
         }
+        robot.counted = robot.encoders.counted(&self.params);
         if hit {
             // the bumpers stop the motors
             robot.wheels = [0.0; 2];

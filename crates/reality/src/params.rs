@@ -62,6 +62,16 @@ pub struct RealityParams {
     pub obstacle_shift_sd: f64,
     /// Per obstacle and per leg: noise on its orientation about its centre, degrees.
     pub obstacle_turn_sd_deg: f64,
+    /// Per wheel and per leg: relative error of its encoder's scale (the travel counted per
+    /// metre turned). Wheels differing by a few per cent from their calibration make the
+    /// dead reckoning drift a few centimetres per metre.
+    pub encoder_scale_sd: f64,
+    /// Per wheel and per motion: relative noise on the travel its encoder counts.
+    pub encoder_noise_sd: f64,
+    /// At a bump, the share of the motion's remaining commanded travel the wheels spin on
+    /// against the obstacle before the bumpers stop the motors, which the encoders count
+    /// (0..=1; the body does not move).
+    pub wheel_slip: f64,
 }
 
 impl Default for RealityParams {
@@ -82,6 +92,9 @@ impl Default for RealityParams {
             camera_sd_deg: 3.0,
             obstacle_shift_sd: 0.02,
             obstacle_turn_sd_deg: 2.0,
+            encoder_scale_sd: 0.02,
+            encoder_noise_sd: 0.02,
+            wheel_slip: 0.5,
         }
     }
 }
@@ -98,6 +111,9 @@ impl RealityParams {
             camera_sd_deg: self.camera_sd_deg * level,
             obstacle_shift_sd: self.obstacle_shift_sd * level,
             obstacle_turn_sd_deg: self.obstacle_turn_sd_deg * level,
+            encoder_scale_sd: self.encoder_scale_sd * level,
+            encoder_noise_sd: self.encoder_noise_sd * level,
+            wheel_slip: (self.wheel_slip * level).min(1.0),
             ..self
         }
     }
@@ -164,6 +180,9 @@ impl RealityParams {
         if !within(self.ir_miss, 0.0, 1.0) {
             return bad("ir_miss", "must be a probability, in 0..=1");
         }
+        if !within(self.wheel_slip, 0.0, 1.0) {
+            return bad("wheel_slip", "must be a share, in 0..=1");
+        }
         let deviations = [
             ("motor_time_constant", self.motor_time_constant),
             ("wheel_gain_sd", self.wheel_gain_sd),
@@ -173,6 +192,8 @@ impl RealityParams {
             ("camera_sd_deg", self.camera_sd_deg),
             ("obstacle_shift_sd", self.obstacle_shift_sd),
             ("obstacle_turn_sd_deg", self.obstacle_turn_sd_deg),
+            ("encoder_scale_sd", self.encoder_scale_sd),
+            ("encoder_noise_sd", self.encoder_noise_sd),
         ];
         for (field, value) in deviations {
             if !within(value, 0.0, f64::MAX) {

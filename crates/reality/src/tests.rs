@@ -201,3 +201,65 @@ fn the_task_runs_whole_episodes_in_reality() {
         assert!(episode.reaches >= 1, "noise {level}: {episode:?}");
     }
 }
+
+/// The encoders' errors change what they count and nothing else: the robot's poses, readings
+/// and hits are the same bits with them and without; without them the counts are the wheels'
+/// travel (in the open, up to speed, a step length a motion); with them a leg's dead
+/// reckoning is a few per cent off, and a bump counts travel the body did not make.
+#[test]
+fn encoder_errors_change_the_counts_but_not_the_motion() {
+    let world = open();
+    let exact_counts = RealityParams {
+        encoder_scale_sd: 0.0,
+        encoder_noise_sd: 0.0,
+        wheel_slip: 0.0,
+        ..RealityParams::default()
+    };
+    let counting = |params: RealityParams| {
+        let r = Reality::new(&world, ModelParams::default(), params, 1.0, 5);
+        let mut robot = r.place(world.start);
+        let mut trace = Vec::new();
+        for _ in 0..60 {
+            let (inputs, _, hit) = r.step(&mut robot, |_| Motion::Forward);
+            trace.push((inputs, r.pose(&robot), hit, r.encoders(&robot).unwrap()));
+        }
+        trace
+    };
+    let (exact, erring) = (counting(exact_counts), counting(RealityParams::default()));
+    let motion = |t: &[(u8, Pose, bool, (f64, f64))]| -> Vec<(u8, Pose, bool)> {
+        t.iter().map(|s| (s.0, s.1, s.2)).collect()
+    };
+    assert_eq!(motion(&exact), motion(&erring));
+    let sums = |t: &[(u8, Pose, bool, (f64, f64))]| {
+        t.iter()
+            .fold((0.0, 0.0), |(l, r), s| (l + s.3.0, r + s.3.1))
+    };
+    let ((el, er), (rl, rr)) = (sums(&exact), sums(&erring));
+    assert!((el - er).abs() < 0.05 * el, "{el} {er}");
+    assert!(((rl - el) / el).abs() < 0.1 && rl != el, "{rl} {el}");
+    assert!(
+        (rl - rr).abs() > 1e-6,
+        "the wheels' scales differ: {rl} {rr}"
+    );
+    // a bump into the wall ahead: the counts go on though the body stops
+    let wall = Pose::new(3.7, 2.0, 0.0);
+    let slipping = RealityParams {
+        wheel_slip: 1.0,
+        ..exact_counts
+    };
+    let bumped = |params: RealityParams| {
+        let r = Reality::new(&world, ModelParams::default(), params, 1.0, 1);
+        let mut robot = r.place(wall);
+        loop {
+            let (_, _, hit) = r.step(&mut robot, |_| Motion::Forward);
+            if hit {
+                return r.encoders(&robot).unwrap();
+            }
+        }
+    };
+    let (still, slipped) = (bumped(exact_counts), bumped(slipping));
+    assert!(
+        slipped.0 > still.0 && slipped.1 > still.1,
+        "{still:?} {slipped:?}"
+    );
+}

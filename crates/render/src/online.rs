@@ -25,6 +25,8 @@ pub struct OnlineSetup<'a> {
     pub noise: u8,
     /// The controller it started with, as given.
     pub start: &'a str,
+    /// Reality's control period, s: a real motion's robot time.
+    pub control_period: f64,
 }
 
 /// The controller file of `pla`, a controller the on-line robot downloaded.
@@ -53,6 +55,7 @@ pub fn online_json(setup: &OnlineSetup, run: &OnlineRun) -> Value {
             steps as f64 / run.real_motions as f64
         }
     };
+    let seconds = |motions: Option<u64>| motions.map(|m| m as f64 * setup.control_period);
     json!({
         "world": setup.world,
         "seed": setup.seed,
@@ -71,6 +74,11 @@ pub fn online_json(setup: &OnlineSetup, run: &OnlineRun) -> Value {
         "real_motions_to_first_success": run.real_motions_to_first_success,
         "fault_onset": run.fault_onset.map(|(leg, motion)| json!({"leg": leg, "motion": motion})),
         "real_motions_to_recover": run.real_motions_to_recover,
+        "real_seconds_to_recover": seconds(run.real_motions_to_recover),
+        "real_motions_to_adapt": run.real_motions_to_adapt,
+        "real_seconds_to_adapt": seconds(run.real_motions_to_adapt),
+        "legs_lost_after_onset": run.legs_lost_after_onset(),
+        "odometry_drift_m": run.odometry_drift(),
         "diagnosed": run.diagnosed.map(|(mask, motion)| json!({
             "sensors": sensor_list(mask),
             "motion": motion,

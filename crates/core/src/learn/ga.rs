@@ -272,6 +272,29 @@ pub fn initial_population(ga: &GaParams, seed: u64) -> Vec<Pla> {
         .collect()
 }
 
+/// Generation 0 around a prior: `prior` itself, then `ga.population − 1` of its neighbours,
+/// neighbour `i` the prior mutated (as an offspring is, again until a fuse changes, at most
+/// [`NEIGHBOUR_TRIES`] times) from the stream (seed, 0, i, [`Purpose::Init`]): a GA that
+/// starts from what the robot already knows.
+pub fn around(prior: &Pla, ga: &GaParams, seed: u64) -> Vec<Pla> {
+    (0..ga.population)
+        .map(|i| {
+            let mut neighbour = prior.clone();
+            let mut rng = stream(seed, 0, i, Purpose::Init);
+            for _ in 0..NEIGHBOUR_TRIES * usize::from(i > 0) {
+                mutate(&mut neighbour, &mut rng, ga);
+                if neighbour != *prior {
+                    break;
+                }
+            }
+            neighbour
+        })
+        .collect()
+}
+
+/// The most mutations [`around`] tries for a neighbour that differs from its prior.
+pub const NEIGHBOUR_TRIES: usize = 100;
+
 /// The offspring `first..ga.population` of generation `generation`, bred from `population`
 /// scored `fitness`, offspring `i` from the stream (seed, generation, i, [`Purpose::Breed`]);
 /// the places before `first` are the elite's.
@@ -306,6 +329,32 @@ pub fn best_index(scores: &[f64]) -> usize {
 mod tests {
     use super::*;
     use crate::ehw::pla::{Bitset, Limits};
+
+    /// Around a prior the population is the prior, then neighbours of it: each a few fuses
+    /// away, the same for the same seed.
+    #[test]
+    fn around_a_prior_are_the_prior_and_its_neighbours() {
+        let prior = crate::ehw::handcoded::pla();
+        let ga = GaParams::default();
+        let population = around(&prior, &ga, 7);
+        assert_eq!(population.len(), ga.population);
+        assert_eq!(population[0], prior);
+        let bits = prior.to_bit_string();
+        let distance = |p: &Pla| {
+            let other = p.to_bit_string();
+            bits.chars()
+                .zip(other.chars())
+                .filter(|(a, b)| a != b)
+                .count()
+        };
+        let moved: Vec<usize> = population[1..].iter().map(distance).collect();
+        assert!(
+            moved.iter().filter(|&&d| d > 0).count() > ga.population / 2,
+            "{moved:?}"
+        );
+        assert!(moved.iter().all(|&d| d < 40), "{moved:?}");
+        assert_eq!(around(&prior, &ga, 7), population);
+    }
 
     fn support(row: Row) -> Bitset {
         Pla::from_rows(8, 3, vec![row]).unwrap().row_supports()[0].clone()

@@ -26,13 +26,14 @@ pub(super) struct OnlineGa {
 }
 
 impl OnlineGa {
-    /// Generation 0, drawn from `seed`, with `start` as its first individual if given.
+    /// Generation 0 drawn from `seed`: around `start`, the prior, if given (it and its
+    /// neighbours), else at random.
     pub(super) fn new(ga: GaParams, seed: u64, start: Option<Pla>) -> Self {
-        // the CLI validates the GA parameters before the run
-        let mut population = ga::initial_population(&ga, seed);
-        if let Some(start) = start {
-            population[0] = start;
-        }
+        let population = match &start {
+            Some(prior) => ga::around(prior, &ga, seed),
+            // the CLI validates the GA parameters before the run
+            None => ga::initial_population(&ga, seed),
+        };
         Self {
             ga,
             seed,

@@ -14,8 +14,9 @@ use crate::sim::world_model::WorldModel;
 impl<M: WorldModel> Online<'_, M> {
     /// Model-free on-line evolution, the baseline: every individual tried on the
     /// real robot, its 64 legs each from its new position, until one completes all 64 (after the
-    /// fault, with one), or the generation that drives the `max_legs`-th leg ends. A fault takes
-    /// effect from the first generation that starts at or after its onset.
+    /// fault, with one), or no whole trial fits in the `max_legs` real legs left (the last
+    /// generation may be tried in part). A fault takes effect from the first generation that
+    /// starts at or after its onset.
     pub(super) fn model_free(&self, observer: &mut dyn OnlineObserver) -> OnlineRun {
         let (task, real, params, seed, fault) =
             (self.task, self.real, &self.params, self.seed, self.fault);
@@ -23,7 +24,12 @@ impl<M: WorldModel> Online<'_, M> {
         let mut ga = OnlineGa::new(params.ga, seed, start);
         let mut run = OnlineRun::empty(Mode::ModelFree, fault);
         let mut legs = 0u64;
-        while legs < params.max_legs {
+        loop {
+            let room = (params.max_legs.saturating_sub(legs) / RESTARTS as u64) as usize;
+            let tried = room.min(ga.population.len());
+            if tried == 0 {
+                break;
+            }
             let on = fault.is_some_and(|f| f.active(legs, run.real_motions));
             if on && run.fault_onset.is_none() {
                 run.fault_onset = Some((legs, run.real_motions));
@@ -33,8 +39,7 @@ impl<M: WorldModel> Online<'_, M> {
                 None => ([1.0; 2], u64::MAX),
             };
             let generation = u64::from(ga.generation);
-            let trials: Vec<(f64, u32, u64, u32)> = ga
-                .population
+            let trials: Vec<(f64, u32, u64, u32)> = ga.population[..tried]
                 .par_iter()
                 .enumerate()
                 .map(|(i, pla)| {
@@ -66,7 +71,8 @@ impl<M: WorldModel> Online<'_, M> {
                         model_legs: reached,
                     });
                 }
-                if reached as usize == RESTARTS && run.succeed(legs, on) {
+                let began = run.real_motions - motions;
+                if reached as usize == RESTARTS && run.succeed(legs, on, began) {
                     if run.controller() != &ga.population[i] {
                         run.downloads.push(Download {
                             after_legs: legs,
@@ -77,6 +83,9 @@ impl<M: WorldModel> Online<'_, M> {
                     }
                     return run;
                 }
+            }
+            if tried < ga.population.len() {
+                break;
             }
             let scores: Vec<f64> = trials.iter().map(|t| t.0).collect();
             ga.population = ga.breed(&scores);

@@ -81,6 +81,9 @@ pub struct OnlineRun {
     pub fault_onset: Option<(u64, u64)>,
     /// Real motions from the fault's onset to the end of 64 legs in a row, all after it.
     pub real_motions_to_recover: Option<u64>,
+    /// Real motions from the fault's onset to the start of those 64 legs: the time it took to
+    /// adapt, the demonstration not counted.
+    pub real_motions_to_adapt: Option<u64>,
     /// The sensors the robot found failed (bit i = input xi), and the real motion it found the
     /// first; the circuit on the robot is rewired then (a download).
     pub diagnosed: Option<(u8, u64)>,
@@ -112,6 +115,39 @@ impl OnlineRun {
             let table = self.controller().motion_table();
             (0..=255u8).all(|x| table[usize::from(x)] == table[usize::from(x & !mask)])
         })
+    }
+
+    /// With a fault: the real legs failed from its onset on.
+    pub fn legs_lost_after_onset(&self) -> Option<u64> {
+        self.fault_onset.map(|_| {
+            let faulty = self.trials.iter().filter(|t| t.faulty);
+            faulty.map(|t| u64::from(t.legs - t.reached)).sum()
+        })
+    }
+
+    /// Model-based: how far the robot's odometry drifted from its true pose by the end of each
+    /// real leg (each leg starts from the new position it is told).
+    pub fn odometry_drift(&self) -> Option<Drift> {
+        let mut ends: Vec<f64> = self
+            .trajectory
+            .iter()
+            .enumerate()
+            .filter(|&(i, s)| {
+                self.trajectory
+                    .get(i + 1)
+                    .is_none_or(|next| next.leg != s.leg)
+            })
+            .map(|(_, s)| s.pose.position().dist(s.believed.position()))
+            .collect();
+        ends.sort_by(f64::total_cmp);
+        let max = *ends.last()?;
+        let n = ends.len();
+        let median = if n % 2 == 1 {
+            ends[n / 2]
+        } else {
+            0.5 * (ends[n / 2 - 1] + ends[n / 2])
+        };
+        Some(Drift { median, max })
     }
 
     /// Whether it completed 64 legs in a row (after the fault, with one).
@@ -150,6 +186,16 @@ pub struct Record {
     pub fault_onset: Option<(u64, u64)>,
     /// Real motions from the fault's onset to the end of 64 legs in a row after it.
     pub real_motions_to_recover: Option<u64>,
+    /// Real motions from the fault's onset to the start of those 64 legs.
+    #[serde(default)]
+    pub real_motions_to_adapt: Option<u64>,
+    /// Real legs failed from the fault's onset on (none without a fault).
+    #[serde(default)]
+    pub legs_lost_after_onset: Option<u64>,
+    /// Model-based: the distance between the believed and the true pose at the end of each
+    /// real leg, m: its median and its largest.
+    #[serde(default)]
+    pub odometry_drift_m: Option<Drift>,
     /// The sensors found failed (bit i = input xi), and the real motion the first was.
     pub diagnosed: Option<(u8, u64)>,
     /// The real motion at which a motor was found weak, and the wheels' gains measured at the
@@ -167,6 +213,16 @@ pub struct Record {
     pub downloads: Vec<u64>,
     /// Model-based: the learned map and the last legs' paths.
     pub map: Option<MapRecord>,
+}
+
+/// How far the odometry drifted by the end of the real legs, m.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Drift {
+    /// The median over the legs.
+    pub median: f64,
+    /// The largest.
+    pub max: f64,
 }
 
 /// What a model-based run learned, as its figure draws it.
@@ -215,6 +271,9 @@ impl OnlineRun {
             real_motions_to_first_success: self.real_motions_to_first_success,
             fault_onset: self.fault_onset,
             real_motions_to_recover: self.real_motions_to_recover,
+            real_motions_to_adapt: self.real_motions_to_adapt,
+            legs_lost_after_onset: self.legs_lost_after_onset(),
+            odometry_drift_m: self.odometry_drift(),
             diagnosed: self.diagnosed,
             weak_motor: self.weak_motor,
             controller: self.controller().to_bit_string(),
@@ -275,6 +334,7 @@ impl OnlineRun {
             real_motions_to_first_success: None,
             fault_onset: None,
             real_motions_to_recover: None,
+            real_motions_to_adapt: None,
             diagnosed: None,
             weak_motor: None,
             downloads: Vec::new(),
@@ -298,16 +358,17 @@ impl OnlineRun {
                 let after_fault = self
                     .fault_onset
                     .is_some_and(|(_, onset)| first_motions >= onset);
-                self.succeed(leg + 1, after_fault)
+                self.succeed(leg + 1, after_fault, first_motions)
             }
             None => false,
         }
     }
 
-    /// 64 legs in a row end after `legs` real legs, and all of them after the fault's onset
-    /// or not: records the first success, and the recovery; whether the run is over (with no
-    /// fault, at the first success; with one, at the recovery).
-    pub(super) fn succeed(&mut self, legs: u64, after_fault: bool) -> bool {
+    /// 64 legs in a row, which began after `began` real motions, end after `legs` real legs,
+    /// and all of them after the fault's onset or not: records the first success, and the
+    /// recovery with the time to adapt; whether the run is over (with no fault, at the first
+    /// success; with one, at the recovery).
+    pub(super) fn succeed(&mut self, legs: u64, after_fault: bool, began: u64) -> bool {
         if self.legs_to_first_success.is_none() {
             self.legs_to_first_success = Some(legs);
             self.real_motions_to_first_success = Some(self.real_motions);
@@ -316,6 +377,7 @@ impl OnlineRun {
             (None, _) => true,
             (Some(_), Some((_, onset))) if after_fault => {
                 self.real_motions_to_recover = Some(self.real_motions - onset);
+                self.real_motions_to_adapt = Some(began - onset);
                 true
             }
             _ => false,

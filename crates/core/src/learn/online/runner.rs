@@ -147,9 +147,10 @@ mod tests {
                 Online::new(&task, &Exact, params(3 * 64), 3).run(Mode::ModelFree, &mut ())
             })
         };
-        // a generation is tried whole: 20 individuals
+        // never more real legs than the most: 3 of the generation's 20 individuals tried
         let one = free(1);
-        assert_eq!(one.trials.len(), 20);
+        assert_eq!(one.trials.len(), 3);
+        assert_eq!(one.trials.iter().map(|t| t.legs).sum::<u32>(), 3 * 64);
         assert_eq!(free(2), one);
     }
 
@@ -203,6 +204,32 @@ mod tests {
             Some(based.real_motions)
         );
         assert_eq!(based.controller(), &crate::ehw::handcoded::pla());
+        // the exact simulator's odometry is the motions commanded, exactly what happened
+        let drift = based.odometry_drift().expect("model-based: a drift");
+        assert!(drift.max < 1e-9 && drift.median <= drift.max, "{drift:?}");
+        assert_eq!(free.odometry_drift(), None);
+    }
+
+    /// A fault from the start that a controller does not feel (the back sensor, which the
+    /// hand-coded table never reads): model-free from that table adapts at once, its first
+    /// trial the 64 legs of the recovery, none lost; the time to adapt leaves them out.
+    #[test]
+    fn adapting_is_counted_from_the_onset_to_the_demonstration() {
+        let task = task("convex");
+        let start = Some(crate::ehw::handcoded::pla());
+        let fault = Fault::parse("blind:B@leg=0").ok();
+        let free = Online::new(&task, &Exact, params(640), 1)
+            .starting_from(start)
+            .with_fault(fault)
+            .run(Mode::ModelFree, &mut ());
+        assert!(free.succeeded());
+        assert_eq!(free.trials.len(), 1);
+        assert_eq!(free.real_motions_to_adapt, Some(0));
+        assert_eq!(free.real_motions_to_recover, Some(free.trials[0].motions));
+        assert_eq!(free.legs_lost_after_onset(), Some(0));
+        let record = free.record(0);
+        assert_eq!(record.real_motions_to_adapt, Some(0));
+        assert_eq!(record.legs_lost_after_onset, Some(0));
     }
 
     /// A blind front in `convex` from leg 0, in the exact simulator: the robot finds it out,
