@@ -63,8 +63,9 @@ pub struct RealityParams {
     /// Per obstacle and per leg: noise on its orientation about its centre, degrees.
     pub obstacle_turn_sd_deg: f64,
     /// Per wheel and per leg: relative error of its encoder's scale (the travel counted per
-    /// metre turned). Wheels differing by a few per cent from their calibration make the
-    /// dead reckoning drift a few centimetres per metre.
+    /// metre turned). With the noise below, the dead reckoning ends a leg a median 3.5–5 cm
+    /// from the true pose (on-line seeds 2 and 3 in `concave`, from a generalist; legs of
+    /// about 6 m), which chose 0.002 over 0.001 (2 cm) and 0.005 (7–10 cm).
     pub encoder_scale_sd: f64,
     /// Per wheel and per motion: relative noise on the travel its encoder counts.
     pub encoder_noise_sd: f64,
@@ -92,8 +93,8 @@ impl Default for RealityParams {
             camera_sd_deg: 3.0,
             obstacle_shift_sd: 0.02,
             obstacle_turn_sd_deg: 2.0,
-            encoder_scale_sd: 0.02,
-            encoder_noise_sd: 0.02,
+            encoder_scale_sd: 0.002,
+            encoder_noise_sd: 0.01,
             wheel_slip: 0.5,
         }
     }

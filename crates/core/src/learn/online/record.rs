@@ -1,6 +1,8 @@
 //! What an on-line run did: its trials on the real robot, the controllers it downloaded, what
 //! it learned ([`OnlineRun`]), and the same as plain data for a file ([`Record`]).
 
+use std::collections::VecDeque;
+
 use serde::{Deserialize, Serialize};
 
 use crate::ehw::pla::Pla;
@@ -297,26 +299,27 @@ impl Record {
     }
 }
 
-/// Counts legs reached in a row, and the real motions before the first of them.
+/// Counts legs reached in a row, and the real motions before each of the last 64 of them.
 #[derive(Debug, Default)]
 pub(super) struct Streak {
-    run: u64,
-    first_after: u64,
+    /// The motions before each leg of the run, the last 64 at most.
+    starts: VecDeque<u64>,
 }
 
 impl Streak {
-    /// A leg, which started after `before` motions, `reached` or not: when it ends 64 in a
-    /// row, the motions before their first.
+    /// A leg, which started after `before` motions, `reached` or not: when the run is 64 legs
+    /// long or longer, the motions before the first of its last 64 (so that a run which
+    /// began before a fault recovers once 64 of its legs are after it).
     fn leg(&mut self, before: u64, reached: bool) -> Option<u64> {
         if !reached {
-            self.run = 0;
+            self.starts.clear();
             return None;
         }
-        if self.run == 0 {
-            self.first_after = before;
+        if self.starts.len() == RESTARTS {
+            self.starts.pop_front();
         }
-        self.run += 1;
-        (self.run >= RESTARTS as u64).then_some(self.first_after)
+        self.starts.push_back(before);
+        (self.starts.len() == RESTARTS).then(|| self.starts[0])
     }
 }
 
@@ -382,5 +385,35 @@ impl OnlineRun {
             }
             _ => false,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The window is the last 64 legs of the run: a run that began before a fault's onset
+    /// (legs of 10 motions, the onset at motion 95) recovers with the 64 legs from leg 10 on,
+    /// the first to start after the onset; a failed leg starts the count again.
+    #[test]
+    fn a_run_across_the_onset_recovers_with_its_last_64_legs() {
+        let mut streak = Streak::default();
+        let mut run = OnlineRun::empty(Mode::ModelBased, Fault::parse("blind:F@step=95").ok());
+        run.fault_onset = Some((9, 95));
+        let mut over = None;
+        for leg in 0..200u64 {
+            let before = 10 * leg;
+            run.real_motions = before + 10;
+            if run.record_streak(&mut streak, leg, before, true) {
+                over = Some(leg);
+                break;
+            }
+        }
+        assert_eq!(run.legs_to_first_success, Some(64));
+        assert_eq!(over, Some(10 + 63));
+        assert_eq!(run.real_motions_to_adapt, Some(100 - 95));
+        assert_eq!(run.real_motions_to_recover, Some(740 - 95));
+        assert_eq!(streak.leg(0, false), None);
+        assert!(streak.starts.is_empty());
     }
 }
