@@ -103,6 +103,13 @@ fn controller_of_wrong_size_is_refused() {
         &file,
         "8 inputs",
     );
+    // the same as the on-line robot's prior
+    assert_bad(
+        tmp.path(),
+        &["online", "--controller", &file, "--max-legs", "2"],
+        &file,
+        "8 inputs",
+    );
 }
 
 /// A `--world` that is neither a built-in name nor a file: the message lists every built-in

@@ -39,6 +39,10 @@ fn a_short_run_reports_the_spec_fields_the_same_on_any_thread_count() {
         "model_robot_steps",
         "legs_to_first_success",
         "real_motions_to_recover",
+        "real_motions_to_adapt",
+        "real_seconds_to_adapt",
+        "real_seconds_to_recover",
+        "legs_lost_after_onset",
     ] {
         assert!(one.get(field).is_some(), "{field} missing");
     }
@@ -52,6 +56,13 @@ fn a_short_run_reports_the_spec_fields_the_same_on_any_thread_count() {
         assert!((0.0..=1.0).contains(&share), "{key}: {share}");
     }
     assert!(one["real_motions"].as_u64().unwrap() >= 6);
+    // reality's encoders err: the believed pose ends each leg off the true one
+    let drift = &one["odometry_drift_m"];
+    let (median, max) = (
+        drift["median"].as_f64().unwrap(),
+        drift["max"].as_f64().unwrap(),
+    );
+    assert!(0.0 < median && median <= max, "{drift}");
     assert!(one["model_evaluations"].as_u64().unwrap() > 0);
     assert_eq!(one["controller"]["format"], "gatebot-controller");
     assert_eq!(run("2"), one);
@@ -140,6 +151,27 @@ fn a_bad_fault_is_one_line_naming_what_is_wrong() {
         ("blind:F", ["--fault", "fault.onset"]),
     ] {
         let args = ["online", "--max-legs", "6", "--fault", fault];
+        assert_one_line_error(&gatebot(tmp.path(), &args), 2, &words);
+    }
+}
+
+/// An odometry parameter of `[reality]` out of its range is one line naming it, exit 2.
+#[test]
+fn an_odometry_parameter_out_of_range_is_one_line_naming_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    for (table, words) in [
+        ("wheel_slip = 1.5", ["reality.wheel_slip", "0..=1"]),
+        (
+            "encoder_scale_sd = -0.1",
+            ["reality.encoder_scale_sd", "≥ 0"],
+        ),
+        (
+            "encoder_noise_sd = nan",
+            ["reality.encoder_noise_sd", "≥ 0"],
+        ),
+    ] {
+        let config = crate::common::write(tmp.path(), "c.toml", &format!("[reality]\n{table}\n"));
+        let args = ["online", "--max-legs", "2", "--config", &config];
         assert_one_line_error(&gatebot(tmp.path(), &args), 2, &words);
     }
 }
