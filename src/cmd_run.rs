@@ -99,7 +99,17 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     if args.summary.json {
         outln!("{}", serde_json::to_string_pretty(&summary)?)
     } else {
-        outln!("{}", text::run_line(&args.input.controller, &assessment))?;
+        let line = if args.reality {
+            text::reality_run_line(
+                &args.input.controller,
+                &assessment,
+                args.real.noise,
+                args.seed,
+            )
+        } else {
+            text::run_line(&args.input.controller, &assessment)
+        };
+        outln!("{line}")?;
         match &circuit_use {
             Some(used) => outln!("{}", render_hw::circuit_line(used)),
             None => Ok(()),

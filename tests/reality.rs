@@ -51,6 +51,28 @@ fn reality_reports_the_same_fields_and_is_the_same_from_the_same_seed() {
     assert_eq!(real, again);
 }
 
+/// `run --reality` says in its line that it ran in reality, at which noise and seed; the
+/// exact simulator's line says nothing of reality.
+#[test]
+fn the_reality_line_names_reality_its_noise_and_seed() {
+    let tmp = tempfile::tempdir().unwrap();
+    let line = |extra: &[&str]| {
+        let mut args = vec!["run", "--controller", "handcoded", "--world", "convex"];
+        args.extend(extra);
+        let out = gatebot(tmp.path(), &args);
+        assert_ok(&out);
+        stdout(&out)
+    };
+    let real = line(&["--reality", "--noise", "2", "--seed", "4"]);
+    assert!(
+        real.starts_with("handcoded in convex, in reality (noise 2, seed 4): "),
+        "{real}"
+    );
+    let exact = line(&[]);
+    assert!(exact.starts_with("handcoded in convex: "), "{exact}");
+    assert!(!exact.contains("reality"), "{exact}");
+}
+
 #[test]
 fn noise_is_0_1_or_2_and_only_with_reality() {
     let tmp = tempfile::tempdir().unwrap();

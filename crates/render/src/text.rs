@@ -17,10 +17,25 @@ use serde_json::{Value, json};
 
 /// One line of a replay: the episode, the legs and the states sensed.
 pub fn run_line(controller: &str, a: &WorldAssessment) -> String {
+    replay_line(controller, a, "")
+}
+
+/// [`run_line`] of a run in reality: the same line, saying it ran in reality, at which noise
+/// level and with which seed of reality's random differences.
+pub fn reality_run_line(controller: &str, a: &WorldAssessment, noise: u8, seed: u64) -> String {
+    replay_line(
+        controller,
+        a,
+        &format!(", in reality (noise {noise}, seed {seed})"),
+    )
+}
+
+/// The replay's line, `place` after the world's name.
+fn replay_line(controller: &str, a: &WorldAssessment, place: &str) -> String {
     let e = &a.episode;
     format!(
-        "{controller} in {}: {} of 64 targets reached, {} steps, {} (fitness {:.4}); {}/64 legs \
-         driven on their own, {} of 256 input states sensed in them.",
+        "{controller} in {}{place}: {} of 64 targets reached, {} steps, {} (fitness {:.4}); {}/64 \
+         legs driven on their own, {} of 256 input states sensed in them.",
         a.world,
         e.reaches,
         e.steps,
@@ -437,5 +452,26 @@ mod tests {
         let run = run_json("handcoded", &a);
         assert_eq!(run["input_states"], a.sensed.count());
         assert!(run_line("handcoded", &a).contains(&format!("{}/64 legs", a.legs)));
+    }
+
+    /// A run in reality says so, with its noise and seed; the exact simulator's line does not.
+    #[test]
+    fn a_run_in_reality_says_its_noise_and_seed() {
+        let a = convex();
+        let exact = run_line("handcoded", &a);
+        let real = reality_run_line("handcoded", &a, 2, 7);
+        assert!(
+            real.starts_with("handcoded in convex, in reality (noise 2, seed 7): "),
+            "{real}"
+        );
+        assert!(exact.starts_with("handcoded in convex: "), "{exact}");
+        assert!(!exact.contains("reality"), "{exact}");
+        let (_, rest) = real.split_once(": ").unwrap();
+        assert_eq!(exact.split_once(": ").unwrap().1, rest, "the same numbers");
+        let json = reality_run_json("handcoded", &a, 2, 7);
+        assert_eq!(
+            (&json["reality"], &json["noise"], &json["seed"]),
+            (&true.into(), &2.into(), &7.into())
+        );
     }
 }
