@@ -27,7 +27,7 @@ use gatebot_core::sim::world::World;
 use gatebot_core::sim::world_model::WorldModel;
 use gatebot_core::sim::worldgen::Recipe;
 use gatebot_reality::{RealityModel, RealityParams};
-use gatebot_render::{ScalingFigure, Sweep};
+use gatebot_render::{ScalingFigure, Sweep, text};
 use serde_json::json;
 
 use crate::args::BenchArgs;
@@ -178,9 +178,8 @@ pub fn bench(args: &BenchArgs) -> anyhow::Result<()> {
         figures::write_bench(held.path(), &summary, &scaling_figure(&scaling))?;
         if !args.json {
             outln!(
-                "Wrote {} into {}/.",
-                figures::BENCH.join(", "),
-                held.path().display()
+                "{}",
+                text::wrote_line(&figures::BENCH, &held.path().display().to_string())
             )?;
         }
     }

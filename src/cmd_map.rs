@@ -1,6 +1,8 @@
 //! `gatebot map`: a controller's sensor→motion map (paper Fig. 7), on its own; with
 //! `--world`, the full map fades the input states the controller never senses there.
 
+use gatebot_render::text;
+
 use crate::args::MapArgs;
 use crate::figures;
 use crate::files::OutDir;
@@ -19,6 +21,9 @@ pub fn map(args: &MapArgs) -> anyhow::Result<()> {
     let held = OutDir::claim(&dir, &figures::MAP, args.force)?;
     let sensed_ref = sensed.as_ref().map(|(v, w)| (v, w.as_str()));
     figures::write_map(held.path(), controller.table(), sensed_ref)?;
-    outln!("Wrote {} into {}/.", figures::MAP.join(", "), dir.display())?;
+    outln!(
+        "{}",
+        text::wrote_line(&figures::MAP, &dir.display().to_string())
+    )?;
     Ok(())
 }

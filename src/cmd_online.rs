@@ -13,7 +13,7 @@ use gatebot_core::sim::fault::{Fault, Onset};
 use gatebot_core::sim::task::Task;
 use gatebot_reality::RealityModel;
 use gatebot_render::online::{LearnedMapFigure, OnlineSetup, TrialsFigure};
-use gatebot_render::{self as render, online as report};
+use gatebot_render::{self as render, online as report, text};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::args::OnlineArgs;
@@ -92,9 +92,10 @@ pub fn online(args: &OnlineArgs) -> anyhow::Result<()> {
             (progress.in_model.as_secs_f64() / run.real_motions.max(1) as f64).into(),
         );
     }
-    if let Some(held) = &held {
-        write_out(held.path(), &task, &setup, &run, &summary)?;
-    }
+    let written = match &held {
+        Some(held) => write_out(held.path(), &task, &setup, &run, &summary)?,
+        None => Vec::new(),
+    };
     if args.summary.json {
         outln!("{}", serde_json::to_string_pretty(&summary)?)
     } else {
@@ -103,7 +104,11 @@ pub fn online(args: &OnlineArgs) -> anyhow::Result<()> {
             report::online_lines(&setup, &run).trim_end(),
             seconds,
             1e3 * progress.in_model.as_secs_f64() / run.real_motions.max(1) as f64
-        )
+        )?;
+        match &args.out {
+            Some(dir) => outln!("{}", text::wrote_line(&written, &dir.display().to_string())),
+            None => Ok(()),
+        }
     }
 }
 
@@ -183,14 +188,14 @@ impl OnlineObserver for Progress {
 }
 
 /// `online.json`, the final controller, every download, the real trajectory, the learned world
-/// (model-based) and the figures.
+/// (model-based) and the figures; the names of the files written, in [`FILES`]' order.
 fn write_out(
     dir: &Path,
     task: &Task,
     setup: &OnlineSetup,
     run: &OnlineRun,
     summary: &serde_json::Value,
-) -> anyhow::Result<()> {
+) -> anyhow::Result<Vec<&'static str>> {
     let json = |v: &serde_json::Value| -> anyhow::Result<Vec<u8>> {
         let mut text = serde_json::to_string_pretty(v)?;
         text.push('\n');
@@ -265,5 +270,10 @@ fn write_out(
         render::svg(&trials).as_bytes(),
         false,
     )?;
-    write_atomic(&dir.join("legs.png"), &render::png(&trials)?, false)
+    write_atomic(&dir.join("legs.png"), &render::png(&trials)?, false)?;
+    let learned = run.map.is_some();
+    Ok(FILES
+        .into_iter()
+        .filter(|f| learned || *f != "learned-world.toml")
+        .collect())
 }

@@ -66,8 +66,9 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         let summary = text::run_json(&args.input.controller, &a);
         (a, summary)
     };
+    let written = files(args.reality);
     if let Some(dir) = &args.out {
-        let held = OutDir::claim(dir, &files(args.reality), args.replace.force)?;
+        let held = OutDir::claim(dir, &written, args.replace.force)?;
         let dir = held.path();
         write_replay(dir, &summary, &trajectory)?;
         figures::write_trajectory(dir, &task, &trajectory, &args.input.controller, legs)?;
@@ -110,8 +111,11 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
             text::run_line(&args.input.controller, &assessment)
         };
         outln!("{line}")?;
-        match &circuit_use {
-            Some(used) => outln!("{}", render_hw::circuit_line(used)),
+        if let Some(used) = &circuit_use {
+            outln!("{}", render_hw::circuit_line(used))?;
+        }
+        match &args.out {
+            Some(dir) => outln!("{}", text::wrote_line(&written, &dir.display().to_string())),
             None => Ok(()),
         }
     }

@@ -73,7 +73,19 @@ fn out_writes_the_run_its_figures_and_every_download() {
     let dir = tmp.path().join("on");
     let mut args = SHORT.to_vec();
     args.extend(["--out", dir.to_str().unwrap()]);
-    assert_ok(&gatebot(tmp.path(), &args));
+    let out = gatebot(tmp.path(), &args);
+    assert_ok(&out);
+    // it ends saying what it wrote, as `map --out` and `bench --out` do
+    let text = stdout(&out);
+    let last = text.lines().last().unwrap();
+    let files = last
+        .strip_prefix("Wrote ")
+        .and_then(|l| l.strip_suffix(&format!(" into {}/.", dir.display())))
+        .unwrap_or_else(|| panic!("{text}"));
+    assert_eq!(files.split(", ").count(), 9, "{last}");
+    for f in files.split(", ") {
+        assert!(dir.join(f).is_file(), "{f} said written: {last}");
+    }
     for f in [
         "online.json",
         "controller.json",

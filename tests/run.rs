@@ -174,6 +174,61 @@ fn run_legs_draws_only_the_chosen_legs() {
     );
 }
 
+/// `run --out DIR` ends saying what it wrote, as `map --out` does: every file, and no more;
+/// with `--json` it prints the JSON alone.
+#[test]
+fn run_out_says_what_it_wrote() {
+    let tmp = tempfile::tempdir().unwrap();
+    for (name, reality) in [("exact", false), ("real", true)] {
+        let dir = tmp.path().join(name);
+        let mut args = vec!["run", "--controller", "handcoded", "--world", "convex"];
+        args.extend(["--out", dir.to_str().unwrap()]);
+        if reality {
+            args.push("--reality");
+        }
+        let out = gatebot(tmp.path(), &args);
+        assert_ok(&out);
+        let text = stdout(&out);
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines.len(), 2, "{text}");
+        let files: Vec<&str> = lines[1]
+            .strip_prefix("Wrote ")
+            .and_then(|l| l.strip_suffix(&format!(" into {}/.", dir.display())))
+            .unwrap_or_else(|| panic!("{text}"))
+            .split(", ")
+            .collect();
+        let mut on_disk: Vec<String> = crate::common::files(&dir)
+            .into_iter()
+            .map(|(n, _)| n)
+            .collect();
+        let mut said: Vec<String> = files.iter().map(|f| f.to_string()).collect();
+        on_disk.sort();
+        said.sort();
+        assert_eq!(said, on_disk, "{text}");
+        assert_eq!(files.contains(&"transfer.svg"), reality, "{text}");
+    }
+    args_json_alone(tmp.path());
+}
+
+/// `run --out DIR --json` prints the JSON and nothing else.
+fn args_json_alone(dir: &std::path::Path) {
+    let out = dir.join("json");
+    let o = gatebot(
+        dir,
+        &[
+            "run",
+            "--controller",
+            "handcoded",
+            "--json",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    );
+    assert_ok(&o);
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("stdout is JSON alone");
+    assert_eq!(v["controller"], "handcoded");
+}
+
 /// A bad `--legs` is bad input: one line naming the flag and the reason, exit 2, before any
 /// file is written.
 #[test]

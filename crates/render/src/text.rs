@@ -402,6 +402,11 @@ pub fn minimization_lines(controller: &str, original: &Pla, m: &Minimization) ->
     text
 }
 
+/// The line a command ends with when it wrote `files` into `dir`: `Wrote a, b into dir/.`
+pub fn wrote_line(files: &[&str], dir: &str) -> String {
+    format!("Wrote {} into {dir}/.", files.join(", "))
+}
+
 /// `1 obstacle`, `9 obstacles`.
 pub fn plural(n: u64, noun: &str) -> String {
     match n {
