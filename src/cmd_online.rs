@@ -84,13 +84,11 @@ pub fn online(args: &OnlineArgs) -> anyhow::Result<()> {
     };
     let mut summary = report::online_json(&setup, &run);
     let seconds = began.elapsed().as_secs_f64();
+    let per_motion = progress.in_model.as_secs_f64() / run.real_motions.max(1) as f64;
     if let serde_json::Value::Object(fields) = &mut summary {
         // the only numbers that are not the same on every run: the machine's time
         fields.insert("seconds".into(), seconds.into());
-        fields.insert(
-            "model_seconds_per_real_motion".into(),
-            (progress.in_model.as_secs_f64() / run.real_motions.max(1) as f64).into(),
-        );
+        fields.insert("model_seconds_per_real_motion".into(), per_motion.into());
     }
     let written = match &held {
         Some(held) => write_out(held.path(), &task, &setup, &run, &summary)?,
@@ -100,10 +98,9 @@ pub fn online(args: &OnlineArgs) -> anyhow::Result<()> {
         outln!("{}", serde_json::to_string_pretty(&summary)?)
     } else {
         outln!(
-            "{}  {:.1} s, {:.2} ms in the model per real motion",
-            report::online_lines(&setup, &run).trim_end(),
-            seconds,
-            1e3 * progress.in_model.as_secs_f64() / run.real_motions.max(1) as f64
+            "{}{}",
+            report::online_lines(&setup, &run),
+            report::online_time_line(run.mode, seconds, per_motion).trim_end()
         )?;
         match &args.out {
             Some(dir) => outln!("{}", text::wrote_line(&written, &dir.display().to_string())),

@@ -67,6 +67,47 @@ fn a_short_run_reports_the_spec_fields_the_same_on_any_thread_count() {
     assert_eq!(v, one);
 }
 
+/// The text summary puts each clause on a line of its own, the time last; model-free, which
+/// has no model, says nothing of time in the model.
+#[test]
+fn the_summary_ends_with_the_time_on_a_line_of_its_own() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = gatebot(tmp.path(), &SHORT);
+    assert_ok(&out);
+    let text = stdout(&out);
+    let lines: Vec<&str> = text.lines().collect();
+    let model = lines
+        .iter()
+        .find(|l| l.starts_with("  in the model: "))
+        .unwrap();
+    assert!(
+        model.ends_with(" downloads") || model.ends_with(" download"),
+        "{text}"
+    );
+    let last = lines.last().unwrap();
+    assert!(
+        last.starts_with("  took ") && last.ends_with(" ms in the model per real motion"),
+        "{text}"
+    );
+    let free = [
+        "online",
+        "--model-free",
+        "--world",
+        "convex",
+        "--max-legs",
+        "1",
+    ];
+    let out = gatebot(tmp.path(), &free);
+    assert_ok(&out);
+    let text = stdout(&out);
+    let last = text.lines().last().unwrap();
+    assert!(
+        last.starts_with("  took ") && last.ends_with(" s"),
+        "{text}"
+    );
+    assert!(!text.contains("in the model"), "{text}");
+}
+
 #[test]
 fn out_writes_the_run_its_figures_and_every_download() {
     let tmp = tempfile::tempdir().unwrap();

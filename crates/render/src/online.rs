@@ -140,6 +140,18 @@ pub fn online_lines(setup: &OnlineSetup, run: &OnlineRun) -> String {
     text
 }
 
+/// The line after [`online_lines`]: how long the run took, and, model-based, the time spent
+/// evolving in the model per real motion (model-free has no model, so only the time).
+pub fn online_time_line(mode: Mode, seconds: f64, model_seconds_per_real_motion: f64) -> String {
+    match mode {
+        Mode::ModelBased => format!(
+            "  took {seconds:.1} s, {:.2} ms in the model per real motion\n",
+            1e3 * model_seconds_per_real_motion
+        ),
+        Mode::ModelFree => format!("  took {seconds:.1} s\n"),
+    }
+}
+
 /// Font sizes: the title, the legend and the axes' numbers.
 const TITLE_SIZE: f64 = 16.0;
 const SMALL_SIZE: f64 = 12.0;

@@ -3,6 +3,7 @@
 
 mod browser;
 mod geometry;
+mod online;
 mod png_output;
 mod report;
 mod svg_output;
