@@ -64,7 +64,7 @@ pub fn worlds(args: &WorldsArgs) -> anyhow::Result<()> {
     let mut heading = None;
     for ((w, source), broken) in worlds.iter().zip(&sources).zip(&broken) {
         if args.check.is_some() {
-            outln!("ok: {}", text::world_line(w))?;
+            outln!("{}", text::check_line(w, broken.len()))?;
         } else {
             let group = world::group(&source.spec);
             if let Some(g) = group.filter(|g| heading != Some(g.key)) {

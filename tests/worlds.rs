@@ -84,7 +84,11 @@ fn check_accepts_shipped_world() {
         let path = repo_file(&format!("worlds/{name}.toml"));
         let o = gatebot(tmp.path(), &["worlds", "--check", path.to_str().unwrap()]);
         assert_ok(&o);
-        assert!(stdout(&o).contains(name), "{name}: {}", stdout(&o));
+        assert!(
+            stdout(&o).starts_with(&format!("ok: {name} ")),
+            "{name}: {}",
+            stdout(&o)
+        );
     }
 }
 
@@ -99,6 +103,12 @@ fn check_warns_of_a_target_walled_off_from_the_start() {
     let world = write(tmp.path(), "walled.toml", text);
     let o = gatebot(tmp.path(), &["worlds", "--check", &world]);
     assert_ok(&o);
+    // valid, but not "ok": every leg would end stuck
+    assert!(
+        stdout(&o).starts_with("valid, with 1 warning: walled "),
+        "{}",
+        stdout(&o)
+    );
     let err = crate::common::stderr(&o);
     assert_eq!(
         err.trim_end(),
@@ -126,6 +136,11 @@ fn check_warns_of_broken_rules_and_strict_refuses() {
     let world = write(tmp.path(), "trap.toml", text);
     let o = gatebot(tmp.path(), &["worlds", "--check", &world]);
     assert_ok(&o);
+    assert!(
+        stdout(&o).starts_with("valid, with 4 warnings: trap "),
+        "{}",
+        stdout(&o)
+    );
     let warnings: Vec<String> = crate::common::stderr(&o)
         .lines()
         .filter(|l| l.contains("warning"))

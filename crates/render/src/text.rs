@@ -245,6 +245,20 @@ pub fn world_line(w: &World) -> String {
     )
 }
 
+/// The line `gatebot worlds --check` prints of a world that loads and makes its new positions:
+/// `ok` when it breaks none of the worlds' rules, else that it is valid and how many warnings
+/// follow (each a broken rule).
+pub fn check_line(w: &World, broken: usize) -> String {
+    match broken {
+        0 => format!("ok: {}", world_line(w)),
+        n => format!(
+            "valid, with {}: {}",
+            plural(n as u64, "warning"),
+            world_line(w)
+        ),
+    }
+}
+
 /// The line `gatebot worlds` prints above a group's worlds.
 pub fn group_heading(group: &Group) -> String {
     format!("{}:", group.title)
