@@ -36,14 +36,12 @@ pub fn export(args: &ExportArgs) -> anyhow::Result<()> {
         Some(path) => {
             refuse_existing(path, args.force)?;
             write_atomic(path, text.as_bytes(), false)?;
-            outln!(
-                "Wrote {} ({what}; {} rows, {} inputs, {} outputs, {} architecture bits).",
-                path.display(),
-                pla.rows(),
-                pla.inputs(),
-                pla.outputs(),
-                pla.bit_len()
-            )?;
+            let rows = match args.format {
+                ExportFormat::Pla => export::live_rows(&pla),
+                _ => pla.rows(),
+            };
+            let shown = path.display().to_string();
+            outln!("{}", render::export_line(&shown, what, &pla, rows))?;
         }
         None => {
             let mut out = std::io::stdout().lock();

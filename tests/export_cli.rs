@@ -83,6 +83,55 @@ fn export_to_stdout_and_to_a_file() {
     assert!(text.contains(&format!("gatebot {}", gatebot_core::VERSION)));
 }
 
+/// `export --format pla -o FILE` counts the rows the file holds (its `.p`), and says how many
+/// of the controller's rows it left out.
+#[test]
+fn export_pla_counts_the_rows_it_wrote() {
+    let tmp = tempfile::tempdir().unwrap();
+    for spec in ["handcoded".to_string(), evolved()] {
+        let out = tmp.path().join("c.pla");
+        let args = [
+            "export",
+            "--controller",
+            &spec,
+            "--format",
+            "pla",
+            "-o",
+            out.to_str().unwrap(),
+            "--force",
+        ];
+        let o = gatebot(tmp.path(), &args);
+        assert_ok(&o);
+        let text = std::fs::read_to_string(&out).unwrap();
+        let cubes: usize = text
+            .lines()
+            .find_map(|l| l.strip_prefix(".p "))
+            .unwrap()
+            .parse()
+            .unwrap();
+        let said = stdout(&o);
+        assert!(
+            said.contains(&format!("(Berkeley PLA; {cubes} rows, ")),
+            "{said}"
+        );
+        let rows = if spec == "handcoded" {
+            gatebot_core::ehw::handcoded::pla().rows()
+        } else {
+            read_controller(Path::new(&spec)).rows()
+        };
+        // the evolved controller has rows that drive nothing (44 of its 50 drive an output)
+        assert_eq!(cubes < rows, spec != "handcoded", "{said}");
+        if cubes < rows {
+            assert!(
+                said.contains(&format!("other {} of its {rows} rows", rows - cubes)),
+                "{said}"
+            );
+        } else {
+            assert!(said.contains("architecture bits"), "{said}");
+        }
+    }
+}
+
 #[test]
 fn export_refuses_bad_input() {
     let tmp = tempfile::tempdir().unwrap();

@@ -3,6 +3,7 @@
 //! assessment. Text for people and JSON for scripts, from the same numbers.
 
 use gatebot_core::ehw::fpga::{Report, SHIFT_CYCLES};
+use gatebot_core::ehw::pla::Pla;
 use serde_json::{Value, json};
 
 /// How a run used the circuit it was driven by.
@@ -37,6 +38,28 @@ pub fn circuit_line(used: &CircuitUse) -> String {
          in through the configuration chain in {} clock cycles.",
         used.motions, used.clock_cycles
     )
+}
+
+/// The line `gatebot export --out FILE` ends with: the file, what it holds (`what`), and its
+/// size. `rows` is how many of `pla`'s rows the file holds: a Berkeley PLA leaves out the rows
+/// that never make an output 1, and then the line says so.
+pub fn export_line(path: &str, what: &str, pla: &Pla, rows: usize) -> String {
+    let size = match pla.rows().saturating_sub(rows) {
+        0 => format!(
+            "{rows} rows, {} inputs, {} outputs, {} architecture bits",
+            pla.inputs(),
+            pla.outputs(),
+            pla.bit_len()
+        ),
+        other => format!(
+            "{rows} rows, {} inputs, {} outputs; the controller's other {other} of its {} rows \
+             never make an output 1 and are left out",
+            pla.inputs(),
+            pla.outputs(),
+            pla.rows()
+        ),
+    };
+    format!("Wrote {path} ({what}; {size}).")
 }
 
 /// `report.json` of an FPGA build: the board, the device's and the design's sizes, the

@@ -89,6 +89,11 @@ fn is_live(row: &Row) -> bool {
     row.or != 0 && !row.is_contradictory()
 }
 
+/// The rows of `pla` that can make an output 1: the cubes [`berkeley_pla`] writes (its `.p`).
+pub fn live_rows(pla: &Pla) -> usize {
+    pla.row_slice().iter().filter(|r| is_live(r)).count()
+}
+
 /// The product term of a row as a Verilog expression: `x[0] & ~x[3]`, or `1'b1` for a row
 /// with no AND fuse.
 fn verilog_product(row: &Row, inputs: usize) -> String {
@@ -125,7 +130,7 @@ fn verilog_product(row: &Row, inputs: usize) -> String {
 /// ```
 pub fn verilog(pla: &Pla, provenance: &Provenance) -> String {
     let (n, m) = (pla.inputs(), pla.outputs());
-    let live = pla.row_slice().iter().filter(|r| is_live(r)).count();
+    let live = live_rows(pla);
     let mut out = String::new();
     out.push_str(
         "// gatebot_ctrl: an EHW controller as two-level logic (Keymeulen et al. 1998, §5, Fig. 3).\n",
