@@ -292,6 +292,35 @@ fn a_leg_filter_draws_only_those_legs() {
     assert_eq!(all.with_class("loop").count(), 1);
 }
 
+/// A leg filter naming legs an episode never drove labels only the legs it has: `1–3, 10` of
+/// a one-leg episode is `1 of 1`, and `10` alone `none of 1`.
+#[test]
+fn a_leg_filter_labels_only_the_legs_driven() {
+    let task = builtin("convex");
+    let t = episode(&task, &constant(Motion::Forward));
+    assert_eq!(
+        gatebot_render::trajectory::legs(&t).len(),
+        1,
+        "one leg, then a hit"
+    );
+    let set = |legs: &[u32]| legs.iter().fold(LegSet::NONE, |s, &n| s.with(n).unwrap());
+    let texts = |legs: LegSet| {
+        let rec = record(&TrajectoryFigure::new(&task, &t, "forward").legs(legs));
+        rec.texts()
+            .into_iter()
+            .map(String::from)
+            .collect::<Vec<_>>()
+    };
+    let drawn = |legs: &[u32]| {
+        texts(set(legs))
+            .into_iter()
+            .filter(|s| s.ends_with(" of 1"))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(drawn(&[1, 2, 3, 10]), ["1 of 1"]);
+    assert_eq!(drawn(&[10]), ["none of 1"]);
+}
+
 /// A long controller name is wrapped in the legend, not cut: every character is shown.
 #[test]
 fn a_long_controller_name_is_wrapped_whole() {

@@ -392,10 +392,11 @@ impl<'a> TrajectoryFigure<'a> {
         let e = self.trajectory.evaluation;
         let one = |s: String| vec![shorten(&s, width, LEGEND_SIZE)];
         let driven = legs.len();
+        // only the legs the episode has: `--legs 1-3,10` of a one-leg episode draws `1 of 1`
         let drawn = if self.legs.is_all() {
             format!("all {driven}")
         } else {
-            format!("{} of {driven}", self.legs)
+            format!("{} of {driven}", self.legs.up_to(driven as u32))
         };
         vec![
             ("world", wrap(&w.name, width, LEGEND_SIZE, 2)),

@@ -34,6 +34,15 @@ impl LegSet {
     pub fn is_all(self) -> bool {
         self == Self::ALL
     }
+
+    /// The legs of the set that an episode of `driven` legs has: those in 1..=`driven`.
+    pub fn up_to(self, driven: u32) -> Self {
+        match driven {
+            0 => Self::NONE,
+            n if n >= RESTARTS as u32 => self,
+            n => LegSet(self.0 & ((1u64 << n) - 1)),
+        }
+    }
 }
 
 impl Default for LegSet {
@@ -164,5 +173,11 @@ mod tests {
         assert_eq!(LegSet::NONE.with(65), None);
         assert_eq!(LegSet::ALL.to_string(), "1–64");
         assert!(LegSet::ALL.is_all() && !set.is_all());
+        assert_eq!(set.up_to(1).to_string(), "1");
+        assert_eq!(set.up_to(6).to_string(), "1–6");
+        assert_eq!(set.up_to(64), set);
+        assert_eq!(set.up_to(0), LegSet::NONE);
+        let late = LegSet::NONE.with(10).unwrap();
+        assert_eq!(late.up_to(1).to_string(), "none");
     }
 }
