@@ -10,8 +10,8 @@ use gatebot_core::sim::task::Task;
 use gatebot_core::sim::world::World;
 use serde_json::{Value, json};
 
-use crate::canvas::{Canvas, Color, Point, Style, TextStyle};
-use crate::trajectory::{Frame, HIT, REACHED, STUCK};
+use crate::canvas::{Canvas, Color, GRID, Point, Style, TextStyle};
+use crate::trajectory::{Frame, HIT, REACHED, STUCK, nice_step};
 use crate::{Figure, text::plural};
 
 /// How the run was set up, as the report names it.
@@ -321,7 +321,7 @@ const CHART_LEFT: f64 = 70.0;
 
 impl Figure for TrialsFigure<'_> {
     fn size(&self) -> (f64, f64) {
-        (CHART_LEFT + CHART_W + 30.0, TOP + CHART_H + 70.0)
+        (CHART_LEFT + CHART_W + 30.0, TOP + CHART_H + 82.0)
     }
 
     fn draw(&self, c: &mut dyn Canvas) {
@@ -350,13 +350,33 @@ impl Figure for TrialsFigure<'_> {
             &small.end(),
         );
         c.text((CHART_LEFT - 6.0, TOP + CHART_H + 4.0), "0", &small.end());
+        // the trials counted along the axis, at round numbers, as the other figures number
+        // theirs (faint lines up the chart: the marks below the axis are the downloads)
+        let step = nice_step(n, 10).max(1.0);
+        let mut k = 0.0;
+        while k <= n + 1e-9 {
+            let at = x(k);
+            if k > 0.0 {
+                c.line(
+                    (at, TOP),
+                    (at, TOP + CHART_H),
+                    &Style::stroke(GRID, 1.0).class("grid"),
+                );
+            }
+            c.text(
+                (at, TOP + CHART_H + 20.0),
+                &format!("{k:.0}"),
+                &small.middle().class("x-tick"),
+            );
+            k += step;
+        }
         let unit = if run.mode == Mode::ModelBased {
             "leg"
         } else {
             "individual (64 legs)"
         };
         c.text(
-            (CHART_LEFT + CHART_W / 2.0, TOP + CHART_H + 30.0),
+            (CHART_LEFT + CHART_W / 2.0, TOP + CHART_H + 42.0),
             &format!("real {unit}, in order ({})", run.trials.len()),
             &small.middle(),
         );
@@ -406,12 +426,12 @@ impl Figure for TrialsFigure<'_> {
         let legend = [(REACHED, "all reached"), (HIT, "a hit"), (STUCK, "stuck")];
         let mut lx = CHART_LEFT;
         for (color, name) in legend {
-            c.circle((lx + 4.0, TOP + CHART_H + 52.0), 4.0, &Style::fill(color));
-            c.text((lx + 12.0, TOP + CHART_H + 56.0), name, &small);
+            c.circle((lx + 4.0, TOP + CHART_H + 64.0), 4.0, &Style::fill(color));
+            c.text((lx + 12.0, TOP + CHART_H + 68.0), name, &small);
             lx += 110.0;
         }
         c.text(
-            (lx, TOP + CHART_H + 56.0),
+            (lx, TOP + CHART_H + 68.0),
             "ticks below the axis: downloads",
             &small,
         );
