@@ -61,7 +61,7 @@ pub fn sweep(args: &SweepArgs) -> anyhow::Result<()> {
     write_results(&grid, &runs, out)
 }
 
-/// `sweep.csv`, `sweep.json` and `figures/sweep-AXIS.svg`.
+/// `sweep.csv`, `sweep.json` and `figures/sweep-AXIS.svg` and `.png`.
 fn write_results(grid: &Grid, runs: &[(SweepDef, SeedRun)], out: &Path) -> anyhow::Result<()> {
     write_atomic(
         &out.join("sweep.csv"),
@@ -78,13 +78,12 @@ fn write_results(grid: &Grid, runs: &[(SweepDef, SeedRun)], out: &Path) -> anyho
     for f in &figures {
         write_atomic(&out.join("figures").join(&f.file), f.svg.as_bytes(), false)?;
     }
-    let solved = runs.iter().filter(|(_, r)| r.solved()).count();
+    for (file, png) in sweep::pngs(grid, runs)? {
+        write_atomic(&out.join("figures").join(file), &png, false)?;
+    }
     outln!(
-        "{} runs, {solved} reaching all 64 targets. Wrote {}/: sweep.csv, sweep.json, jobs/ and \
-         {} figures in figures/.",
-        runs.len(),
-        out.display(),
-        figures.len()
+        "{}",
+        sweep::done_line(runs, &out.display().to_string(), figures.len())
     )?;
     Ok(())
 }

@@ -325,6 +325,13 @@ fn a_sweep_run_job_by_job_is_the_sweep_run_at_once() {
             .join("once/figures/sweep-ga.population.svg")
             .exists()
     );
+    let png = std::fs::read(tmp.path().join("once/figures/sweep-ga.population.png")).unwrap();
+    assert!(png.starts_with(b"\x89PNG"), "a PNG beside the SVG");
+    assert!(
+        stdout(&o).contains("jobs/ and 1 figure (SVG and PNG) in figures/."),
+        "{}",
+        stdout(&o)
+    );
     let json = read_json(&tmp.path().join("once/sweep.json"));
     assert_eq!(json["runs"].as_array().unwrap().len(), 2);
 

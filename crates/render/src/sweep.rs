@@ -9,7 +9,8 @@ use gatebot_core::sim::world::RESTARTS;
 use serde_json::{Value, json};
 
 use crate::document::FigureFile;
-use crate::{CurveFigure, CurvePoint};
+use crate::text::plural;
+use crate::{CurveFigure, CurvePoint, RenderError};
 
 /// `sweep.csv`: a header, then one row a run, in the plan's order.
 pub fn csv(grid: &Grid, runs: &[(SweepDef, SeedRun)]) -> String {
@@ -92,6 +93,45 @@ pub fn json(grid: &Grid, runs: &[(SweepDef, SeedRun)]) -> String {
 
 /// One figure per swept parameter, named `sweep-AXIS.svg`.
 pub fn figures(grid: &Grid, runs: &[(SweepDef, SeedRun)]) -> Vec<FigureFile> {
+    curves(grid, runs)
+        .into_iter()
+        .map(|(name, figure)| FigureFile {
+            file: format!("sweep-{name}.svg"),
+            caption: format!(
+                "The share of the {RESTARTS} targets the best individual reaches at the end, \
+                 per run (dots) and their mean, for each value of `{name}`; the other \
+                 parameters, the worlds and the seeds pooled."
+            ),
+            svg: crate::svg(&figure),
+        })
+        .collect()
+}
+
+/// The [`figures`] as PNG files, named `sweep-AXIS.png`: a name and the bytes each.
+pub fn pngs(
+    grid: &Grid,
+    runs: &[(SweepDef, SeedRun)],
+) -> Result<Vec<(String, Vec<u8>)>, RenderError> {
+    curves(grid, runs)
+        .into_iter()
+        .map(|(name, figure)| Ok((format!("sweep-{name}.png"), crate::png(&figure)?)))
+        .collect()
+}
+
+/// The line `gatebot sweep` ends with: the runs, how many reached every target, and what it
+/// wrote into `out`, with `figures` figures (each as SVG and PNG).
+pub fn done_line(runs: &[(SweepDef, SeedRun)], out: &str, figures: usize) -> String {
+    let solved = runs.iter().filter(|(_, r)| r.solved()).count();
+    format!(
+        "{}, {solved} reaching all {RESTARTS} targets. Wrote {out}/: sweep.csv, sweep.json, \
+         jobs/ and {} (SVG and PNG) in figures/.",
+        plural(runs.len() as u64, "run"),
+        plural(figures as u64, "figure"),
+    )
+}
+
+/// Each swept parameter's name and its figure.
+fn curves(grid: &Grid, runs: &[(SweepDef, SeedRun)]) -> Vec<(String, CurveFigure)> {
     grid.axes
         .iter()
         .enumerate()
@@ -116,16 +156,7 @@ pub fn figures(grid: &Grid, runs: &[(SweepDef, SeedRun)]) -> Vec<FigureFile> {
                 x_label: axis.name.clone(),
                 y_label: format!("targets the best reaches at the end, of {RESTARTS}"),
             };
-            FigureFile {
-                file: format!("sweep-{}.svg", axis.name),
-                caption: format!(
-                    "The share of the {RESTARTS} targets the best individual reaches at the end, \
-                     per run (dots) and their mean, for each value of `{}`; the other \
-                     parameters, the worlds and the seeds pooled.",
-                    axis.name
-                ),
-                svg: crate::svg(&figure),
-            }
+            (axis.name.clone(), figure)
         })
         .collect()
 }
@@ -163,6 +194,17 @@ mod tests {
         assert_eq!(figures.len(), 1);
         assert_eq!(figures[0].file, "sweep-ga.population.svg");
         assert!(figures[0].svg.contains("ga.population"));
+        let pngs = pngs(&grid, &runs).unwrap();
+        assert_eq!(pngs.len(), 1);
+        assert_eq!(pngs[0].0, "sweep-ga.population.png");
+        assert!(pngs[0].1.starts_with(b"\x89PNG"));
+        let line = done_line(&runs, "out", figures.len());
+        assert!(line.starts_with("2 runs, "), "{line}");
+        assert!(
+            line.ends_with("jobs/ and 1 figure (SVG and PNG) in figures/."),
+            "{line}"
+        );
+        assert!(done_line(&runs[..1], "out", 2).starts_with("1 run, "));
         assert_eq!(csv_field("a,\"b\""), "\"a,\"\"b\"\"\"");
         assert_eq!(plain("\"paper\""), "paper");
         assert_eq!(plain("0.3"), "0.3");
