@@ -11,9 +11,10 @@ use gatebot_core::ehw::pla::Pla;
 use gatebot_core::learn::online::{Mode, Online, OnlineObserver, OnlineParams, OnlineRun};
 use gatebot_core::sim::fault::{Fault, Onset};
 use gatebot_core::sim::task::Task;
+use gatebot_core::sim::world::RESTARTS;
 use gatebot_reality::RealityModel;
 use gatebot_render::online::{LearnedMapFigure, OnlineSetup, TrialsFigure};
-use gatebot_render::{self as render, online as report};
+use gatebot_render::{self as render, online as report, text};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::args::OnlineArgs;
@@ -50,6 +51,16 @@ pub fn online(args: &OnlineArgs) -> anyhow::Result<()> {
             .unwrap_or(if args.model_free { 200_000 } else { 2_000 }),
         ..OnlineParams::default()
     };
+    if args.model_free && params.max_legs < RESTARTS as u64 {
+        return bad(
+            "--max-legs",
+            format!(
+                "model-free tries each controller on {RESTARTS} legs: give at least {RESTARTS}, \
+                 found {}",
+                params.max_legs
+            ),
+        );
+    }
     let fault = match &args.fault {
         Some(spec) => Some(read_fault(spec, &params, &task)?),
         None => None,
@@ -85,26 +96,28 @@ pub fn online(args: &OnlineArgs) -> anyhow::Result<()> {
     };
     let mut summary = report::online_json(&setup, &run);
     let seconds = began.elapsed().as_secs_f64();
+    let per_motion = progress.in_model.as_secs_f64() / run.real_motions.max(1) as f64;
     if let serde_json::Value::Object(fields) = &mut summary {
         // the only numbers that are not the same on every run: the machine's time
         fields.insert("seconds".into(), seconds.into());
-        fields.insert(
-            "model_seconds_per_real_motion".into(),
-            (progress.in_model.as_secs_f64() / run.real_motions.max(1) as f64).into(),
-        );
+        fields.insert("model_seconds_per_real_motion".into(), per_motion.into());
     }
-    if let Some(held) = &held {
-        write_out(held.path(), &task, &setup, &run, &summary)?;
-    }
+    let written = match &held {
+        Some(held) => write_out(held.path(), &task, &setup, &run, &summary)?,
+        None => Vec::new(),
+    };
     if args.summary.json {
         outln!("{}", serde_json::to_string_pretty(&summary)?)
     } else {
         outln!(
-            "{}  {:.1} s, {:.2} ms in the model per real motion",
-            report::online_lines(&setup, &run).trim_end(),
-            seconds,
-            1e3 * progress.in_model.as_secs_f64() / run.real_motions.max(1) as f64
-        )
+            "{}{}",
+            report::online_lines(&setup, &run),
+            report::online_time_line(run.mode, seconds, per_motion).trim_end()
+        )?;
+        match &args.out {
+            Some(dir) => outln!("{}", text::wrote_line(&written, &dir.display().to_string())),
+            None => Ok(()),
+        }
     }
 }
 
@@ -184,14 +197,14 @@ impl OnlineObserver for Progress {
 }
 
 /// `online.json`, the final controller, every download, the real trajectory, the learned world
-/// (model-based) and the figures.
+/// (model-based) and the figures; the names of the files written, in [`FILES`]' order.
 fn write_out(
     dir: &Path,
     task: &Task,
     setup: &OnlineSetup,
     run: &OnlineRun,
     summary: &serde_json::Value,
-) -> anyhow::Result<()> {
+) -> anyhow::Result<Vec<&'static str>> {
     let json = |v: &serde_json::Value| -> anyhow::Result<Vec<u8>> {
         let mut text = serde_json::to_string_pretty(v)?;
         text.push('\n');
@@ -266,5 +279,10 @@ fn write_out(
         render::svg(&trials).as_bytes(),
         false,
     )?;
-    write_atomic(&dir.join("legs.png"), &render::png(&trials)?, false)
+    write_atomic(&dir.join("legs.png"), &render::png(&trials)?, false)?;
+    let learned = run.map.is_some();
+    Ok(FILES
+        .into_iter()
+        .filter(|f| learned || *f != "learned-world.toml")
+        .collect())
 }

@@ -66,8 +66,9 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         let summary = text::run_json(&args.input.controller, &a);
         (a, summary)
     };
+    let written = files(args.reality);
     if let Some(dir) = &args.out {
-        let held = OutDir::claim(dir, &files(args.reality), args.replace.force)?;
+        let held = OutDir::claim(dir, &written, args.replace.force)?;
         let dir = held.path();
         write_replay(dir, &summary, &trajectory)?;
         figures::write_trajectory(dir, &task, &trajectory, &args.input.controller, legs)?;
@@ -99,9 +100,22 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     if args.summary.json {
         outln!("{}", serde_json::to_string_pretty(&summary)?)
     } else {
-        outln!("{}", text::run_line(&args.input.controller, &assessment))?;
-        match &circuit_use {
-            Some(used) => outln!("{}", render_hw::circuit_line(used)),
+        let line = if args.reality {
+            text::reality_run_line(
+                &args.input.controller,
+                &assessment,
+                args.real.noise,
+                args.seed,
+            )
+        } else {
+            text::run_line(&args.input.controller, &assessment)
+        };
+        outln!("{line}")?;
+        if let Some(used) = &circuit_use {
+            outln!("{}", render_hw::circuit_line(used))?;
+        }
+        match &args.out {
+            Some(dir) => outln!("{}", text::wrote_line(&written, &dir.display().to_string())),
             None => Ok(()),
         }
     }

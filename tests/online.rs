@@ -78,13 +78,66 @@ fn a_short_run_reports_the_spec_fields_the_same_on_any_thread_count() {
     assert_eq!(v, one);
 }
 
+/// The text summary puts each clause on a line of its own, the time last; model-free, which
+/// has no model, says nothing of time in the model.
+#[test]
+fn the_summary_ends_with_the_time_on_a_line_of_its_own() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = gatebot(tmp.path(), &SHORT);
+    assert_ok(&out);
+    let text = stdout(&out);
+    let lines: Vec<&str> = text.lines().collect();
+    let model = lines
+        .iter()
+        .find(|l| l.starts_with("  in the model: "))
+        .unwrap();
+    assert!(
+        model.ends_with(" downloads") || model.ends_with(" download"),
+        "{text}"
+    );
+    let last = lines.last().unwrap();
+    assert!(
+        last.starts_with("  took ") && last.ends_with(" ms in the model per real motion"),
+        "{text}"
+    );
+    let free = [
+        "online",
+        "--model-free",
+        "--world",
+        "convex",
+        "--max-legs",
+        "64",
+    ];
+    let out = gatebot(tmp.path(), &free);
+    assert_ok(&out);
+    let text = stdout(&out);
+    let last = text.lines().last().unwrap();
+    assert!(
+        last.starts_with("  took ") && last.ends_with(" s"),
+        "{text}"
+    );
+    assert!(!text.contains("in the model"), "{text}");
+}
+
 #[test]
 fn out_writes_the_run_its_figures_and_every_download() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("on");
     let mut args = SHORT.to_vec();
     args.extend(["--out", dir.to_str().unwrap()]);
-    assert_ok(&gatebot(tmp.path(), &args));
+    let out = gatebot(tmp.path(), &args);
+    assert_ok(&out);
+    // it ends saying what it wrote, as `map --out` and `bench --out` do
+    let text = stdout(&out);
+    let last = text.lines().last().unwrap();
+    let files = last
+        .strip_prefix("Wrote ")
+        .and_then(|l| l.strip_suffix(&format!(" into {}/.", dir.display())))
+        .unwrap_or_else(|| panic!("{text}"));
+    assert_eq!(files.split(", ").count(), 9, "{last}");
+    for f in files.split(", ") {
+        assert!(dir.join(f).is_file(), "{f} said written: {last}");
+    }
     for f in [
         "online.json",
         "controller.json",
@@ -153,6 +206,10 @@ fn a_bad_fault_is_one_line_naming_what_is_wrong() {
         let args = ["online", "--max-legs", "6", "--fault", fault];
         assert_one_line_error(&gatebot(tmp.path(), &args), 2, &words);
     }
+    // model-free tries a controller on 64 legs: fewer is no run
+    let args = ["online", "--model-free", "--max-legs", "20"];
+    let words = ["--max-legs", "at least 64"];
+    assert_one_line_error(&gatebot(tmp.path(), &args), 2, &words);
 }
 
 /// An odometry parameter of `[reality]` out of its range is one line naming it, exit 2.
