@@ -671,18 +671,27 @@ mod tests {
         assert!(legs <= 64);
     }
 
+    /// The map of `task`'s world in cells of `cell` m, from what the robot senses standing at
+    /// each of the first `starts` new positions.
+    fn seen_from_starts(task: &Task, cell: f64, starts: usize) -> LearnedMap {
+        let world = task.world();
+        let mut map = LearnedMap::new(world.width, world.height, cell);
+        for start in task.restarts().iter().take(starts) {
+            map.observe(
+                start,
+                task.simulator().sense(&Frame::new(*start)),
+                task.model(),
+            );
+        }
+        map
+    }
+
     /// The rectangles of the learned world cover exactly the occupied cells.
     #[test]
     fn the_learned_world_is_the_occupied_cells() {
         let task = Task::builtin("concave");
-        let model = *task.model();
         let world = task.world().clone();
-        let mut map = LearnedMap::new(world.width, world.height, 0.1);
-        let scene = task.simulator();
-        for start in task.restarts().iter().take(8) {
-            let frame = crate::sim::robot::Frame::new(*start);
-            map.observe(start, scene.sense(&frame), &model);
-        }
+        let map = seen_from_starts(&task, 0.1, 8);
         let learned = map.world(&world);
         let inside = |p: Vec2| {
             learned
@@ -749,13 +758,8 @@ mod tests {
     #[test]
     fn the_target_is_where_the_camera_and_the_reaches_put_it() {
         let task = Task::builtin("concave");
-        let model = *task.model();
         let world = task.world().clone();
-        let mut map = LearnedMap::new(world.width, world.height, 0.1);
-        for start in task.restarts().iter().take(12) {
-            let frame = crate::sim::robot::Frame::new(*start);
-            map.observe(start, task.simulator().sense(&frame), &model);
-        }
+        let mut map = seen_from_starts(&task, 0.1, 12);
         let seen = map.target();
         assert!(
             seen.dist(world.target) < 1.0,
@@ -774,12 +778,7 @@ mod tests {
         let task = Task::builtin("concave");
         let model = *task.model();
         let world = task.world().clone();
-        let mut map = LearnedMap::new(world.width, world.height, 0.05);
-        let scene = task.simulator();
-        for start in task.restarts().iter().take(20) {
-            let frame = crate::sim::robot::Frame::new(*start);
-            map.observe(start, scene.sense(&frame), &model);
-        }
+        let map = seen_from_starts(&task, 0.05, 20);
         let outline = map.task(&task, 0);
         let learned = map.world(&world);
         let scene = Scene::new(learned.edges(), learned.target, &model);
@@ -792,12 +791,7 @@ mod tests {
     /// The learned bodies of a map that saw `concave` from its first new positions.
     fn learned() -> (Task, Vec<Vec<Segment>>) {
         let task = Task::builtin("concave");
-        let model = *task.model();
-        let world = task.world();
-        let mut map = LearnedMap::new(world.width, world.height, 0.05);
-        for start in task.restarts().iter().take(20) {
-            map.observe(start, task.simulator().sense(&Frame::new(*start)), &model);
-        }
+        let map = seen_from_starts(&task, 0.05, 20);
         (map.task(&task, 0), map.bodies())
     }
 
