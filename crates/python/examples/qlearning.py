@@ -24,17 +24,48 @@ from common import Clock, main
 from gatebot.vector import NavigateVectorEnv
 
 
+class Best:
+    """The best greedy table checked so far, and the steps the checks took."""
+
+    def __init__(self, q):
+        self.table, self.legs, self.check_steps, self.solved = q.argmax(1).astype(np.uint8), -1, 0, False
+
+    def check(self, task, q):
+        """Drives the greedy table of `q` in `task` on its own legs; keeps it if it is better."""
+        greedy = q.argmax(1).astype(np.uint8)
+        result = task.evaluate_table(greedy)
+        self.check_steps += result["steps"]
+        if result["legs"] > self.legs:
+            self.legs, self.table = result["legs"], greedy
+        self.solved = result["legs"] == gatebot.RESTARTS
+
+
+def summary(learner, world, seed, steps, best, clock):
+    """What a run of the learner reports."""
+    return {
+        "learner": learner,
+        "world": world,
+        "seed": seed,
+        "solved": best.solved,
+        "robot_steps": steps,
+        "check_steps": best.check_steps,
+        "legs": best.legs,
+        "seconds": clock.seconds(),
+        "table": best.table,
+    }
+
+
 def learn(world="concave", seed=1, budget=2_000_000, alpha=0.2, gamma=0.99, epsilon=0.1, check_every=64, envs=1):
     if envs > 1:
         return learn_vector(world, seed, budget, alpha, gamma, epsilon, check_every, envs)
     env = gatebot.NavigateEnv(world, observation="discrete")
     rng = np.random.default_rng(seed)
     q = np.zeros((256, 8))
-    steps = legs = check_steps = 0
+    steps = legs = 0
     clock = Clock()
     env.reset(seed=seed)
-    solved, table, best = False, q.argmax(1).astype(np.uint8), -1
-    while steps < budget and not solved:
+    best = Best(q)
+    while steps < budget and not best.solved:
         state, _ = env.reset(options={"leg": legs % gatebot.RESTARTS})
         done = False
         while not done and steps < budget:
@@ -49,23 +80,8 @@ def learn(world="concave", seed=1, budget=2_000_000, alpha=0.2, gamma=0.99, epsi
             state, steps, done = after, steps + 1, terminated or truncated
         legs += 1
         if legs % check_every == 0 or steps >= budget:
-            greedy = q.argmax(1).astype(np.uint8)
-            result = env.task.evaluate_table(greedy)
-            check_steps += result["steps"]
-            if result["legs"] > best:
-                best, table = result["legs"], greedy
-            solved = result["legs"] == gatebot.RESTARTS
-    return {
-        "learner": "Q-learning (tabular, 256 × 8)",
-        "world": world,
-        "seed": seed,
-        "solved": solved,
-        "robot_steps": steps,
-        "check_steps": check_steps,
-        "legs": best,
-        "seconds": clock.seconds(),
-        "table": table,
-    }
+            best.check(env.task, q)
+    return summary("Q-learning (tabular, 256 × 8)", world, seed, steps, best, clock)
 
 
 def learn_vector(world, seed, budget, alpha, gamma, epsilon, check_every, envs):
@@ -74,12 +90,12 @@ def learn_vector(world, seed, budget, alpha, gamma, epsilon, check_every, envs):
     task = env.tasks[0]
     rng = np.random.default_rng(seed)
     q = np.zeros((256, 8))
-    steps = legs = check_steps = 0
+    steps = legs = 0
     clock = Clock()
     state, _ = env.reset()
     restarting = np.zeros(envs, dtype=bool)
-    solved, table, best, next_check = False, q.argmax(1).astype(np.uint8), -1, check_every
-    while steps < budget and not solved:
+    best, next_check = Best(q), check_every
+    while steps < budget and not best.solved:
         row = q[state]
         ties = (row == row.max(axis=1, keepdims=True)) * (1.0 + rng.random(row.shape))
         explore = rng.random(envs) < epsilon
@@ -100,23 +116,8 @@ def learn_vector(world, seed, budget, alpha, gamma, epsilon, check_every, envs):
         state = after
         if legs >= next_check or steps >= budget:
             next_check = legs + check_every
-            greedy = q.argmax(1).astype(np.uint8)
-            result = task.evaluate_table(greedy)
-            check_steps += result["steps"]
-            if result["legs"] > best:
-                best, table = result["legs"], greedy
-            solved = result["legs"] == gatebot.RESTARTS
-    return {
-        "learner": f"Q-learning (tabular, 256 × 8) on {envs} robots at once",
-        "world": world,
-        "seed": seed,
-        "solved": solved,
-        "robot_steps": steps,
-        "check_steps": check_steps,
-        "legs": best,
-        "seconds": clock.seconds(),
-        "table": table,
-    }
+            best.check(task, q)
+    return summary(f"Q-learning (tabular, 256 × 8) on {envs} robots at once", world, seed, steps, best, clock)
 
 
 if __name__ == "__main__":
