@@ -175,6 +175,7 @@ const TOP_INSTANCE: &str =
 /// the test: the same simulation expecting another controller at boot fails. A second build
 /// gives the same bitstream, byte for byte.
 #[test]
+#[ignore = "slow tier (two place-and-routes, about 40 s on 2 cores): cargo test -- --ignored"]
 fn fpga_bitstream_boots_as_the_controller_and_downloads_another() {
     let (Some(_), Some(_), Some((iceunpack, icebox_vlog)), Some(_)) = (
         tools::yosys(),

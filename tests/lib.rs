@@ -11,6 +11,7 @@ mod export_cli;
 mod fpga;
 mod hardware;
 mod help;
+mod one_build;
 mod online;
 mod outputs;
 mod reality;

@@ -1,8 +1,7 @@
 //! `gatebot reproduce`: the quick smoke test of the whole reproduction, its files and the
-//! claims it must hold even when small (the slow tier: `cargo test -- --ignored`); and, on
-//! the quick plan cut to two generations, thread-count independence and resuming, and on the
-//! tiny plan (one seed, two generations, the whole sim-to-real section, no on-line section),
-//! refusing to overwrite (the fast tier).
+//! claims it must hold even when small, and the tiny plan's whole sim-to-real section (the
+//! slow tier: `cargo test -- --ignored`); and, on the quick plan cut to two generations,
+//! thread-count independence, resuming and refusing to overwrite (the fast tier).
 
 use std::path::Path;
 
@@ -352,6 +351,32 @@ fn quick_reproduction_writes_every_table_and_figure() {
     }
 }
 
+/// The full plan's sim-to-real section, on the tiny plan: every world of it, the three noise
+/// levels and two reality seeds a world, for each experiment's controllers.
+#[test]
+#[ignore = "slow tier (the whole sim-to-real section, about 40 s on 2 cores): cargo test -- --ignored"]
+fn tiny_reproduction_transfers_to_every_world_level_and_reality_seed() {
+    let tmp = tempfile::tempdir().unwrap();
+    let real = &tiny(tmp.path(), "rt", &[])["sim_to_real"];
+    assert_eq!(
+        real["worlds"],
+        serde_json::json!([
+            "concave", "complex", "open4", "corridor", "centre6", "tall", "cross5"
+        ])
+    );
+    assert_eq!(real["levels"], serde_json::json!([0.0, 1.0, 2.0]));
+    for g in real["experiments"].as_array().unwrap() {
+        assert_eq!(g["seeds"], serde_json::json!([1]), "{g}");
+        for level in g["levels"].as_array().unwrap() {
+            let per_world = level["legs"][0].as_array().unwrap();
+            assert_eq!(per_world.len(), 7, "{g}");
+            for w in per_world {
+                assert_eq!(w["real"].as_array().unwrap().len(), 2, "two reality seeds");
+            }
+        }
+    }
+}
+
 /// One thread with leg reuse or two without it (`--no-memo`) give the same numbers; and a
 /// reproduction resumed after losing runs (and its write-up) ends with the same numbers too.
 #[test]
@@ -383,7 +408,7 @@ fn reproduction_is_deterministic_and_resumable() {
 #[test]
 fn reproduction_refuses_to_overwrite_and_names_broken_files() {
     let tmp = tempfile::tempdir().unwrap();
-    tiny(tmp.path(), "rq", &[]);
+    quick_two(tmp.path(), "rq", &[]);
     let again = gatebot(tmp.path(), &["reproduce", "--quick", "--out", "rq"]);
     assert_eq!(code(&again), 2);
     assert!(stderr(&again).contains("--force"), "{}", stderr(&again));
