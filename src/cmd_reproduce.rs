@@ -95,21 +95,29 @@ fn write_job_list(plan: &Plan, out: &Path) -> anyhow::Result<()> {
         .map(|(index, job)| {
             serde_json::json!({
                 "index": index,
-                "kind": match job { Job::Evolution(_) => "evolution", Job::Online(_) => "online", Job::Search { .. } => "random-search" },
+                "kind": match job {
+                    Job::Evolution(_) => "evolution",
+                    Job::Online(_) => "online",
+                    Job::Search { .. } => "random-search",
+                    Job::Adapt { .. } => "online-from-prior",
+                },
                 "file": format!("jobs/{}", job.file_name()),
                 "after": job.after(),
             })
         })
         .collect();
     write_list(out, list)?;
-    let searches = all.iter().filter(|j| j.after().is_some()).count();
-    let online = all.iter().filter(|j| matches!(j, Job::Online(_))).count();
-    let evolutions = all.len() - searches - online;
+    let count = |f: fn(&Job) -> bool| all.iter().filter(|j| f(j)).count();
+    let searches = count(|j| matches!(j, Job::Search { .. }));
+    let adaptations = count(|j| matches!(j, Job::Adapt { .. }));
+    let online = count(|j| matches!(j, Job::Online(_)));
+    let evolutions = count(|j| matches!(j, Job::Evolution(_)));
     outln!(
         "{} jobs: {evolutions} evolutions (0–{}), {online} on-line runs in reality ({}–{}), \
-         then {searches} random searches, each after its evolution. Run one with `gatebot job \
-         {dir} INDEX`, all on Slurm with `gatebot slurm {dir} --submit`, then `gatebot \
-         reproduce --resume {dir} --collect-only`.",
+         then {searches} random searches and {adaptations} on-line runs from the prior, each \
+         after its evolution. Run one with `gatebot job {dir} INDEX`, all on Slurm with \
+         `gatebot slurm {dir} --submit`, then `gatebot reproduce --resume {dir} \
+         --collect-only`.",
         all.len(),
         evolutions - 1,
         evolutions,

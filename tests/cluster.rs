@@ -62,20 +62,36 @@ fn a_plan_lists_its_jobs_and_runs_none() {
             "{job}"
         );
     }
-    // the evolutions first, then a random search in convex and concave, each after its own
-    let searches: Vec<&Value> = jobs.iter().filter(|j| !j["after"].is_null()).collect();
-    assert_eq!(searches.len(), 2);
+    // the jobs without a wait first; then a random search in convex and concave, each after
+    // its own evolution, and the three faults' on-line runs from the generalist prior, after
+    // its evolution
+    let waiting: Vec<&Value> = jobs.iter().filter(|j| !j["after"].is_null()).collect();
+    assert_eq!(waiting.len(), 2 + 3);
     assert_eq!(
-        jobs.len() - 2,
+        jobs.len() - waiting.len(),
         jobs.iter().position(|j| !j["after"].is_null()).unwrap()
     );
-    for s in searches {
-        let after = &jobs[s["after"].as_u64().unwrap() as usize];
-        let world = after["file"].as_str().unwrap().trim_start_matches("jobs/");
-        assert_eq!(
-            s["file"].as_str().unwrap(),
-            format!("jobs/random-{world}"),
-            "{s}"
+    let after = |j: &Value| {
+        let file = jobs[j["after"].as_u64().unwrap() as usize]["file"].as_str();
+        file.unwrap().trim_start_matches("jobs/").to_string()
+    };
+    let kinds: Vec<&str> = waiting
+        .iter()
+        .map(|j| j["kind"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        kinds,
+        [&["random-search"; 2][..], &["online-from-prior"; 3]].concat()
+    );
+    for s in &waiting[..2] {
+        let file = format!("jobs/random-{}", after(s));
+        assert_eq!(s["file"].as_str().unwrap(), file, "{s}");
+    }
+    for a in &waiting[2..] {
+        assert_eq!(after(a), "generated-redrawn-seed1.json", "{a}");
+        assert!(
+            a["file"].as_str().unwrap().ends_with("-prior-seed1.json"),
+            "{a}"
         );
     }
 }

@@ -271,7 +271,10 @@ fn quick_reproduction_writes_every_table_and_figure() {
             "model-free-none",
             "model-based-blind",
             "model-based-stuck1",
-            "model-based-motor"
+            "model-based-motor",
+            "model-based-blind-prior",
+            "model-based-stuck1-prior",
+            "model-based-motor-prior"
         ]
     );
     for c in online["configurations"].as_array().unwrap() {
@@ -288,8 +291,18 @@ fn quick_reproduction_writes_every_table_and_figure() {
             median["value"].as_f64().unwrap(),
             run["real_motions"].as_f64().unwrap()
         );
+        // to adapt is counted after a fault; from the prior, the robot may not need the model
+        let name = c["configuration"].as_str().unwrap();
+        assert_eq!(c["from_prior"], name.ends_with("-prior"), "{c}");
+        assert_eq!(
+            c["median_real_motions_to_adapt"].is_object(),
+            !c["fault"].is_null(),
+            "{c}"
+        );
         let model_steps = run["model_robot_steps"].as_u64().unwrap();
-        assert_eq!(c["mode"] == "model-based", model_steps > 0, "{c}");
+        if c["from_prior"] == false {
+            assert_eq!(c["mode"] == "model-based", model_steps > 0, "{c}");
+        }
         // a model-based run's map, scored against the true world
         assert_eq!(
             c["mode"] == "model-based",

@@ -1,6 +1,6 @@
-//! A reproduction's jobs in its plan directory: its plan, and each evolution, on-line run and
-//! random search run and kept in `jobs/`, or taken from there when it finished before with the
-//! same definition.
+//! A reproduction's jobs in its plan directory: its plan, and each evolution, on-line run
+//! (from a random controller, or from the prior an evolution found) and random search run and
+//! kept in `jobs/`, or taken from there when it finished before with the same definition.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -9,7 +9,7 @@ use gatebot_core::experiments::jobs::{
     self, EvolutionDef, EvolutionJob, Job, SearchDef, SearchJob, TRAINING,
 };
 use gatebot_core::experiments::online::{self, OnlineDef, OnlineJob};
-use gatebot_core::experiments::plan::{Plan, curve_worlds};
+use gatebot_core::experiments::plan::{Plan, curve_worlds, prior_run};
 use gatebot_core::experiments::reproduce::{Experiment, RandomSearch, SeedRun};
 use gatebot_core::learn::online::Record;
 use gatebot_core::sim::params::ModelParams;
@@ -57,6 +57,14 @@ pub(crate) fn missing_jobs(plan: &Plan, out: &Path) -> anyhow::Result<Vec<String
                 Some(run) => finished_search(world, &SearchDef::after(world, &run), out)?.is_some(),
                 None => false,
             },
+            Job::Adapt {
+                template,
+                evolution,
+                ..
+            } => match finished_evolution(evolution, out)? {
+                Some(run) => finished_online(&from_prior(template, &run)?, out)?.is_some(),
+                None => false,
+            },
         };
         if !done {
             missing.push(job.file_name());
@@ -65,8 +73,8 @@ pub(crate) fn missing_jobs(plan: &Plan, out: &Path) -> anyhow::Result<Vec<String
     Ok(missing)
 }
 
-/// Runs job `index` of `plan` in `out`, unless it finished before; a search whose evolution
-/// has not finished is refused, naming it.
+/// Runs job `index` of `plan` in `out`, unless it finished before; a search or an on-line run
+/// from a prior whose evolution has not finished is refused, naming it.
 pub(crate) fn run_job(plan: &Plan, out: &Path, index: usize) -> anyhow::Result<(Job, Ran)> {
     let all = jobs::all(plan);
     let Some(job) = all.get(index).cloned() else {
@@ -121,6 +129,29 @@ pub(crate) fn run_job(plan: &Plan, out: &Path, index: usize) -> anyhow::Result<(
                 Ran::Now
             }
         }
+        Job::Adapt {
+            template,
+            after,
+            evolution: e,
+        } => {
+            let Some(run) = finished_evolution(e, out)? else {
+                return bad(
+                    format!("job {index}"),
+                    format!(
+                        "on-line run {} needs job {after} ({}), its prior, finished first",
+                        job.file_name(),
+                        e.file_name()
+                    ),
+                );
+            };
+            let definition = from_prior(template, &run)?;
+            if finished_online(&definition, out)?.is_some() {
+                Ran::Before
+            } else {
+                run_online(&definition, &tasks, out, true, &progress)?;
+                Ran::Now
+            }
+        }
     };
     progress.bar.finish_and_clear();
     Ok((job, ran))
@@ -135,8 +166,8 @@ pub(crate) type Runs = (
 );
 
 /// Runs every evolution of the plan, its on-line runs in reality, then random search in
-/// each training world with the budget the GA spent on the same seed; finished runs found in
-/// `jobs/` are kept.
+/// each training world with the budget the GA spent on the same seed and the on-line runs
+/// from the prior; finished runs found in `jobs/` are kept.
 pub(crate) fn run_plan(
     plan: &Plan,
     tasks: &BTreeMap<String, Task>,
@@ -146,7 +177,10 @@ pub(crate) fn run_plan(
     let evolutions = jobs::evolutions(plan);
     let online = plan.online();
     let progress = Progress::new(
-        evolutions.len() + online.len() + TRAINING.len() * plan.seeds.len(),
+        evolutions.len()
+            + online.len()
+            + TRAINING.len() * plan.seeds.len()
+            + plan.online_from_prior().len(),
         plan.generations,
     );
     let runs: Vec<SeedRun> = evolutions
@@ -158,12 +192,25 @@ pub(crate) fn run_plan(
         .par_iter()
         .map(|definition| run_online(definition, tasks, out, leg_reuse, &progress))
         .collect::<anyhow::Result<_>>()?;
-    let online = online.into_iter().zip(records).collect();
+    let mut online: Vec<(OnlineDef, Record)> = online.into_iter().zip(records).collect();
     let searches = jobs::searches(&runs);
     let found: Vec<RandomSearch> = searches
         .par_iter()
         .map(|(w, definition)| search(w, definition, &tasks[*w], out, &progress))
         .collect::<anyhow::Result<_>>()?;
+    let from_prior: Vec<OnlineDef> = match prior_run(&runs) {
+        Some(run) => plan
+            .online_from_prior()
+            .iter()
+            .map(|t| from_prior(t, run))
+            .collect::<anyhow::Result<_>>()?,
+        None => Vec::new(),
+    };
+    let records: Vec<Record> = from_prior
+        .par_iter()
+        .map(|definition| run_online(definition, tasks, out, leg_reuse, &progress))
+        .collect::<anyhow::Result<_>>()?;
+    online.extend(from_prior.into_iter().zip(records));
     progress.bar.finish_and_clear();
     Ok((runs, online, jobs::searches_by_world(&searches, found)))
 }
@@ -241,6 +288,11 @@ fn run_online(
     write_atomic(&path, serde_json::to_string(&job)?.as_bytes(), true)?;
     progress.finished(0);
     Ok(job.record)
+}
+
+/// The on-line run `template` started from the best of `run`.
+fn from_prior(template: &OnlineDef, run: &SeedRun) -> anyhow::Result<OnlineDef> {
+    Ok(template.clone().from_prior(&run.best_pla()?))
 }
 
 /// The on-line run of `definition` kept in `out`'s `jobs/`, if it finished with that

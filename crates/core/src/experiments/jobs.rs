@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::FieldError;
 use crate::experiments::online::OnlineDef;
-use crate::experiments::plan::Plan;
+use crate::experiments::plan::{PRIOR, Plan};
 use crate::experiments::reproduce::{self, Experiment, RandomSearch, SeedRun};
 use crate::learn::evolve::State;
 use crate::learn::params::GaParams;
@@ -141,9 +141,9 @@ pub struct SearchJob {
     pub search: RandomSearch,
 }
 
-/// One job of a plan, as `gatebot job DIR INDEX` runs it: an evolution, an on-line run, or a
+/// One job of a plan, as `gatebot job DIR INDEX` runs it: an evolution, an on-line run, a
 /// random search, which runs on the budget of robot steps its world's evolution of the same
-/// seed spent.
+/// seed spent, or an on-line run from the prior that an evolution found.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Job {
     /// An evolution.
@@ -160,6 +160,16 @@ pub enum Job {
         /// That evolution.
         evolution: Box<EvolutionDef>,
     },
+    /// An on-line run started from the best of job `after`, the [`PRIOR`] evolution's first
+    /// seed, finished.
+    Adapt {
+        /// The run, before its prior is set ([`OnlineDef::from_prior`]).
+        template: Box<OnlineDef>,
+        /// The index of the evolution whose best is the prior.
+        after: usize,
+        /// That evolution.
+        evolution: Box<EvolutionDef>,
+    },
 }
 
 impl Job {
@@ -171,6 +181,7 @@ impl Job {
             Job::Search {
                 world, evolution, ..
             } => search_file(world, evolution.seed),
+            Job::Adapt { template, .. } => template.file_name_from_prior(),
         }
     }
 
@@ -178,14 +189,15 @@ impl Job {
     pub fn after(&self) -> Option<usize> {
         match self {
             Job::Evolution(_) | Job::Online(_) => None,
-            Job::Search { after, .. } => Some(*after),
+            Job::Search { after, .. } | Job::Adapt { after, .. } => Some(*after),
         }
     }
 }
 
 /// Every job of `plan`, numbered as a job array numbers them: its [`evolutions`], its on-line
 /// runs ([`Plan::online`]), then one random search per [`TRAINING`] world and seed (in the
-/// order [`searches`] gives them).
+/// order [`searches`] gives them) and the on-line runs from the prior
+/// ([`Plan::online_from_prior`]).
 pub fn all(plan: &Plan) -> Vec<Job> {
     let evolutions = evolutions(plan);
     let mut searches = Vec::new();
@@ -200,11 +212,28 @@ pub fn all(plan: &Plan) -> Vec<Job> {
             }
         }
     }
+    let prior = evolutions
+        .iter()
+        .position(|e| e.experiment.name == PRIOR && Some(&e.seed) == plan.seeds.first());
+    let adaptations: Vec<Job> = prior
+        .into_iter()
+        .flat_map(|after| {
+            plan.online_from_prior()
+                .into_iter()
+                .map(move |d| (after, d))
+        })
+        .map(|(after, d)| Job::Adapt {
+            template: Box::new(d),
+            after,
+            evolution: Box::new(evolutions[after].clone()),
+        })
+        .collect();
     evolutions
         .into_iter()
         .map(|e| Job::Evolution(Box::new(e)))
         .chain(plan.online().into_iter().map(|d| Job::Online(Box::new(d))))
         .chain(searches)
+        .chain(adaptations)
         .collect()
 }
 
@@ -288,9 +317,11 @@ mod tests {
         let jobs = all(&plan);
         let evolutions = evolutions(&plan);
         let online = plan.online();
+        let from_prior = plan.online_from_prior();
+        assert_eq!(from_prior.len(), 3 * 3, "each fault over the seeds");
         assert_eq!(
             jobs.len(),
-            evolutions.len() + online.len() + TRAINING.len() * 3
+            evolutions.len() + online.len() + TRAINING.len() * 3 + from_prior.len()
         );
         for (job, e) in jobs.iter().zip(&evolutions) {
             assert_eq!(job, &Job::Evolution(Box::new(e.clone())));
@@ -321,13 +352,31 @@ mod tests {
             .collect();
         let grouped = runs_by_experiment(&plan, runs);
         let defs = searches(&grouped);
-        let listed = &jobs[evolutions.len() + online.len()..];
-        assert_eq!(listed.len(), defs.len());
+        let (listed, last) = jobs[evolutions.len() + online.len()..].split_at(defs.len());
         for (job, (world, def)) in listed.iter().zip(&defs) {
             assert_eq!(job.file_name(), def.file_name(world));
             let after = job.after().unwrap();
             assert_eq!(evolutions[after].experiment.name, *world);
             assert_eq!(evolutions[after].seed, def.seed);
+        }
+        // last, the runs from the prior, each after the generalist's first seed, named as
+        // they are once started from it
+        let prior = crate::ehw::handcoded::pla();
+        for (job, d) in last.iter().zip(&from_prior) {
+            let after = job.after().unwrap();
+            assert_eq!(
+                (
+                    evolutions[after].experiment.name.as_str(),
+                    evolutions[after].seed
+                ),
+                (PRIOR, 1)
+            );
+            assert_eq!(job.file_name(), d.clone().from_prior(&prior).file_name());
+            assert!(
+                job.file_name().contains("-prior-seed"),
+                "{}",
+                job.file_name()
+            );
         }
     }
 }

@@ -1,12 +1,15 @@
 //! The reproduction's on-line section (the paper's outlook, §7.2 and its Conclusion):
 //! model-based on-line evolution against model-free in the real world, in `concave`, without
-//! a fault and with each kind of fault, a run per seed; and what the seeds say together —
-//! how many succeeded, the real motions to 64 legs in a row (or to recover after the fault)
-//! with the runs that did not succeed ranked above every run that did, and the ratio of the
-//! medians. Running a definition needs the real world, which the command line gives.
+//! a fault and with each kind of fault, from a random controller, and model-based with each
+//! fault from the generalist prior (the reproduction's first generated-world controller), a
+//! run per seed; and what the seeds say together — how many succeeded, the real motions to
+//! 64 legs in a row (or to recover, and to adapt, after the fault) with the runs that did not
+//! succeed ranked above every run that did, and the ratio of the medians. Running a definition
+//! needs the real world, which the command line gives.
 
 use serde::{Deserialize, Serialize};
 
+use crate::ehw::pla::Pla;
 use crate::learn::online::{Mode, Online, OnlineObserver, OnlineParams, Record};
 use crate::learn::params::GaParams;
 use crate::sim::fault::Fault;
@@ -49,6 +52,10 @@ pub struct OnlineDef {
     pub noise: u8,
     /// The run's parameters.
     pub params: OnlineParams,
+    /// The architecture bits of the controller the robot starts with, the generalist prior;
+    /// none (as in a job written before it): a random controller drawn from the seed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub prior: Option<String>,
 }
 
 impl OnlineDef {
@@ -78,22 +85,34 @@ impl OnlineDef {
                 generations_per_update,
                 ..defaults
             },
+            prior: None,
         }
     }
 
-    /// The configuration it belongs to: its mode, and its fault's kind or `none`.
-    pub fn configuration(&self) -> String {
-        let kind = self
-            .fault
-            .as_deref()
-            .and_then(|f| f.split(':').next())
-            .unwrap_or("none");
-        format!("{}-{kind}", self.mode.as_str())
+    /// The same run started from `prior`'s bits, a robot-sized controller.
+    pub fn from_prior(self, prior: &Pla) -> Self {
+        Self {
+            prior: Some(prior.to_bit_string()),
+            ..self
+        }
     }
 
-    /// Its job file's name in `jobs/`.
+    /// The configuration it belongs to (see [`configuration`]).
+    pub fn configuration(&self) -> String {
+        configuration(self.mode, self.fault.as_deref(), self.prior.is_some())
+    }
+
+    /// Its job file's name in `jobs/` (see [`file_name`]).
     pub fn file_name(&self) -> String {
-        format!("online-{}-seed{}.json", self.configuration(), self.seed)
+        file_name(&self.configuration(), self.seed)
+    }
+
+    /// Its job file's name once started from a prior ([`OnlineDef::from_prior`]).
+    pub fn file_name_from_prior(&self) -> String {
+        file_name(
+            &configuration(self.mode, self.fault.as_deref(), true),
+            self.seed,
+        )
     }
 
     /// Runs it: `task` is [`WORLD`]'s, `real` the real world keyed per leg; with leg reuse in
@@ -114,11 +133,31 @@ impl OnlineDef {
             leg_reuse,
             ..self.params
         };
+        // a prior comes from a finished evolution's best, checked when it was read
+        let prior = self.prior.as_deref().map(|bits| {
+            let rows = bits.len() / (2 * Pla::ROBOT_INPUTS + Pla::ROBOT_OUTPUTS);
+            Pla::from_bit_string(rows, Pla::ROBOT_INPUTS, Pla::ROBOT_OUTPUTS, bits)
+                .expect("the prior is a robot-sized controller")
+        });
         Online::new(task, real, params, self.seed)
+            .starting_from(prior)
             .with_fault(fault)
             .run(self.mode, observer)
             .record(64)
     }
+}
+
+/// The name of the configuration of runs in `mode` with `fault`, from the prior or from a
+/// random controller: the mode, the fault's kind or `none`, and `-prior`.
+pub fn configuration(mode: Mode, fault: Option<&str>, from_prior: bool) -> String {
+    let kind = fault.and_then(|f| f.split(':').next()).unwrap_or("none");
+    let prior = if from_prior { "-prior" } else { "" };
+    format!("{}-{kind}{prior}", mode.as_str())
+}
+
+/// The job file's name in `jobs/` of the run of `configuration` with `seed`.
+pub fn file_name(configuration: &str, seed: u64) -> String {
+    format!("online-{configuration}-seed{seed}.json")
 }
 
 /// A finished on-line run, as `jobs/` keeps it.
@@ -210,6 +249,24 @@ impl Configuration<'_> {
                     (None, None, _) => (r.real_motions, false),
                     (Some(_), _, None) => (after_onset, false),
                 }
+            })
+            .collect()
+    }
+
+    /// With a fault, each run's real motions from the onset to the download that then
+    /// completed 64 legs in a row (what a robot owner waits), and whether it succeeded; a run
+    /// that did not, with the real motions it drove after the onset. Empty without a fault.
+    pub fn motions_to_adapt(&self) -> Vec<(u64, bool)> {
+        self.runs
+            .iter()
+            .filter(|(_, r)| r.fault.is_some())
+            .map(|(_, r)| match r.real_motions_to_adapt {
+                Some(m) if r.succeeded => (m, true),
+                // a run that ended before the onset drove none after it
+                _ => (
+                    r.real_motions - r.fault_onset.map_or(r.real_motions, |o| o.1),
+                    false,
+                ),
             })
             .collect()
     }

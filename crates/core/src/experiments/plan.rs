@@ -19,6 +19,10 @@ use crate::sim::world;
 /// The world the generalisation controllers were trained in.
 pub const TRAINED_ON: &str = "concave";
 
+/// The experiment whose first seed's best is the on-line section's prior: the generalist
+/// trained in drawn generated worlds.
+pub const PRIOR: &str = reproduce::GENERATED_REDRAWN;
+
 /// Most seeds of a reproduction.
 pub const MAX_SEEDS: u64 = 1000;
 
@@ -166,11 +170,23 @@ impl Plan {
 }
 
 impl Plan {
-    /// The section's runs, configuration by configuration (model-based, model-free, then
-    /// model-based with each fault), each over the plan's first `online_seeds` seeds.
-    /// Model-free is given 50 generations (64,000 legs). The quick smoke test's runs have a
-    /// population of 4 and a few legs.
+    /// The section's runs from a random controller, configuration by configuration
+    /// (model-based, model-free, then model-based with each fault), each over the plan's first
+    /// `online_seeds` seeds. Model-free is given 50 generations (64,000 legs). The quick smoke
+    /// test's runs have a population of 4 and a few legs.
     pub fn online(&self) -> Vec<OnlineDef> {
+        self.online_runs(false)
+    }
+
+    /// The section's runs from the generalist prior, before it is known: model-based with each
+    /// fault over the same seeds, each to be started with [`OnlineDef::from_prior`] from the
+    /// best of [`PRIOR`]'s first seed.
+    pub fn online_from_prior(&self) -> Vec<OnlineDef> {
+        self.online_runs(true)
+    }
+
+    /// The on-line runs from a random controller, or (`from_prior`) the faults' runs alone.
+    fn online_runs(&self, from_prior: bool) -> Vec<OnlineDef> {
         let p = OnlineParams::default();
         let n = (self.online_seeds as usize).min(self.seeds.len());
         let seeds = &self.seeds[..n];
@@ -181,10 +197,14 @@ impl Plan {
             let per_update = p.generations_per_update;
             (p.ga.population, p.max_legs, free_legs, per_update, FAULTS)
         };
-        let mut configurations = vec![
-            (Mode::ModelBased, None, based_legs),
-            (Mode::ModelFree, None, free_legs),
-        ];
+        let mut configurations = if from_prior {
+            Vec::new()
+        } else {
+            vec![
+                (Mode::ModelBased, None, based_legs),
+                (Mode::ModelFree, None, free_legs),
+            ]
+        };
         configurations.extend(
             faults
                 .iter()
@@ -259,6 +279,14 @@ impl Findings {
     pub fn best_plas(&self, name: &str) -> Result<Vec<Pla>, ControllerError> {
         self.runs_of(name).iter().map(SeedRun::best_pla).collect()
     }
+}
+
+/// The run whose best is the on-line section's prior: [`PRIOR`]'s first seed's, if the plan
+/// ran it.
+pub fn prior_run(runs: &[(Experiment, Vec<SeedRun>)]) -> Option<&SeedRun> {
+    runs.iter()
+        .find(|(e, _)| e.name == PRIOR)
+        .and_then(|(_, r)| r.first())
 }
 
 /// The controllers of `plas`.

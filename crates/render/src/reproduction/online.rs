@@ -1,9 +1,10 @@
 //! Section 10 of the write-up of `gatebot reproduce`, the paper's outlook (§7.2, Conclusion):
 //! on-line evolution in the real world, model-based (in the map the robot learns) against
 //! model-free (every individual on the real robot), in `concave`, without a fault and with
-//! each kind of fault, a run per seed: how many succeeded, the real motions to 64 legs in a
-//! row (to recover, after a fault), the ratio of the medians, and the figures of the median
-//! runs (the learned map beside the true world; the real legs over time with the fault).
+//! each kind of fault, from a random controller and from the generalist prior, a run per
+//! seed: how many succeeded, the real motions to 64 legs in a row (to recover and to adapt,
+//! after a fault), the ratio of the medians, and the figures of the median runs (the learned
+//! map beside the true world; the real legs over time with the fault).
 
 use gatebot_core::experiments::online::{self, Bound, Configuration, OnlineDef};
 use gatebot_core::experiments::reproduce::Spread;
@@ -106,9 +107,29 @@ pub fn figures(runs: &[(OnlineDef, Record)], task: &Task) -> Vec<FigureFile> {
 /// What a configuration is, for the table.
 fn what(c: &Configuration) -> String {
     let (def, _) = c.runs[0];
-    match &def.fault {
+    let what = match &def.fault {
         None => def.mode.as_str().into(),
         Some(f) => format!("{}, `{f}`", def.mode.as_str()),
+    };
+    if def.prior.is_some() {
+        format!("{what}, from the prior")
+    } else {
+        what
+    }
+}
+
+/// The median and quartiles of `motions`, or the one run's.
+fn quartiles_text(motions: &[(u64, bool)]) -> String {
+    let q = |p| online::quantile(motions, p);
+    match motions.len() {
+        0 => "—".into(),
+        1 => bound_text(q(0.5)),
+        _ => format!(
+            "{} ({} – {})",
+            bound_text(q(0.5)),
+            bound_text(q(0.25)),
+            bound_text(q(0.75))
+        ),
     }
 }
 
@@ -162,26 +183,27 @@ pub fn section(
         "The paper ends on evolution \"in an internal model of the environment learned during \
          the robot's interaction with the environment\", which also copes with failures of the \
          robot itself. Here the robot acts in reality (`gatebot-reality`, noise 1) in `{}` \
-         from a random controller, leg after leg from the 64 new positions, until it completes \
-         64 legs in a row (after a fault: 64 that all start after it). Model-based: it maps \
+         from a random controller (or, with a fault, from the prior: the best of `{}`'s \
+         first seed), leg after leg from the 64 new positions, until it completes 64 legs in a \
+         row (after a fault: 64 that all start after it). Model-based: it maps \
          the world from its own readings and odometry and, after each leg it fails, evolves \
          in the exact simulator on that map ({} generations at most) and downloads the best; \
          at most {} real legs. Model-free: every individual of the same GA drives its 64 legs \
          on the real robot. Real motions are the paper's \"interactions\": to 64 legs in a \
-         row, or with a fault from its onset to the recovery; a run that did not succeed \
+         row, or with a fault from its onset to the recovery (to adapt: to the download that \
+         then completed them); a run that did not succeed \
          counts as at least what it drove and ranks above every run that did (a \"≥\"). The \
          learned map is scored where the robot has been: the share of its occupied cells within \
          10 cm of a true edge, and of the true edges within its sensors' reach of its path, the \
          share with an occupied cell within 10 cm. \
          `docs/online.md` has the method.",
         online::WORLD,
+        gatebot_core::experiments::plan::PRIOR,
         based.map_or(0, |p| p.generations_per_update),
         based.map_or(0, |p| p.max_legs),
     )));
     let mut rows = Vec::new();
     for c in &configurations {
-        let motions = c.motions();
-        let q = |p| online::quantile(&motions, p);
         let legs: Vec<(u64, bool)> = c
             .runs
             .iter()
@@ -209,16 +231,8 @@ pub fn section(
         rows.push(vec![
             what(c),
             format!("{} of {}", c.succeeded(), c.runs.len()),
-            if motions.len() == 1 {
-                bound_text(q(0.5))
-            } else {
-                format!(
-                    "{} ({} – {})",
-                    bound_text(q(0.5)),
-                    bound_text(q(0.25)),
-                    bound_text(q(0.75))
-                )
-            },
+            quartiles_text(&c.motions()),
+            quartiles_text(&c.motions_to_adapt()),
             bound_text(online::quantile(&legs, 0.5)),
             bound_text(online::quantile(&steps, 0.5)),
             map_text,
@@ -231,6 +245,7 @@ pub fn section(
             "on-line",
             "succeeded",
             "real motions: median (quartiles)",
+            "after a fault, real motions to adapt",
             "real legs, median",
             "model steps per real motion, median",
             "learned map: cells on a true edge / true edges seen and mapped, median",
@@ -268,18 +283,24 @@ pub fn json(runs: &[(OnlineDef, Record)]) -> Value {
         "world": online::WORLD,
         "configurations": configurations.iter().map(|c| {
             let motions = c.motions();
+            let adapt = c.motions_to_adapt();
             json!({
                 "configuration": c.name,
                 "mode": c.runs[0].0.mode.as_str(),
                 "fault": c.runs[0].0.fault,
+                "from_prior": c.runs[0].0.prior.is_some(),
                 "succeeded": c.succeeded(),
                 "median_real_motions": bound(online::quantile(&motions, 0.5)),
                 "q1_real_motions": bound(online::quantile(&motions, 0.25)),
                 "q3_real_motions": bound(online::quantile(&motions, 0.75)),
+                "median_real_motions_to_adapt": bound(online::quantile(&adapt, 0.5)),
+                "q1_real_motions_to_adapt": bound(online::quantile(&adapt, 0.25)),
+                "q3_real_motions_to_adapt": bound(online::quantile(&adapt, 0.75)),
                 "runs": c.runs.iter().zip(&motions).map(|((d, r), &(m, ok))| json!({
                     "seed": d.seed,
                     "succeeded": ok,
                     "real_motions": m,
+                    "real_motions_to_adapt": r.real_motions_to_adapt,
                     "real_legs": r.real_legs(),
                     "real_hits": r.real_hits,
                     "model_robot_steps": r.model_robot_steps,
