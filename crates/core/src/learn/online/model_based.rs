@@ -2,10 +2,13 @@
 //! [`LearnedMap`] from its readings at the pose its odometry gives (the exact arc its wheel
 //! encoders measured, or else of the motion it commanded, from the known pose it was placed
 //! at; it drifts from the real pose), and checks its sensors against the map
-//! ([`SensorCheck`]). After each leg it fails, the GA evolves in the exact simulator on the
-//! learned map, and the best controller is downloaded. A sensor found failed is left out of
+//! ([`SensorCheck`]). After each leg it fails, and after each leg in which it found a sensor
+//! failed though it reached the target, the GA evolves in the exact simulator on the learned
+//! map, and the best controller is downloaded: a fault diagnosed is reality saying the
+//! controller must change, before the leg it would fail. A sensor found failed is left out of
 //! the map and disconnected from every controller's AND array; a motor found weak
-//! ([`MotorCheck`]) makes the model's robot drive with the wheels' gains measured.
+//! ([`MotorCheck`]) makes the model's robot drive with the wheels' gains measured (from the
+//! next update: a weak motor alone starts none).
 
 use rayon::prelude::*;
 
@@ -29,8 +32,8 @@ use crate::sim::world_model::WorldModel;
 
 impl<M: WorldModel> Online<'_, M> {
     /// Model-based on-line evolution: the robot drives leg after leg in the real world,
-    /// learning its map and checking its sensors and motors; after each leg it fails, the GA
-    /// evolves in the learned model and the best is downloaded.
+    /// learning its map and checking its sensors and motors; after each leg it fails or found
+    /// a sensor failed in, the GA evolves in the learned model and the best is downloaded.
     pub(super) fn model_based(&self, observer: &mut dyn OnlineObserver) -> OnlineRun {
         let (task, real, params, seed, fault) =
             (self.task, self.real, &self.params, self.seed, self.fault);
@@ -74,6 +77,8 @@ impl<M: WorldModel> Online<'_, M> {
             motors.placed();
             let mut believed = start;
             let (mut motions, mut reached, mut hit) = (0u32, false, false);
+            // a sensor found failed in this leg: an update after it, reached or not
+            let mut found_failed = false;
             while motions < model.max_steps && !reached && !hit {
                 let (inputs, motion, bumped) = simulator.step(&mut robot, |x| table.motion(x));
                 motions += 1;
@@ -85,6 +90,7 @@ impl<M: WorldModel> Online<'_, M> {
                 }
                 let failed = check.check(&mut map, &believed, inputs, &model);
                 if failed != 0 {
+                    found_failed = true;
                     let (earlier, at) = run.diagnosed.unwrap_or((0, run.real_motions));
                     run.diagnosed = Some((earlier | failed, at));
                     ga.disconnect(failed);
@@ -142,8 +148,10 @@ impl<M: WorldModel> Online<'_, M> {
             if run.record_streak(&mut streak, leg, before, reached) {
                 break;
             }
-            if !reached {
-                ga.failed_in_reality(&table, (leg % RESTARTS as u64) as usize);
+            if !reached || found_failed {
+                if !reached {
+                    ga.failed_in_reality(&table, (leg % RESTARTS as u64) as usize);
+                }
                 observer.model_starts();
                 let in_model = map
                     .with_motors(task, 0, motors.gains())

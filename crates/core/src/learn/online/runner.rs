@@ -232,6 +232,27 @@ mod tests {
         assert_eq!(record.legs_lost_after_onset, Some(0));
     }
 
+    /// A sensor found failed in a leg the robot completed starts an update in the model at
+    /// once: the back sensor stuck at 1 from leg 0, which the hand-coded table never reads, so
+    /// every leg of `convex` is still reached. Before, only a failed leg started one, and this
+    /// run evolved nothing.
+    #[test]
+    fn a_sensor_found_failed_starts_an_update() {
+        let task = task("convex");
+        let start = Some(crate::ehw::handcoded::pla());
+        let fault = Fault::parse("stuck1:B@leg=0").ok();
+        let mut small = params(640);
+        small.ga.population = 6;
+        let run = Online::new(&task, &Exact, small, 1)
+            .starting_from(start)
+            .with_fault(fault)
+            .run(Mode::ModelBased, &mut ());
+        assert!(run.trials.iter().all(|t| t.reached == 1), "every leg reached");
+        let (found, _) = run.diagnosed.expect("the stuck back sensor found");
+        assert_eq!(found, 1 << 5, "only B found: {found:06b}");
+        assert!(run.model_evaluations > 0, "an update after the diagnosis");
+    }
+
     /// A blind front in `convex` from leg 0, in the exact simulator: the robot finds it out,
     /// and every controller bred after no longer reads those inputs.
     #[test]
