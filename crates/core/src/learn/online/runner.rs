@@ -247,7 +247,10 @@ mod tests {
             .starting_from(start)
             .with_fault(fault)
             .run(Mode::ModelBased, &mut ());
-        assert!(run.trials.iter().all(|t| t.reached == 1), "every leg reached");
+        assert!(
+            run.trials.iter().all(|t| t.reached == 1),
+            "every leg reached"
+        );
         let (found, _) = run.diagnosed.expect("the stuck back sensor found");
         assert_eq!(found, 1 << 5, "only B found: {found:06b}");
         assert!(run.model_evaluations > 0, "an update after the diagnosis");
