@@ -111,16 +111,7 @@ pub(crate) fn run_job(plan: &Plan, out: &Path, index: usize) -> anyhow::Result<(
             after,
             evolution: e,
         } => {
-            let Some(run) = finished_evolution(e, out)? else {
-                return bad(
-                    format!("job {index}"),
-                    format!(
-                        "random search {} needs job {after} ({}) finished first",
-                        job.file_name(),
-                        e.file_name()
-                    ),
-                );
-            };
+            let run = waited_for(e, out, (index, &job), *after)?;
             let definition = SearchDef::after(world, &run);
             if finished_search(world, &definition, out)?.is_some() {
                 Ran::Before
@@ -134,16 +125,7 @@ pub(crate) fn run_job(plan: &Plan, out: &Path, index: usize) -> anyhow::Result<(
             after,
             evolution: e,
         } => {
-            let Some(run) = finished_evolution(e, out)? else {
-                return bad(
-                    format!("job {index}"),
-                    format!(
-                        "on-line run {} needs job {after} ({}), its prior, finished first",
-                        job.file_name(),
-                        e.file_name()
-                    ),
-                );
-            };
+            let run = waited_for(e, out, (index, &job), *after)?;
             let definition = from_prior(template, &run)?;
             if finished_online(&definition, out)?.is_some() {
                 Ran::Before
@@ -155,6 +137,31 @@ pub(crate) fn run_job(plan: &Plan, out: &Path, index: usize) -> anyhow::Result<(
     };
     progress.bar.finish_and_clear();
     Ok((job, ran))
+}
+
+/// The finished evolution `e`, job `after`, that job `index` waits for; refused, naming both,
+/// when it has not finished.
+fn waited_for(
+    e: &EvolutionDef,
+    out: &Path,
+    (index, job): (usize, &Job),
+    after: usize,
+) -> anyhow::Result<SeedRun> {
+    let what = match job {
+        Job::Adapt { .. } => "on-line run from the prior",
+        _ => "random search",
+    };
+    match finished_evolution(e, out)? {
+        Some(run) => Ok(run),
+        None => bad(
+            format!("job {index}"),
+            format!(
+                "{what} {} needs job {after} ({}) finished first",
+                job.file_name(),
+                e.file_name()
+            ),
+        ),
+    }
 }
 
 /// A whole plan's results: each experiment's runs, the on-line runs and each world's random
