@@ -183,11 +183,9 @@ pub(crate) fn run_plan(
 ) -> anyhow::Result<Runs> {
     let evolutions = jobs::evolutions(plan);
     let online = plan.online();
+    let templates = plan.online_from_prior();
     let progress = Progress::new(
-        evolutions.len()
-            + online.len()
-            + TRAINING.len() * plan.seeds.len()
-            + plan.online_from_prior().len(),
+        evolutions.len() + online.len() + TRAINING.len() * plan.seeds.len() + templates.len(),
         plan.generations,
     );
     let runs: Vec<SeedRun> = evolutions
@@ -206,8 +204,7 @@ pub(crate) fn run_plan(
         .map(|(w, definition)| search(w, definition, &tasks[*w], out, &progress))
         .collect::<anyhow::Result<_>>()?;
     let from_prior: Vec<OnlineDef> = match prior_run(&runs) {
-        Some(run) => plan
-            .online_from_prior()
+        Some(run) => templates
             .iter()
             .map(|t| from_prior(t, run))
             .collect::<anyhow::Result<_>>()?,

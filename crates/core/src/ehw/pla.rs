@@ -330,6 +330,18 @@ impl Pla {
         Ok(pla)
     }
 
+    /// Parses the architecture bits of a robot-sized array (8 inputs, 3 outputs) of as many
+    /// rows as `bits` makes (at least one).
+    ///
+    /// # Errors
+    ///
+    /// As [`Pla::from_bit_string`].
+    pub fn robot_from_bit_string(bits: &str) -> Result<Self, ControllerError> {
+        let row_bits = 2 * Self::ROBOT_INPUTS + Self::ROBOT_OUTPUTS;
+        let rows = (bits.len() / row_bits).max(1);
+        Self::from_bit_string(rows, Self::ROBOT_INPUTS, Self::ROBOT_OUTPUTS, bits)
+    }
+
     /// Evaluates the array on one input state, row by row (the reference evaluator).
     /// Bit `i` of `x` is `xi`; bit `j` of the result is `yj`.
     pub fn eval_naive(&self, x: u32) -> u32 {

@@ -135,9 +135,7 @@ impl OnlineDef {
         };
         // a prior comes from a finished evolution's best, checked when it was read
         let prior = self.prior.as_deref().map(|bits| {
-            let rows = bits.len() / (2 * Pla::ROBOT_INPUTS + Pla::ROBOT_OUTPUTS);
-            Pla::from_bit_string(rows, Pla::ROBOT_INPUTS, Pla::ROBOT_OUTPUTS, bits)
-                .expect("the prior is a robot-sized controller")
+            Pla::robot_from_bit_string(bits).expect("the prior is a robot-sized controller")
         });
         Online::new(task, real, params, self.seed)
             .starting_from(prior)

@@ -292,9 +292,7 @@ impl SeedRun {
 
     /// The best individual, a robot-sized PLA of as many rows as its bits make.
     pub fn best_pla(&self) -> Result<Pla, ControllerError> {
-        let row_bits = 2 * Pla::ROBOT_INPUTS + Pla::ROBOT_OUTPUTS;
-        let rows = (self.best.len() / row_bits).max(1);
-        Pla::from_bit_string(rows, Pla::ROBOT_INPUTS, Pla::ROBOT_OUTPUTS, &self.best)
+        Pla::robot_from_bit_string(&self.best)
     }
 }
 
